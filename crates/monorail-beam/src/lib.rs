@@ -1,0 +1,19 @@
+//! Track beams of a straddle-type monorail: sections, simply supported spans and routes of
+//! spans, solved by modal superposition (Timoshenko or Euler-Bernoulli bending, torsion with
+//! warping and shear-centre coupling, longitudinal motion).
+//!
+//! Units are SI throughout. The derivation of every matrix is in `docs/beam-model.md`.
+
+pub mod error;
+pub mod modes;
+pub mod route;
+pub mod section;
+pub mod span;
+
+pub use error::BeamError;
+pub use modes::ModeShapes;
+pub use route::Route;
+pub use section::{Section, SectionOptions};
+pub use span::{
+    Direction, ModeKind, NaturalMode, PointLoad, SectionMotion, Span, Spectrum, Theory,
+};
