@@ -100,8 +100,14 @@ mod tests {
             let th = std::f64::consts::PI * x / 22.0;
             for k in 0..n {
                 let nn = (k + 1) as f64;
-                assert!((m.sin[k] - (nn * th).sin()).abs() < 1e-12, "sin n={nn} x={x}");
-                assert!((m.cos[k] - (nn * th).cos()).abs() < 1e-12, "cos n={nn} x={x}");
+                assert!(
+                    (m.sin[k] - (nn * th).sin()).abs() < 1e-12,
+                    "sin n={nn} x={x}"
+                );
+                assert!(
+                    (m.cos[k] - (nn * th).cos()).abs() < 1e-12,
+                    "cos n={nn} x={x}"
+                );
                 let l = ((2.0 * nn - 1.0) * th / 2.0).sin();
                 assert!((m.longitudinal[k] - l).abs() < 1e-12, "long n={nn} x={x}");
             }

@@ -20,7 +20,11 @@ impl Route {
     /// A route of `spans` whose first span begins at station `start`. At least one span.
     pub fn new(spans: Vec<Span>, start: f64) -> Result<Self, BeamError> {
         if spans.is_empty() {
-            return Err(BeamError::invalid("spans", "a list of at least one span", 0));
+            return Err(BeamError::invalid(
+                "spans",
+                "a list of at least one span",
+                0,
+            ));
         }
         if !start.is_finite() {
             return Err(BeamError::invalid("start", "finite", start));

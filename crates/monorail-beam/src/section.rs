@@ -82,7 +82,11 @@ impl Section {
         };
         let kappa = options.shear_coefficient;
         if !(kappa.is_finite() && kappa > 0.0 && kappa <= 1.5) {
-            return Err(BeamError::invalid("shear_coefficient", "in (0, 1.5]", kappa));
+            return Err(BeamError::invalid(
+                "shear_coefficient",
+                "in (0, 1.5]",
+                kappa,
+            ));
         }
         let xi = options.damping_ratio;
         if !(xi.is_finite() && (0.0..1.0).contains(&xi)) {

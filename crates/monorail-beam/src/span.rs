@@ -300,7 +300,8 @@ impl Span {
         for n in 1..=self.n_modes {
             let k = self.wavenumber(n);
             let offset = self.lateral_dof(n);
-            let m_tors = rho * (s.polar_inertia + s.area * e * e) + rho * s.warping_constant * k * k;
+            let m_tors =
+                rho * (s.polar_inertia + s.area * e * e) + rho * s.warping_constant * k * k;
             let k_tors = s.shear_modulus * s.torsion_constant * k * k
                 + s.youngs_modulus * s.warping_constant * k.powi(4);
             let mc = -rho * s.area * e;
@@ -568,7 +569,11 @@ impl Span {
     pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
         let mut m = SectionMotion::default();
         for n in 1..=self.n_modes {
-            let (s, c, sl) = (shapes.sin[n - 1], shapes.cos[n - 1], shapes.longitudinal[n - 1]);
+            let (s, c, sl) = (
+                shapes.sin[n - 1],
+                shapes.cos[n - 1],
+                shapes.longitudinal[n - 1],
+            );
             let k = self.wavenumber(n);
             let wn = q[self.vertical_dof(n)];
             let vn = q[self.lateral_dof(n)];
@@ -597,7 +602,11 @@ impl Span {
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
         for n in 1..=self.n_modes {
-            let (s, c, sl) = (shapes.sin[n - 1], shapes.cos[n - 1], shapes.longitudinal[n - 1]);
+            let (s, c, sl) = (
+                shapes.sin[n - 1],
+                shapes.cos[n - 1],
+                shapes.longitudinal[n - 1],
+            );
             let k = self.wavenumber(n);
             f[self.vertical_dof(n)] += load.fz * s;
             f[self.lateral_dof(n)] += load.fy * s;
@@ -626,7 +635,10 @@ fn modal_damping(block: &mut Block, xi: f64) -> (Vec<f64>, DMatrix<f64>) {
         .cholesky()
         .expect("block mass is positive definite")
         .l();
-    let l_inv = l.clone().try_inverse().expect("Cholesky factor is invertible");
+    let l_inv = l
+        .clone()
+        .try_inverse()
+        .expect("Cholesky factor is invertible");
     let a = &l_inv * &k * l_inv.transpose();
     let a = (&a + a.transpose()) * 0.5;
     let eig = SymmetricEigen::new(a);
@@ -639,7 +651,8 @@ fn modal_damping(block: &mut Block, xi: f64) -> (Vec<f64>, DMatrix<f64>) {
     let y = DMatrix::from_fn(d, d, |r, c| eig.eigenvectors[(r, order[c])]);
     let phi = l_inv.transpose() * y; // Phi' M Phi = I
     let mphi = &m * &phi;
-    let c = &mphi * DMatrix::from_diagonal(&nalgebra::DVector::from_fn(d, |i, _| 2.0 * xi * omega[i]))
+    let c = &mphi
+        * DMatrix::from_diagonal(&nalgebra::DVector::from_fn(d, |i, _| 2.0 * xi * omega[i]))
         * mphi.transpose();
     for i in 0..d {
         for j in 0..d {

@@ -44,7 +44,10 @@ fn timoshenko_blocks_match_frequency_equation_both_spectra_both_planes() {
         for n in 1..=12 {
             let (lo, hi) = timoshenko_roots(&s, inertia, n as f64 * PI / 22.0);
             assert!((bend[n - 1] / lo - 1.0).abs() < EXACT, "{dir:?} n={n}");
-            assert!((shear[n - 1] / hi - 1.0).abs() < EXACT, "{dir:?} shear n={n}");
+            assert!(
+                (shear[n - 1] / hi - 1.0).abs() < EXACT,
+                "{dir:?} shear n={n}"
+            );
         }
     }
 }
@@ -53,14 +56,19 @@ fn timoshenko_blocks_match_frequency_equation_both_spectra_both_planes() {
 fn euler_beam_frequencies_are_k_squared_sqrt_ei_over_mu() {
     let s = chongqing();
     let span = Span::new(22.0, s, Theory::EulerBernoulli, 10).unwrap();
-    let f = span.frequencies(Direction::Vertical, Spectrum::Bending).unwrap();
+    let f = span
+        .frequencies(Direction::Vertical, Spectrum::Bending)
+        .unwrap();
     for (i, fi) in f.iter().enumerate() {
         let k = (i + 1) as f64 * PI / 22.0;
         let exact = k * k * (s.youngs_modulus * s.inertia_vertical / (s.density * s.area)).sqrt()
             / (2.0 * PI);
         assert!((fi / exact - 1.0).abs() < EXACT);
     }
-    assert!(span.frequencies(Direction::Vertical, Spectrum::Shear).is_err());
+    assert!(
+        span.frequencies(Direction::Vertical, Spectrum::Shear)
+            .is_err()
+    );
 }
 
 #[test]
@@ -84,7 +92,9 @@ fn timoshenko_tends_to_rayleigh_and_euler_as_shear_stiffens_and_beam_lengthens()
     )
     .unwrap();
     let span = Span::new(22.0, stiff, Theory::Timoshenko, 6).unwrap();
-    let f = span.frequencies(Direction::Vertical, Spectrum::Bending).unwrap();
+    let f = span
+        .frequencies(Direction::Vertical, Spectrum::Bending)
+        .unwrap();
     for (i, fi) in f.iter().enumerate() {
         let k = (i + 1) as f64 * PI / 22.0;
         let rayleigh = (base.youngs_modulus * base.inertia_vertical * k.powi(4)
@@ -101,8 +111,11 @@ fn timoshenko_tends_to_rayleigh_and_euler_as_shear_stiffens_and_beam_lengthens()
     for length in [5.0, 10.0, 20.0, 40.0, 80.0] {
         let t = Span::new(length, base, Theory::Timoshenko, 1).unwrap();
         let e = Span::new(length, base, Theory::EulerBernoulli, 1).unwrap();
-        let ratio = t.frequencies(Direction::Vertical, Spectrum::Bending).unwrap()[0]
-            / e.frequencies(Direction::Vertical, Spectrum::Bending).unwrap()[0];
+        let ratio = t
+            .frequencies(Direction::Vertical, Spectrum::Bending)
+            .unwrap()[0]
+            / e.frequencies(Direction::Vertical, Spectrum::Bending)
+                .unwrap()[0];
         assert!(ratio < 1.0);
         let gap = 1.0 - ratio;
         assert!(gap < previous_gap / 3.0, "gap must fall ~ (h/L)^2");
@@ -130,7 +143,9 @@ fn torsion_with_warping_matches_closed_form() {
     .unwrap();
     for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
         let span = Span::new(22.0, s, theory, 8).unwrap();
-        let f = span.frequencies(Direction::Torsion, Spectrum::Bending).unwrap();
+        let f = span
+            .frequencies(Direction::Torsion, Spectrum::Bending)
+            .unwrap();
         for (i, fi) in f.iter().enumerate() {
             let k = (i + 1) as f64 * PI / 22.0;
             let w2 = (s.shear_modulus * s.torsion_constant * k * k
@@ -164,15 +179,20 @@ fn shear_centre_offset_couples_lateral_bending_and_torsion_as_the_classic_equati
     )
     .unwrap();
     let span = Span::new(22.0, s, Theory::EulerBernoulli, 6).unwrap();
-    let lateral = span.frequencies(Direction::Lateral, Spectrum::Bending).unwrap();
-    let torsion = span.frequencies(Direction::Torsion, Spectrum::Bending).unwrap();
+    let lateral = span
+        .frequencies(Direction::Lateral, Spectrum::Bending)
+        .unwrap();
+    let torsion = span
+        .frequencies(Direction::Torsion, Spectrum::Bending)
+        .unwrap();
     let mu = s.density * s.area;
     for n in 1..=6 {
         let k = n as f64 * PI / 22.0;
         let kb = s.youngs_modulus * s.inertia_lateral * k.powi(4);
         let kt = s.shear_modulus * s.torsion_constant * k * k
             + s.youngs_modulus * s.warping_constant * k.powi(4);
-        let is = s.density * (s.polar_inertia + s.area * e * e) + s.density * s.warping_constant * k * k;
+        let is =
+            s.density * (s.polar_inertia + s.area * e * e) + s.density * s.warping_constant * k * k;
         let qa = mu * is - (mu * e).powi(2);
         let qb = -(kb * is + kt * mu);
         let qc = kb * kt;
@@ -200,7 +220,9 @@ fn shear_centre_offset_couples_lateral_bending_and_torsion_as_the_classic_equati
 fn longitudinal_frequencies_of_a_fixed_sliding_bar() {
     let s = chongqing();
     let span = Span::new(22.0, s, Theory::Timoshenko, 5).unwrap();
-    let f = span.frequencies(Direction::Longitudinal, Spectrum::Bending).unwrap();
+    let f = span
+        .frequencies(Direction::Longitudinal, Spectrum::Bending)
+        .unwrap();
     let c = (s.youngs_modulus / s.density).sqrt();
     for (i, fi) in f.iter().enumerate() {
         let exact = (2 * i + 1) as f64 * c / (4.0 * 22.0);

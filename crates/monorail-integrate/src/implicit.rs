@@ -1,0 +1,260 @@
+//! Implicit Newmark-family integrators: Newmark (beta, gamma) and generalized-alpha
+//! (Chung & Hulbert 1993), in residual form with Newton iterations on `q_{n+1}`.
+//!
+//! With the Newmark relations
+//! ```text
+//! a_{n+1} = a0 (q_{n+1} - q_n) - a2 v_n - a3 a_n,   v_{n+1} = v_n + a6 a_n + a7 a_{n+1}
+//! ```
+//! (`a0 = 1/(beta h^2)`, `a2 = 1/(beta h)`, `a3 = 1/(2 beta) - 1`, `a6 = h (1 - gamma)`,
+//! `a7 = gamma h`) the step solves
+//! ```text
+//! g(q) = M [(1 - am) a_{n+1} + am a_n] - f(t_{n+1-af}, (1-af) q + af q_n, (1-af) v_{n+1} + af v_n) = 0
+//! ```
+//! by Newton with the Jacobian `J = (1 - am) a0 M + (1 - af) (a1 C_t + K_t)`, `a1 = gamma/(beta h)`.
+//! Newmark is `am = af = 0`; for a linear system `J` is the effective stiffness `K + a0 M + a1 C`
+//! and one correction gives the effective-stiffness solution exactly.
+
+use crate::error::IntegrateError;
+use crate::sparse::SparseLu;
+use crate::state::{State, check_finite};
+use crate::system::TangentSystem;
+
+/// Parameters of the Newmark family in generalized-alpha form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImplicitParams {
+    pub beta: f64,
+    pub gamma: f64,
+    pub alpha_m: f64,
+    pub alpha_f: f64,
+}
+
+impl ImplicitParams {
+    /// Newmark with `beta` in (0, 1/2] and `gamma` in [1/2, 1]; unconditionally stable when
+    /// `beta >= gamma/2 >= 1/4`. Average acceleration: `(1/4, 1/2)`.
+    pub fn newmark(beta: f64, gamma: f64) -> Result<Self, IntegrateError> {
+        if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {
+            return Err(IntegrateError::invalid("beta", "in (0, 0.5]", beta));
+        }
+        if !(gamma.is_finite() && (0.5..=1.0).contains(&gamma)) {
+            return Err(IntegrateError::invalid("gamma", "in [0.5, 1]", gamma));
+        }
+        Ok(Self {
+            beta,
+            gamma,
+            alpha_m: 0.0,
+            alpha_f: 0.0,
+        })
+    }
+
+    /// Generalized-alpha with spectral radius at infinite frequency `rho_inf` in [0, 1]:
+    /// `am = (2 rho - 1)/(rho + 1)`, `af = rho/(rho + 1)`, `gamma = 1/2 - am + af`,
+    /// `beta = (1 - am + af)^2 / 4`. Second order, unconditionally stable.
+    pub fn generalized_alpha(rho_inf: f64) -> Result<Self, IntegrateError> {
+        if !(rho_inf.is_finite() && (0.0..=1.0).contains(&rho_inf)) {
+            return Err(IntegrateError::invalid("rho_inf", "in [0, 1]", rho_inf));
+        }
+        let am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+        let af = rho_inf / (rho_inf + 1.0);
+        Ok(Self {
+            beta: 0.25 * (1.0 - am + af).powi(2),
+            gamma: 0.5 - am + af,
+            alpha_m: am,
+            alpha_f: af,
+        })
+    }
+}
+
+/// Newton settings of the implicit step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Converged when `max |dq| <= absolute + relative * max |q|`.
+    pub absolute: f64,
+    pub relative: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        Self {
+            absolute: 1e-12,
+            relative: 1e-10,
+            max_iterations: 25,
+        }
+    }
+}
+
+/// An implicit integrator with its state and linear solver.
+pub struct Implicit {
+    params: ImplicitParams,
+    newton: NewtonSettings,
+    dt: f64,
+    state: State,
+    lu: Option<SparseLu>,
+    pattern_key: Option<u64>,
+    factorized_once: bool,
+    q_new: Vec<f64>,
+    a_new: Vec<f64>,
+    v_new: Vec<f64>,
+    q_mid: Vec<f64>,
+    v_mid: Vec<f64>,
+    residual: Vec<f64>,
+    scratch: Vec<f64>,
+    pattern: Vec<(usize, usize)>,
+}
+
+impl Implicit {
+    pub fn new<S: TangentSystem + ?Sized>(
+        system: &mut S,
+        params: ImplicitParams,
+        newton: NewtonSettings,
+        dt: f64,
+        t0: f64,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<Self, IntegrateError> {
+        let state = State::start(system, dt, t0, q0, v0)?;
+        let n = state.q.len();
+        Ok(Self {
+            params,
+            newton,
+            dt,
+            state,
+            lu: None,
+            pattern_key: None,
+            factorized_once: false,
+            q_new: vec![0.0; n],
+            a_new: vec![0.0; n],
+            v_new: vec![0.0; n],
+            q_mid: vec![0.0; n],
+            v_mid: vec![0.0; n],
+            residual: vec![0.0; n],
+            scratch: vec![0.0; n],
+            pattern: Vec::new(),
+        })
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Advance one step.
+    pub fn step<S: TangentSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+    ) -> Result<(), IntegrateError> {
+        let ImplicitParams {
+            beta,
+            gamma,
+            alpha_m: am,
+            alpha_f: af,
+        } = self.params;
+        let h = self.dt;
+        let (a0, a1, a2, a3) = (
+            1.0 / (beta * h * h),
+            gamma / (beta * h),
+            1.0 / (beta * h),
+            0.5 / beta - 1.0,
+        );
+        let (a6, a7) = (h * (1.0 - gamma), gamma * h);
+        let t_new = self.state.t0 + (self.state.step + 1) as f64 * h;
+        let t_mid = t_new - af * h;
+        let (cm, cc, ck) = ((1.0 - am) * a0, (1.0 - af) * a1, 1.0 - af);
+
+        // Predictor: constant acceleration.
+        for i in 0..self.q_new.len() {
+            let s = &self.state;
+            self.q_new[i] = s.q[i] + h * s.v[i] + 0.5 * h * h * s.a[i];
+        }
+        let linear = system.is_linear();
+        let constant = system.tangent_is_constant();
+        let mut converged = false;
+        let mut correction = f64::INFINITY;
+        for _ in 0..self.newton.max_iterations.max(1) {
+            self.kinematics(a0, a2, a3, a6, a7, af);
+            // residual = M [(1-am) a_new + am a_n] - f(t_mid, q_mid, v_mid)
+            for i in 0..self.scratch.len() {
+                self.scratch[i] = (1.0 - am) * self.a_new[i] + am * self.state.a[i];
+            }
+            system.mass_times(&self.scratch, &mut self.residual);
+            system.force(t_mid, &self.q_mid, &self.v_mid, &mut self.scratch);
+            for i in 0..self.residual.len() {
+                self.residual[i] = self.scratch[i] - self.residual[i]; // = -g
+            }
+            if !(constant && self.factorized_once) {
+                self.refactor(system, t_mid, cm, cc, ck)?;
+            }
+            let lu = self.lu.as_mut().expect("factorized above");
+            lu.solve_in_place(&mut self.residual);
+            let (mut dmax, mut qmax) = (0.0f64, 0.0f64);
+            for i in 0..self.q_new.len() {
+                self.q_new[i] += self.residual[i];
+                dmax = dmax.max(self.residual[i].abs());
+                qmax = qmax.max(self.q_new[i].abs());
+            }
+            if !dmax.is_finite() {
+                break;
+            }
+            correction = dmax;
+            if linear || dmax <= self.newton.absolute + self.newton.relative * qmax {
+                converged = true;
+                break;
+            }
+        }
+        if !converged && correction.is_finite() {
+            return Err(IntegrateError::NoConvergence {
+                t: t_new,
+                iterations: self.newton.max_iterations,
+                correction,
+            });
+        }
+        self.kinematics(a0, a2, a3, a6, a7, af);
+        let s = &mut self.state;
+        s.q.copy_from_slice(&self.q_new);
+        s.v.copy_from_slice(&self.v_new);
+        s.a.copy_from_slice(&self.a_new);
+        s.step += 1;
+        s.t = t_new;
+        check_finite(system, s)
+    }
+
+    /// a_new, v_new from q_new; the interpolated q_mid, v_mid.
+    fn kinematics(&mut self, a0: f64, a2: f64, a3: f64, a6: f64, a7: f64, af: f64) {
+        let s = &self.state;
+        for i in 0..s.q.len() {
+            let a = a0 * (self.q_new[i] - s.q[i]) - a2 * s.v[i] - a3 * s.a[i];
+            let v = s.v[i] + a6 * s.a[i] + a7 * a;
+            self.a_new[i] = a;
+            self.v_new[i] = v;
+            self.q_mid[i] = (1.0 - af) * self.q_new[i] + af * s.q[i];
+            self.v_mid[i] = (1.0 - af) * v + af * s.v[i];
+        }
+    }
+
+    fn refactor<S: TangentSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        t: f64,
+        cm: f64,
+        cc: f64,
+        ck: f64,
+    ) -> Result<(), IntegrateError> {
+        let key = system.pattern_key(t);
+        if self.pattern_key != Some(key) || self.lu.is_none() {
+            self.pattern.clear();
+            system.pattern(t, &mut self.pattern);
+            let lu = SparseLu::new(system.n_dof(), &self.pattern)
+                .map_err(|message| IntegrateError::LinearSolver { t, message })?;
+            self.lu = Some(lu);
+            self.pattern_key = Some(key);
+        }
+        let lu = self.lu.as_mut().expect("built above");
+        {
+            let mut asm = lu.assembler();
+            system.tangent(t, &self.q_mid, &self.v_mid, cm, cc, ck, &mut asm);
+        }
+        lu.factorize()
+            .map_err(|message| IntegrateError::LinearSolver { t, message })?;
+        self.factorized_once = true;
+        Ok(())
+    }
+}
