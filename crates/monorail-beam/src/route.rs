@@ -99,6 +99,28 @@ impl Route {
         }
     }
 
+    /// `out = M x` over the whole route.
+    pub fn mass_times(&self, x: &[f64], out: &mut [f64]) {
+        for (span, &o) in self.spans.iter().zip(&self.offsets) {
+            let r = o..o + span.n_dof();
+            span.mass_times(&x[r.clone()], &mut out[r]);
+        }
+    }
+
+    /// What route coordinate `dof` is, e.g. `"span 2 vertical deflection mode 3"`.
+    pub fn dof_label(&self, dof: usize) -> String {
+        let i = self
+            .offsets
+            .partition_point(|&o| o <= dof)
+            .saturating_sub(1);
+        match self.spans.get(i) {
+            Some(span) if dof < self.offsets[i] + span.n_dof() => {
+                format!("span {} {}", i + 1, span.dof_label(dof - self.offsets[i]))
+            }
+            _ => format!("beam dof {dof}"),
+        }
+    }
+
     /// Kinetic plus elastic energy of all spans (J).
     pub fn energy(&self, q: &[f64], q_dot: &[f64]) -> f64 {
         self.spans

@@ -269,6 +269,31 @@ impl Span {
         self.n_modes * (self.vertical_dim() + self.lateral_dim()) + (n - 1)
     }
 
+    /// What span coordinate `i` is, e.g. `"vertical deflection mode 3"`.
+    pub fn dof_label(&self, i: usize) -> String {
+        let (vd, ld, n) = (self.vertical_dim(), self.lateral_dim(), self.n_modes);
+        if i < n * vd {
+            let what = if i % vd == 0 {
+                "deflection"
+            } else {
+                "rotation"
+            };
+            format!("vertical {what} mode {}", i / vd + 1)
+        } else if i < n * (vd + ld) {
+            let j = i - n * vd;
+            let what = match j % ld {
+                0 => "lateral deflection",
+                r if r == ld - 1 => "torsion",
+                _ => "lateral rotation",
+            };
+            format!("{what} mode {}", j / ld + 1)
+        } else if i < self.n_dof {
+            format!("longitudinal mode {}", i - n * (vd + ld) + 1)
+        } else {
+            format!("dof {i} (outside the span)")
+        }
+    }
+
     fn build_blocks(&mut self) {
         let s = self.section;
         let half = 0.5 * self.length;

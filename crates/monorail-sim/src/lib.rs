@@ -1,1 +1,12 @@
+//! Assembles and runs coupled systems of monorail beams (and, later, trains) with the
+//! integrators of `monorail-integrate`.
 
+pub mod beam_benchmarks;
+pub mod error;
+pub mod moving_loads;
+pub mod sprung_mass;
+
+pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, moving_sprung_mass};
+pub use error::SimError;
+pub use moving_loads::{MovingLoad, MovingLoads};
+pub use sprung_mass::SprungMass;

@@ -1,0 +1,62 @@
+//! Errors of the simulation layer: one type that the bindings map to Python exceptions.
+
+use monorail_beam::BeamError;
+use monorail_integrate::IntegrateError;
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimError {
+    #[error(transparent)]
+    Beam(#[from] BeamError),
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// A simulation input outside its range.
+    #[error("{field}: must be {allowed}, got {got}")]
+    InvalidParameter {
+        field: String,
+        allowed: String,
+        got: String,
+    },
+}
+
+impl SimError {
+    pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
+        Self::InvalidParameter {
+            field: field.to_owned(),
+            allowed: allowed.to_owned(),
+            got: got.to_string(),
+        }
+    }
+
+    /// True for errors caused by the user's input (bad value, dt above the explicit limit),
+    /// false for numerical failures during a run.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Self::Beam(BeamError::InvalidParameter { .. })
+                | Self::InvalidParameter { .. }
+                | Self::Integrate(
+                    IntegrateError::InvalidParameter { .. }
+                        | IntegrateError::StepAboveStabilityLimit { .. }
+                )
+        )
+    }
+}
+
+/// `Ok(value)` when finite and > 0.
+pub(crate) fn positive(field: &str, value: f64) -> Result<f64, SimError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(field, "finite and > 0", value))
+    }
+}
+
+/// `Ok(value)` when finite and >= 0.
+pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, SimError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(SimError::invalid(field, "finite and >= 0", value))
+    }
+}
