@@ -1,0 +1,81 @@
+"""Typed stubs of the compiled core (``monorail._native``)."""
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class SimulationError(RuntimeError):
+    """A simulation failed numerically (diverged, or an implicit step did not converge)."""
+
+class Section:
+    youngs_modulus: float
+    shear_modulus: float
+    density: float
+    area: float
+    inertia_vertical: float
+    inertia_lateral: float
+    torsion_constant: float
+    warping_constant: float
+    polar_inertia: float
+    shear_coefficient: float
+    damping_ratio: float
+    shear_centre_offset: float
+    def __init__(
+        self,
+        youngs_modulus: float,
+        shear_modulus: float,
+        density: float,
+        area: float,
+        inertia_vertical: float,
+        inertia_lateral: float,
+        torsion_constant: float,
+        warping_constant: float = 0.0,
+        polar_inertia: float | None = None,
+        shear_coefficient: float = 5.0 / 6.0,
+        damping_ratio: float = 0.0,
+        shear_centre_offset: float = 0.0,
+    ) -> None: ...
+    @staticmethod
+    def rectangle(
+        width: float,
+        height: float,
+        youngs_modulus: float,
+        poisson: float,
+        density: float,
+        damping_ratio: float = 0.0,
+    ) -> Section: ...
+
+class Span:
+    length: float
+    section: Section
+    theory: str
+    n_modes: int
+    n_dof: int
+    def __init__(
+        self, length: float, section: Section, theory: str = "timoshenko", n_modes: int = 10
+    ) -> None: ...
+    def frequencies(
+        self, direction: str, spectrum: str = "bending"
+    ) -> npt.NDArray[np.float64]: ...
+
+def moving_force(
+    span: Span,
+    force: float,
+    speed: float,
+    dt: float,
+    integrator: str = "zhai",
+    t_end: float | None = None,
+    direction: str = "vertical",
+) -> dict[str, npt.NDArray[np.float64]]: ...
+def moving_sprung_mass(
+    span: Span,
+    mass: float,
+    stiffness: float,
+    speed: float,
+    dt: float,
+    damping: float = 0.0,
+    integrator: str = "zhai",
+    gravity: float = 9.81,
+) -> dict[str, npt.NDArray[np.float64]]: ...
+def zhai_critical_omega_h(damping_ratio: float, psi: float = 0.5, phi: float = 0.5) -> float: ...
