@@ -128,7 +128,7 @@ def beam_report(integrators: tuple[str, ...] = ("zhai", "newmark")) -> list[Chec
 
     Checks the first three Timoshenko frequencies of the 22 m Chongqing span (both spectra,
     both planes) against the frequency equation, and the peak mid-span deflection of a
-    moving force at speed parameters 0.1, 0.25, 0.5, 1.0 against Fryba's series, for each
+    moving force at speed parameters 0.1, 0.25, 0.5, 0.9 against Fryba's series, for each
     integrator. Tolerances: 1e-9 for the frequencies (two solutions of the same quadratic),
     1e-3 of the peak for the moving force (second-order integration at omega_max dt = 0.02).
     """
@@ -157,7 +157,7 @@ def beam_report(integrators: tuple[str, ...] = ("zhai", "newmark")) -> list[Chec
     f1 = float(euler.frequencies("vertical")[0])
     w_max = 2 * np.pi * float(euler.frequencies("vertical")[-1])
     force = 100e3
-    for alpha in (0.1, 0.25, 0.5, 1.0):
+    for alpha in (0.1, 0.25, 0.5, 0.9):
         speed = alpha * 2 * f1 * 22.0
         for integrator in integrators:
             res = moving_force(euler, force, speed, 0.02 / w_max, integrator)

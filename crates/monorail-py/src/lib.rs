@@ -51,7 +51,12 @@ fn count(field: &str, value: i64) -> Result<usize, PySimError> {
 }
 
 /// Material and cross-section of a track beam (SI units).
-#[pyclass(frozen, skip_from_py_object, name = "Section", module = "monorail._native")]
+#[pyclass(
+    frozen,
+    skip_from_py_object,
+    name = "Section",
+    module = "monorail._native"
+)]
 #[derive(Clone)]
 struct PySection {
     inner: Section,
@@ -108,8 +113,15 @@ impl PySection {
         density: f64,
         damping_ratio: f64,
     ) -> PyResult<Self> {
-        let inner = Section::rectangle(width, height, youngs_modulus, poisson, density, damping_ratio)
-            .map_err(PySimError::from)?;
+        let inner = Section::rectangle(
+            width,
+            height,
+            youngs_modulus,
+            poisson,
+            density,
+            damping_ratio,
+        )
+        .map_err(PySimError::from)?;
         Ok(Self { inner })
     }
 
@@ -195,7 +207,12 @@ struct PySpan {
 impl PySpan {
     #[new]
     #[pyo3(signature = (length, section, theory="timoshenko", n_modes=10))]
-    fn new(length: f64, section: PyRef<'_, PySection>, theory: &str, n_modes: i64) -> PyResult<Self> {
+    fn new(
+        length: f64,
+        section: PyRef<'_, PySection>,
+        theory: &str,
+        n_modes: i64,
+    ) -> PyResult<Self> {
         let theory: Theory = parse(theory)?;
         let n = count("n_modes", n_modes)?;
         let inner = Span::new(length, section.inner, theory, n).map_err(PySimError::from)?;

@@ -80,7 +80,8 @@ fn moving_force_matches_fryba_closed_form_over_speed_parameters() {
             .frequencies(Direction::Vertical, Spectrum::Bending)
             .unwrap()[0];
         let w_max = 2.0 * PI * f1 * 9.0;
-        for alpha in [0.05, 0.2, 0.5, 1.0] {
+        // alpha = 1 is exact resonance of undamped mode 1, where the closed form is singular.
+        for alpha in [0.05, 0.2, 0.5, 0.9] {
             let speed = alpha * 2.0 * f1 * l;
             // omega_max h = 0.01: the second-order phase error, (w h)^2/12 per radian, stays
             // below 1e-5 x (w T) ~ 1e-3 of the mode-3 part; on the dominant mode 1 it is 1e-6.
