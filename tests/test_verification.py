@@ -99,9 +99,11 @@ def test_euler_limit_of_timoshenko_as_beam_becomes_slender() -> None:
     assert all(g > 0 for g in gaps)
     assert gaps[1] < gaps[0] / 10 and gaps[2] < gaps[1] / 10
     r2 = section.inertia_vertical / section.area
-    lead = (np.pi**2 * r2 / 160.0**2) * (
-        1 + section.youngs_modulus / (section.shear_coefficient * section.shear_modulus)
-    ) / 2
+    lead = (
+        (np.pi**2 * r2 / 160.0**2)
+        * (1 + section.youngs_modulus / (section.shear_coefficient * section.shear_modulus))
+        / 2
+    )
     assert abs(gaps[2] / lead - 1) < 0.01
 
 

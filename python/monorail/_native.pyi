@@ -55,9 +55,7 @@ class Span:
     def __init__(
         self, length: float, section: Section, theory: str = "timoshenko", n_modes: int = 10
     ) -> None: ...
-    def frequencies(
-        self, direction: str, spectrum: str = "bending"
-    ) -> npt.NDArray[np.float64]: ...
+    def frequencies(self, direction: str, spectrum: str = "bending") -> npt.NDArray[np.float64]: ...
 
 def moving_force(
     span: Span,

@@ -183,9 +183,7 @@ def moving_sprung_mass(
     monorail.SimulationError
         The run diverged.
     """
-    out = _native.moving_sprung_mass(
-        span, mass, stiffness, speed, dt, damping, integrator, gravity
-    )
+    out = _native.moving_sprung_mass(span, mass, stiffness, speed, dt, damping, integrator, gravity)
     return SprungMassResult(**out)
 
 

@@ -83,24 +83,40 @@ def fryba_midspan_deflection(
         a = -yc
         b = (-xs * big_w + xi * w * a) / wd
 
-        def forced(tt: npt.NDArray[np.float64]) -> tuple[np.ndarray, np.ndarray]:
-            env = np.exp(-xi * w * tt)
-            s, c = np.sin(wd * tt), np.cos(wd * tt)
-            x = env * (a * c + b * s) + xs * np.sin(big_w * tt) + yc * np.cos(big_w * tt)
-            v = (
-                env * (-xi * w * (a * c + b * s) + wd * (-a * s + b * c))
-                + xs * big_w * np.cos(big_w * tt)
-                - yc * big_w * np.sin(big_w * tt)
-            )
-            return x, v
-
-        x_in, _ = forced(np.minimum(t, t_leave))
-        x0, v0 = forced(np.array(t_leave))
+        coeffs = (w, wd, xi, a, b, xs, yc, big_w)
+        x_in, _ = _forced_response(np.minimum(t, t_leave), *coeffs)
+        x0, v0 = _forced_response(np.array(t_leave), *coeffs)
         tau = np.maximum(t - t_leave, 0.0)
         env = np.exp(-xi * w * tau)
         x_out = env * (x0 * np.cos(wd * tau) + (v0 + xi * w * x0) / wd * np.sin(wd * tau))
         total += np.where(t <= t_leave, x_in, x_out) * np.sin(j * np.pi / 2)
     return total
+
+
+def _forced_response(
+    tt: npt.NDArray[np.float64],
+    w: float,
+    wd: float,
+    xi: float,
+    a: float,
+    b: float,
+    xs: float,
+    yc: float,
+    big_w: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Displacement and velocity of ``q'' + 2 xi w q' + w^2 q = p sin(big_w t)`` from rest.
+
+    ``a, b`` are the homogeneous amplitudes and ``xs, yc`` the particular ones.
+    """
+    env = np.exp(-xi * w * tt)
+    s, c = np.sin(wd * tt), np.cos(wd * tt)
+    x = env * (a * c + b * s) + xs * np.sin(big_w * tt) + yc * np.cos(big_w * tt)
+    v = (
+        env * (-xi * w * (a * c + b * s) + wd * (-a * s + b * c))
+        + xs * big_w * np.cos(big_w * tt)
+        - yc * big_w * np.sin(big_w * tt)
+    )
+    return x, v
 
 
 @dataclass(frozen=True)
@@ -116,7 +132,7 @@ class CheckRow:
     @property
     def passed(self) -> bool:
         """Whether the relative error is within the tolerance."""
-        return self.relative_error <= self.tolerance
+        return bool(self.relative_error <= self.tolerance)
 
     def to_dict(self) -> dict[str, float | str | bool]:
         """Return the row as a plain dict (for JSON)."""
@@ -149,7 +165,7 @@ def beam_report(integrators: tuple[str, ...] = ("zhai", "newmark")) -> list[Chec
                         f"Timoshenko {plane} {name} f{n + 1} (Hz)",
                         float(ref),
                         float(got),
-                        abs(got / ref - 1),
+                        float(abs(got / ref - 1)),
                         1e-9,
                     )
                 )

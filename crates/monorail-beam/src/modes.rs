@@ -5,7 +5,8 @@
 //! `s_{n+1} = 2 cos(theta) s_n - s_{n-1}` give all N values (the same for `cos`), so a contact
 //! evaluates N modes for the price of one trigonometric call. The longitudinal shapes
 //! `sin((2n - 1) theta / 2)` (one end fixed, one sliding) obey the same recurrence in steps of
-//! `theta`. Rounding error grows about linearly in n (1e-13 at n = 100, see the tests).
+//! `theta`. Rounding error grows about like n^2 eps near the supports (5e-13 at n = 100,
+//! 2e-12 at n = 200; see the tests and `docs/beam-model.md`).
 
 /// Mode-shape values of one span at one station, reused between calls (no allocation).
 #[derive(Debug, Clone)]

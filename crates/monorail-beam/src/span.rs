@@ -273,7 +273,7 @@ impl Span {
     pub fn dof_label(&self, i: usize) -> String {
         let (vd, ld, n) = (self.vertical_dim(), self.lateral_dim(), self.n_modes);
         if i < n * vd {
-            let what = if i % vd == 0 {
+            let what = if i.is_multiple_of(vd) {
                 "deflection"
             } else {
                 "rotation"
@@ -685,4 +685,65 @@ fn modal_damping(block: &mut Block, xi: f64) -> (Vec<f64>, DMatrix<f64>) {
         }
     }
     (omega, phi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Section;
+
+    #[test]
+    fn load_projection_is_the_transpose_of_the_section_motion_map() {
+        // Energy consistency: the virtual work of a point load on a virtual motion q equals
+        // f(load) . q for every q, which holds exactly when the projection is the transpose
+        // of the motion map. Checked on pseudo-random q for both theories (1e-12 relative:
+        // sums of ~100 products in double precision).
+        let base = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+            let span = Span::new(22.0, base, theory, 7).unwrap();
+            let mut shapes = ModeShapes::new(7);
+            shapes.evaluate(22.0, 6.3);
+            let q: Vec<f64> = (0..span.n_dof())
+                .map(|i| ((i * 7919 % 101) as f64 / 50.0) - 1.0)
+                .collect();
+            let load = PointLoad {
+                fx: 1.3,
+                fy: -2.1,
+                fz: 0.7,
+                torque: 0.4,
+                moment_vertical: -0.9,
+                moment_lateral: 1.7,
+            };
+            let mut f = vec![0.0; span.n_dof()];
+            span.add_point_load(&shapes, &load, &mut f);
+            let work_modal: f64 = f.iter().zip(&q).map(|(a, b)| a * b).sum();
+            let m = span.section_motion(&shapes, &q);
+            let work_physical = load.fx * m.u
+                + load.fy * m.v
+                + load.fz * m.w
+                + load.torque * m.phi
+                + load.moment_vertical * m.w_rotation
+                + load.moment_lateral * m.v_rotation;
+            assert!((work_modal - work_physical).abs() < 1e-12 * work_physical.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn dof_labels_name_every_coordinate() {
+        let base = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        let span = Span::new(22.0, base, Theory::Timoshenko, 3).unwrap();
+        assert_eq!(
+            span.dof_label(span.vertical_dof(2)),
+            "vertical deflection mode 2"
+        );
+        assert_eq!(span.dof_label(span.torsion_dof(3)), "torsion mode 3");
+        assert_eq!(
+            span.dof_label(span.longitudinal_dof(1)),
+            "longitudinal mode 1"
+        );
+        assert_eq!(
+            span.dof_label(span.lateral_rotation_dof(1).unwrap()),
+            "lateral rotation mode 1"
+        );
+    }
 }

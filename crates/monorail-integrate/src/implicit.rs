@@ -29,14 +29,22 @@ pub struct ImplicitParams {
 }
 
 impl ImplicitParams {
-    /// Newmark with `beta` in (0, 1/2] and `gamma` in [1/2, 1]; unconditionally stable when
-    /// `beta >= gamma/2 >= 1/4`. Average acceleration: `(1/4, 1/2)`.
+    /// Newmark with `gamma` in [1/2, 1] and `beta` in [gamma/2, 1/2]: the unconditionally
+    /// stable range (`2 beta >= gamma >= 1/2`), the only one accepted since the implicit path
+    /// makes no step-size check. Average acceleration: `(1/4, 1/2)`.
     pub fn newmark(beta: f64, gamma: f64) -> Result<Self, IntegrateError> {
-        if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {
-            return Err(IntegrateError::invalid("beta", "in (0, 0.5]", beta));
-        }
         if !(gamma.is_finite() && (0.5..=1.0).contains(&gamma)) {
             return Err(IntegrateError::invalid("gamma", "in [0.5, 1]", gamma));
+        }
+        if !(beta.is_finite() && beta >= 0.5 * gamma && beta <= 0.5) {
+            return Err(IntegrateError::invalid(
+                "beta",
+                &format!(
+                    "in [gamma/2, 0.5] = [{}, 0.5] (unconditional stability)",
+                    0.5 * gamma
+                ),
+                beta,
+            ));
         }
         Ok(Self {
             beta,

@@ -40,16 +40,6 @@ fn parse<T: std::str::FromStr<Err = monorail_beam::BeamError>>(s: &str) -> Resul
     s.parse::<T>().map_err(PySimError::from)
 }
 
-fn count(field: &str, value: i64) -> Result<usize, PySimError> {
-    usize::try_from(value).map_err(|_| {
-        PySimError(SimError::InvalidParameter {
-            field: field.into(),
-            allowed: "a positive integer".into(),
-            got: value.to_string(),
-        })
-    })
-}
-
 /// Material and cross-section of a track beam (SI units).
 #[pyclass(
     frozen,
@@ -214,7 +204,13 @@ impl PySpan {
         n_modes: i64,
     ) -> PyResult<Self> {
         let theory: Theory = parse(theory)?;
-        let n = count("n_modes", n_modes)?;
+        let n = usize::try_from(n_modes).map_err(|_| {
+            PySimError(SimError::InvalidParameter {
+                field: "n_modes".into(),
+                allowed: format!("an integer in [1, {}]", Span::MAX_MODES),
+                got: n_modes.to_string(),
+            })
+        })?;
         let inner = Span::new(length, section.inner, theory, n).map_err(PySimError::from)?;
         Ok(Self {
             inner,

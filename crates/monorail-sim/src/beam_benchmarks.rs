@@ -82,7 +82,7 @@ pub fn moving_force(
             return Err(SimError::invalid(
                 "direction",
                 "\"vertical\" or \"lateral\"",
-                format!("{other:?}").to_lowercase(),
+                format!("{:?}", format!("{other:?}").to_lowercase()),
             ));
         }
     };
