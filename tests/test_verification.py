@@ -246,3 +246,29 @@ def test_sprung_mass_static_limit_is_the_weight_on_the_beam() -> None:
     at_mid = np.argmin(np.abs(res.t * v - b["length"] / 2))
     static = b["mass"] * 9.81 * b["length"] ** 3 / (48 * b["e"] * b["inertia"])
     assert abs(res.midspan_deflection[at_mid] / static - 1) < 5e-3
+
+
+@pytest.mark.parametrize("integrator", ["zhai", "newmark"])
+def test_lateral_moving_force_matches_fryba_series_with_lateral_stiffness(integrator: str) -> None:
+    # The lateral plane is the vertical problem with I_lateral in place of I_vertical: the same
+    # closed form applies to a section whose I_vertical is the original I_lateral.
+    s = section_with_damping(0.0)
+    span = Span(22.0, s, "euler", 4)
+    swapped = Section(
+        s.youngs_modulus,
+        s.shear_modulus,
+        s.density,
+        s.area,
+        s.inertia_lateral,
+        s.inertia_vertical,
+        s.torsion_constant,
+    )
+    f = span.frequencies("lateral")
+    speed = 0.3 * 2 * f[0] * 22.0
+    res = moving_force(
+        span, 50e3, speed, 0.01 / (2 * np.pi * f[-1]), integrator, direction="lateral"
+    )
+    ref = fryba_midspan_deflection(res.t, swapped, 22.0, 50e3, speed, 4)
+    static = 50e3 * 22.0**3 / (48 * s.youngs_modulus * s.inertia_lateral)
+    # Same tolerance argument as the vertical case (omega_max dt = 0.01).
+    assert np.max(np.abs(res.midspan_deflection - ref)) < 1e-4 * static

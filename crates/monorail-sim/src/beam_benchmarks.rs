@@ -32,6 +32,28 @@ pub struct SprungMassRecord {
     pub mass_acceleration: Vec<f64>,
 }
 
+impl MovingForceRecord {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(n),
+            load_position: Vec::with_capacity(n),
+            midspan_deflection: Vec::with_capacity(n),
+            midspan_acceleration: Vec::with_capacity(n),
+        }
+    }
+}
+
+impl SprungMassRecord {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(n),
+            midspan_deflection: Vec::with_capacity(n),
+            mass_displacement: Vec::with_capacity(n),
+            mass_acceleration: Vec::with_capacity(n),
+        }
+    }
+}
+
 fn step_count(dt: f64, t_end: f64) -> Result<usize, SimError> {
     let n = (t_end / dt).ceil();
     if n > MAX_SAMPLES as f64 {
@@ -105,7 +127,7 @@ pub fn moving_force(
         Direction::Vertical => sign * m.w,
         _ => sign * m.v,
     };
-    let mut rec = MovingForceRecord::default();
+    let mut rec = MovingForceRecord::with_capacity(n_steps + 1);
     for step in 0..=n_steps {
         if step > 0 {
             integ.step(&mut system)?;
@@ -147,7 +169,7 @@ pub fn moving_sprung_mass(
     let mut mid = ModeShapes::new(span.n_modes());
     mid.evaluate(span.length(), 0.5 * span.length());
     let u = system.mass_dof();
-    let mut rec = SprungMassRecord::default();
+    let mut rec = SprungMassRecord::with_capacity(n_steps + 1);
     for step in 0..=n_steps {
         if step > 0 {
             integ.step(&mut system)?;

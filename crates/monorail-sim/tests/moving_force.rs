@@ -190,3 +190,66 @@ fn timoshenko_quasi_static_deflection_is_bending_plus_shear_flexibility() {
         + 1e5 * l / (4.0 * s.shear_rigidity());
     assert!((peak / expected - 1.0).abs() < 0.01, "{peak} vs {expected}");
 }
+
+#[test]
+fn undamped_span_energy_equals_the_work_of_the_moving_force() {
+    // Conservation law (NUMERICS.md problem 6, beam part): with damping off, the beam's
+    // kinetic + elastic energy equals the work done by the load. For Newmark average
+    // acceleration on a linear system the discrete balance
+    //   E_{n+1} - E_n = (q_{n+1} - q_n) . (F_n + F_{n+1}) / 2
+    // holds to round-off (1e-9 of the energy; 2e-11 measured). Zhai satisfies it only to
+    // O(h^2): about (omega h)^2 / 12 = 8e-4 on the energy share of the highest modes kept,
+    // which a slow load excites to ~1e-5 of the total, so 1e-7 (3e-9 measured).
+    use monorail_beam::{PointLoad, Route};
+    use monorail_integrate::{Integrator, SecondOrderSystem};
+    use monorail_sim::{MovingLoad, MovingLoads};
+    let span = Span::new(22.0, section(0.0), Theory::Timoshenko, 6).unwrap();
+    let (w_max, _) = span.highest_mode();
+    let route = Route::new(vec![span.clone()], 0.0).unwrap();
+    let load = MovingLoad {
+        initial_station: 0.0,
+        load: PointLoad {
+            fz: -1e5,
+            fy: 2e4,
+            torque: 5e3,
+            ..PointLoad::default()
+        },
+    };
+    for (name, tol) in [("newmark", 1e-9), ("zhai", 1e-7)] {
+        let mut sys = MovingLoads::new(route.clone(), vec![load], 30.0);
+        let n = sys.n_dof();
+        let zeros = vec![0.0; n];
+        let dt = 0.1 / w_max;
+        let mut integ = Integrator::new(
+            &mut sys,
+            Method::from_name(name).unwrap(),
+            dt,
+            0.0,
+            &zeros,
+            &zeros,
+        )
+        .unwrap();
+        let external = |sys: &mut MovingLoads, t: f64, f: &mut [f64]| {
+            sys.force(t, &zeros, &zeros, f) // q = v = 0: the generalized load alone
+        };
+        let (mut f_old, mut f_new) = (vec![0.0; n], vec![0.0; n]);
+        external(&mut sys, 0.0, &mut f_old);
+        let mut q_old = zeros.clone();
+        let (mut work, mut e_max, mut worst) = (0.0, 0.0f64, 0.0f64);
+        for _ in 0..(22.0 / 30.0 / dt) as usize {
+            integ.step(&mut sys).unwrap();
+            let s = integ.state();
+            external(&mut sys, s.t, &mut f_new);
+            work += (0..n)
+                .map(|i| (s.q[i] - q_old[i]) * 0.5 * (f_old[i] + f_new[i]))
+                .sum::<f64>();
+            let energy = span.energy(&s.q, &s.v);
+            e_max = e_max.max(energy);
+            worst = worst.max((energy - work).abs());
+            q_old.copy_from_slice(&s.q);
+            std::mem::swap(&mut f_old, &mut f_new);
+        }
+        assert!(e_max > 0.0);
+        assert!(worst < tol * e_max, "{name}: {worst:.3e} vs {e_max:.3e}");
+    }
+}
