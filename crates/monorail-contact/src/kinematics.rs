@@ -1,0 +1,96 @@
+//! Small-motion kinematics of a point fixed on a rigid body.
+//!
+//! A body with coordinates `q = (y, z, phi, theta, psi)` moves a point at offset
+//! `r = (rx, ry, rz)` from its centre of gravity (body axes = track axes at rest) by
+//! `u = (0, y, z) + (phi, theta, psi) x r`:
+//! ```text
+//! u_x =                 theta rz - psi ry
+//! u_y = y - phi rz             + psi rx
+//! u_z = z + phi ry - theta rx
+//! ```
+//! The 3x5 matrix `G(r) = du/dq` maps body velocities to point velocities, and its transpose
+//! maps a force `F` applied at the point to the body's generalized forces `G' F` (force and
+//! moment `r x F`): the same matrix both ways, so work is conserved exactly.
+
+/// Number of coordinates of one rigid body.
+pub const BODY_DOF: usize = 5;
+
+/// `G(r)`, row-major: rows `u_x, u_y, u_z`; columns `y, z, phi, theta, psi`.
+pub type PointJacobian = [[f64; BODY_DOF]; 3];
+
+/// The point Jacobian of offset `r` (m).
+#[inline]
+pub fn point_jacobian(r: [f64; 3]) -> PointJacobian {
+    let [rx, ry, rz] = r;
+    [
+        [0.0, 0.0, 0.0, rz, -ry],
+        [1.0, 0.0, -rz, 0.0, rx],
+        [0.0, 1.0, ry, -rx, 0.0],
+    ]
+}
+
+/// `G q`: displacement of the point.
+#[inline]
+pub fn point_motion(g: &PointJacobian, q: &[f64]) -> [f64; 3] {
+    let mut u = [0.0; 3];
+    for (ui, row) in u.iter_mut().zip(g) {
+        *ui = row.iter().zip(q).map(|(a, b)| a * b).sum();
+    }
+    u
+}
+
+/// `f += G' F`: generalized forces of a force `force` applied at the point.
+#[inline]
+pub fn add_point_force(g: &PointJacobian, force: [f64; 3], f: &mut [f64]) {
+    for (row, fi) in g.iter().zip(force) {
+        for (fk, gk) in f.iter_mut().zip(row) {
+            *fk += gk * fi;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobian_transpose_gives_the_force_and_its_moment_about_the_cg() {
+        // G' F must equal (F_y, F_z, M_x, M_y, M_z) with M = r x F (a closed form).
+        let r = [1.3, -0.425, -0.5];
+        let force = [200.0, -3000.0, 1500.0];
+        let g = point_jacobian(r);
+        let mut f = [0.0; 5];
+        add_point_force(&g, force, &mut f);
+        let m = [
+            r[1] * force[2] - r[2] * force[1],
+            r[2] * force[0] - r[0] * force[2],
+            r[0] * force[1] - r[1] * force[0],
+        ];
+        let expected = [force[1], force[2], m[0], m[1], m[2]];
+        for k in 0..5 {
+            assert!(
+                (f[k] - expected[k]).abs() < 1e-9,
+                "{k}: {f:?} vs {expected:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn small_rotation_matches_the_exact_rotation_to_first_order() {
+        // Rotate r by small angles exactly (R = Rz Ry Rx) and compare with G q: the
+        // difference is second order, ~|angle|^2 |r|.
+        let r = [0.75f64, 0.22, -0.2];
+        let (phi, theta, psi): (f64, f64, f64) = (1e-4, -2e-4, 1.5e-4);
+        let (sx, cx) = phi.sin_cos();
+        let (sy, cy) = theta.sin_cos();
+        let (sz, cz) = psi.sin_cos();
+        let rx = [r[0], cx * r[1] - sx * r[2], sx * r[1] + cx * r[2]];
+        let ry = [cy * rx[0] + sy * rx[2], rx[1], -sy * rx[0] + cy * rx[2]];
+        let rz = [cz * ry[0] - sz * ry[1], sz * ry[0] + cz * ry[1], ry[2]];
+        let exact = [rz[0] - r[0], rz[1] - r[1], rz[2] - r[2]];
+        let u = point_motion(&point_jacobian(r), &[0.0, 0.0, phi, theta, psi]);
+        for k in 0..3 {
+            assert!((u[k] - exact[k]).abs() < 1e-7, "{k}: {u:?} vs {exact:?}");
+        }
+    }
+}

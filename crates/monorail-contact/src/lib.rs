@@ -1,0 +1,16 @@
+//! The tire-contact model of a straddle-type monorail: radial spring-damper along the surface
+//! normal with preload and unilateral contact, cornering force and aligning moment from the
+//! slip angle, longitudinal slip of the running tires, and the contact kinematics (rigid-body
+//! point Jacobians) that map a tire force onto vehicle degrees of freedom.
+//!
+//! Frames (MODEL.md section 1): x forward, y left, z up; a rigid body's five coordinates are
+//! `(y, z, phi, theta, psi)` (lateral, vertical, roll, pitch, yaw), small motions. The
+//! derivation of every sign is in `docs/contact-model.md`.
+
+pub mod events;
+pub mod kinematics;
+pub mod tire;
+
+pub use events::{ContactEvent, ContactMonitor};
+pub use kinematics::{BODY_DOF, PointJacobian, point_jacobian};
+pub use tire::{TireKind, TireParams, longitudinal_force, radial_force, side_force_and_moment};

@@ -1,0 +1,16 @@
+//! The straddle-type monorail train: cars of one car body and two bogies (5 DOF each), air-spring
+//! secondary suspension, running / guide / stabilizing tires, presets, static equilibrium and
+//! the eigen-analysis on rigid track. Derivations: `docs/vehicle-model.md`.
+
+pub mod error;
+pub mod modes;
+pub mod params;
+pub mod train;
+
+pub use error::VehicleError;
+pub use modes::{VehicleMode, rigid_track_modes};
+pub use params::{CarParams, LoadCase, TrainPreset};
+pub use train::{
+    Body, BodyKind, Connection, StaticEquilibrium, Tire, TirePosition, Train,
+    force_geometric_stiffness,
+};

@@ -1,0 +1,396 @@
+//! Train parameters and the embedded presets (TOML data files, each value tagged with its
+//! source or estimate).
+
+use std::collections::BTreeMap;
+
+use monorail_contact::TireParams;
+use serde::{Deserialize, Serialize};
+
+use crate::error::VehicleError;
+
+/// Passenger load case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LoadCase {
+    /// Empty (tare).
+    AW0,
+    /// Rated load.
+    AW2,
+    /// Crush load.
+    AW3,
+}
+
+impl std::str::FromStr for LoadCase {
+    type Err = VehicleError;
+    fn from_str(s: &str) -> Result<Self, VehicleError> {
+        match s {
+            "AW0" => Ok(Self::AW0),
+            "AW2" => Ok(Self::AW2),
+            "AW3" => Ok(Self::AW3),
+            other => Err(VehicleError::invalid(
+                "load_case",
+                "one of \"AW0\", \"AW2\", \"AW3\"",
+                format!("{other:?}"),
+            )),
+        }
+    }
+}
+
+/// Geometry shared by all cars (m), heights from the running surface.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    pub bogie_half_spacing: f64,
+    pub bogie_cg_height: f64,
+    pub air_spring_lateral_offset: f64,
+    pub air_spring_height: f64,
+    pub lateral_damper_height: f64,
+    pub running_tire_x: f64,
+    pub running_tire_y: f64,
+    pub guide_wheel_x: f64,
+    pub guide_wheel_height: f64,
+    pub stabilizing_wheel_height: f64,
+    pub beam_half_width: f64,
+}
+
+/// Mass and principal inertias of a rigid body (kg, kg m^2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyInertia {
+    pub mass: f64,
+    pub roll_inertia: f64,
+    pub pitch_inertia: f64,
+    pub yaw_inertia: f64,
+}
+
+/// Car-body data of one load case.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarBodyCase {
+    pub mass: f64,
+    pub roll_inertia: f64,
+    pub pitch_inertia: f64,
+    pub yaw_inertia: f64,
+    pub cg_height: f64,
+    pub air_spring_vertical_stiffness: f64,
+}
+
+/// A car type: its length and the car body per load case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarType {
+    pub length: f64,
+    #[serde(rename = "AW0")]
+    pub aw0: CarBodyCase,
+    #[serde(rename = "AW2")]
+    pub aw2: CarBodyCase,
+    #[serde(rename = "AW3")]
+    pub aw3: CarBodyCase,
+}
+
+/// Secondary-suspension constants shared by all load cases (per element).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Suspension {
+    pub air_spring_lateral_stiffness: f64,
+    pub air_spring_longitudinal_stiffness: f64,
+    pub air_spring_vertical_damping: f64,
+    pub air_spring_lateral_damping: f64,
+    pub air_spring_longitudinal_damping: f64,
+    pub lateral_damper: f64,
+}
+
+/// Serde mirror of [`TireParams`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TireData {
+    pub radial_stiffness: f64,
+    pub radial_damping: f64,
+    pub cornering_stiffness: f64,
+    pub aligning_stiffness: f64,
+    pub longitudinal_stiffness: f64,
+    pub preload: f64,
+}
+
+impl From<TireData> for TireParams {
+    fn from(t: TireData) -> Self {
+        TireParams {
+            radial_stiffness: t.radial_stiffness,
+            radial_damping: t.radial_damping,
+            cornering_stiffness: t.cornering_stiffness,
+            aligning_stiffness: t.aligning_stiffness,
+            longitudinal_stiffness: t.longitudinal_stiffness,
+            preload: t.preload,
+        }
+    }
+}
+
+/// A train preset as stored in its TOML file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainPreset {
+    pub name: String,
+    pub description: String,
+    pub formation: Vec<String>,
+    pub car_types: BTreeMap<String, String>,
+    pub geometry: Geometry,
+    pub bogie: BodyInertia,
+    pub car: BTreeMap<String, CarType>,
+    pub suspension: Suspension,
+    pub running_tire: TireData,
+    pub guide_wheel: TireData,
+    pub stabilizing_wheel: TireData,
+    /// Field path -> source tag (`S`, `P`, `E: method`).
+    #[serde(default)]
+    pub tags: BTreeMap<String, String>,
+}
+
+/// The resolved parameters of one car in one load case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarParams {
+    pub name: String,
+    pub length: f64,
+    pub geometry: Geometry,
+    pub car_body: BodyInertia,
+    pub car_body_cg_height: f64,
+    pub bogie: BodyInertia,
+    pub air_spring_stiffness: [f64; 3],
+    pub air_spring_damping: [f64; 3],
+    pub lateral_damper: f64,
+    pub running_tire: TireParams,
+    pub guide_wheel: TireParams,
+    pub stabilizing_wheel: TireParams,
+}
+
+const EMBEDDED: &[(&str, &str)] = &[(
+    "chongqing-line2",
+    include_str!("../presets/chongqing-line2.toml"),
+)];
+
+impl TrainPreset {
+    /// Names of the embedded train presets.
+    pub fn names() -> Vec<&'static str> {
+        EMBEDDED.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// The TOML text of an embedded preset.
+    pub fn embedded_text(name: &str) -> Result<&'static str, VehicleError> {
+        EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .ok_or_else(|| VehicleError::Preset {
+                name: name.into(),
+                message: format!("unknown; the embedded presets are {:?}", Self::names()),
+            })
+    }
+
+    /// An embedded preset by name.
+    pub fn embedded(name: &str) -> Result<Self, VehicleError> {
+        Self::from_toml(name, Self::embedded_text(name)?)
+    }
+
+    /// Parse a preset from TOML text; `name` is used in error messages.
+    pub fn from_toml(name: &str, text: &str) -> Result<Self, VehicleError> {
+        toml::from_str(text).map_err(|e| VehicleError::Preset {
+            name: name.into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// The cars of the formation in one load case, validated.
+    pub fn cars(&self, load_case: LoadCase) -> Result<Vec<CarParams>, VehicleError> {
+        if self.formation.is_empty() {
+            return Err(VehicleError::invalid("formation", "at least one car", "[]"));
+        }
+        let s = &self.suspension;
+        let cars = self
+            .formation
+            .iter()
+            .map(|name| {
+                let type_name = self.car_types.get(name).ok_or_else(|| {
+                    VehicleError::invalid(
+                        &format!("car_types.{name}"),
+                        "a car type for every car of the formation",
+                        "missing",
+                    )
+                })?;
+                let t = self.car.get(type_name).ok_or_else(|| {
+                    VehicleError::invalid(
+                        &format!("car_types.{name}"),
+                        &format!("one of {:?}", self.car.keys().collect::<Vec<_>>()),
+                        format!("{type_name:?}"),
+                    )
+                })?;
+                let case = match load_case {
+                    LoadCase::AW0 => t.aw0,
+                    LoadCase::AW2 => t.aw2,
+                    LoadCase::AW3 => t.aw3,
+                };
+                Ok(CarParams {
+                    name: name.clone(),
+                    length: t.length,
+                    geometry: self.geometry,
+                    car_body: BodyInertia {
+                        mass: case.mass,
+                        roll_inertia: case.roll_inertia,
+                        pitch_inertia: case.pitch_inertia,
+                        yaw_inertia: case.yaw_inertia,
+                    },
+                    car_body_cg_height: case.cg_height,
+                    bogie: self.bogie,
+                    air_spring_stiffness: [
+                        s.air_spring_longitudinal_stiffness,
+                        s.air_spring_lateral_stiffness,
+                        case.air_spring_vertical_stiffness,
+                    ],
+                    air_spring_damping: [
+                        s.air_spring_longitudinal_damping,
+                        s.air_spring_lateral_damping,
+                        s.air_spring_vertical_damping,
+                    ],
+                    lateral_damper: s.lateral_damper,
+                    running_tire: self.running_tire.into(),
+                    guide_wheel: self.guide_wheel.into(),
+                    stabilizing_wheel: self.stabilizing_wheel.into(),
+                })
+            })
+            .collect::<Result<Vec<_>, VehicleError>>()?;
+        for car in &cars {
+            car.validate()?;
+        }
+        Ok(cars)
+    }
+}
+
+impl CarParams {
+    /// Check every value; errors name the field path under `train.<car name>`.
+    pub fn validate(&self) -> Result<(), VehicleError> {
+        let p = format!("train.{}", self.name);
+        let pos = |field: &str, v: f64| -> Result<(), VehicleError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(VehicleError::invalid(
+                    &format!("{p}.{field}"),
+                    "finite and > 0",
+                    v,
+                ))
+            }
+        };
+        let nonneg = |field: &str, v: f64| -> Result<(), VehicleError> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(VehicleError::invalid(
+                    &format!("{p}.{field}"),
+                    "finite and >= 0",
+                    v,
+                ))
+            }
+        };
+        pos("length", self.length)?;
+        for (name, b) in [("car_body", &self.car_body), ("bogie", &self.bogie)] {
+            pos(&format!("{name}.mass"), b.mass)?;
+            pos(&format!("{name}.roll_inertia"), b.roll_inertia)?;
+            pos(&format!("{name}.pitch_inertia"), b.pitch_inertia)?;
+            pos(&format!("{name}.yaw_inertia"), b.yaw_inertia)?;
+        }
+        let g = &self.geometry;
+        pos("geometry.bogie_half_spacing", g.bogie_half_spacing)?;
+        if 2.0 * g.bogie_half_spacing >= self.length {
+            return Err(VehicleError::invalid(
+                &format!("{p}.geometry.bogie_half_spacing"),
+                &format!("< half the car length ({} m)", 0.5 * self.length),
+                g.bogie_half_spacing,
+            ));
+        }
+        pos(
+            "geometry.air_spring_lateral_offset",
+            g.air_spring_lateral_offset,
+        )?;
+        pos("geometry.running_tire_x", g.running_tire_x)?;
+        pos("geometry.running_tire_y", g.running_tire_y)?;
+        pos("geometry.guide_wheel_x", g.guide_wheel_x)?;
+        pos("geometry.beam_half_width", g.beam_half_width)?;
+        if !(self.car_body_cg_height > g.air_spring_height
+            && g.air_spring_height > g.bogie_cg_height)
+        {
+            return Err(VehicleError::invalid(
+                &format!("{p}.car_body.cg_height"),
+                "above the air springs, which must be above the bogie CG",
+                self.car_body_cg_height,
+            ));
+        }
+        if !(g.stabilizing_wheel_height < g.guide_wheel_height && g.guide_wheel_height < 0.0) {
+            return Err(VehicleError::invalid(
+                &format!("{p}.geometry.stabilizing_wheel_height"),
+                "below the guide wheels, which must be below the running surface (< 0)",
+                g.stabilizing_wheel_height,
+            ));
+        }
+        for (i, k) in self.air_spring_stiffness.iter().enumerate() {
+            pos(&format!("air_spring.stiffness[{}]", ["x", "y", "z"][i]), *k)?;
+        }
+        for (i, c) in self.air_spring_damping.iter().enumerate() {
+            nonneg(&format!("air_spring.damping[{}]", ["x", "y", "z"][i]), *c)?;
+        }
+        nonneg("lateral_damper", self.lateral_damper)?;
+        for (name, t) in [
+            ("running_tire", &self.running_tire),
+            ("guide_wheel", &self.guide_wheel),
+            ("stabilizing_wheel", &self.stabilizing_wheel),
+        ] {
+            t.validate(&format!("{p}.{name}"))
+                .map_err(|e| VehicleError::InvalidParameter {
+                    field: e.field,
+                    allowed: e.allowed,
+                    got: e.got.to_string(),
+                })?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_preset_parses_and_every_value_of_the_head_car_is_tagged() {
+        let p = TrainPreset::embedded("chongqing-line2").unwrap();
+        assert_eq!(p.formation.len(), 6);
+        let cars = p.cars(LoadCase::AW0).unwrap();
+        assert_eq!(cars[0].name, "MCF");
+        assert_eq!(cars[1].length, 13.9);
+        // Tare mass of the head car = body + two bogies = 28.6 t (PARAMETERS.md, S).
+        assert!((cars[0].car_body.mass + 2.0 * cars[0].bogie.mass - 28.6e3).abs() < 1.0);
+        assert!((cars[1].car_body.mass + 2.0 * cars[1].bogie.mass - 27.6e3).abs() < 1.0);
+        for key in [
+            "bogie.mass",
+            "running_tire.radial_stiffness",
+            "geometry.stabilizing_wheel_height",
+        ] {
+            assert!(p.tags.contains_key(key), "{key}");
+        }
+    }
+
+    #[test]
+    fn unknown_preset_and_bad_value_are_clear_errors() {
+        let err = TrainPreset::embedded("tokyo").unwrap_err().to_string();
+        assert!(err.contains("chongqing-line2"), "{err}");
+        let mut p = TrainPreset::embedded("chongqing-line2").unwrap();
+        p.bogie.mass = -4000.0;
+        let err = p.cars(LoadCase::AW0).unwrap_err().to_string();
+        assert!(
+            err.starts_with("train.MCF.bogie.mass: must be finite and > 0"),
+            "{err}"
+        );
+        let mut p = TrainPreset::embedded("chongqing-line2").unwrap();
+        p.guide_wheel.radial_stiffness = 0.0;
+        let err = p.cars(LoadCase::AW2).unwrap_err().to_string();
+        assert!(
+            err.starts_with("train.MCF.guide_wheel.radial_stiffness"),
+            "{err}"
+        );
+    }
+}
