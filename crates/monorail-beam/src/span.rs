@@ -149,6 +149,8 @@ pub struct SectionMotion {
     pub w: f64,
     /// Roll phi (rad).
     pub phi: f64,
+    /// Rate of roll along the span d(phi)/dx (rad/m).
+    pub phi_slope: f64,
     /// Deflection slopes dv/dx, dw/dx (-).
     pub v_slope: f64,
     pub w_slope: f64,
@@ -606,7 +608,9 @@ impl Span {
             m.w_slope += wn * k * c;
             m.v += vn * s;
             m.v_slope += vn * k * c;
-            m.phi += q[self.torsion_dof(n)] * s;
+            let pn = q[self.torsion_dof(n)];
+            m.phi += pn * s;
+            m.phi_slope += pn * k * c;
             m.u += q[self.longitudinal_dof(n)] * sl;
             m.w_rotation += match self.vertical_rotation_dof(n) {
                 Some(i) => q[i] * c,

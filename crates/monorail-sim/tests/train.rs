@@ -1,0 +1,247 @@
+//! The train on flexible spans (straight track): rest on rigid track, energy conservation
+//! without damping, contact loss, integrator agreement and dt convergence.
+
+use monorail_beam::{Route, Section, SectionOptions, Span, Theory};
+use monorail_contact::TireKind;
+use monorail_integrate::{Integrator, Method, SecondOrderSystem};
+use monorail_sim::{CouplingOptions, TrainOnRoute};
+use monorail_vehicle::{CarParams, LoadCase, Train, TrainPreset};
+
+fn cars(n: usize) -> Vec<CarParams> {
+    let p = TrainPreset::embedded("chongqing-line2").unwrap();
+    p.cars(LoadCase::AW0).unwrap().into_iter().take(n).collect()
+}
+
+fn undamped(mut cars: Vec<CarParams>) -> Vec<CarParams> {
+    for c in &mut cars {
+        c.air_spring_damping = [0.0; 3];
+        c.lateral_damper = 0.0;
+        for t in [
+            &mut c.running_tire,
+            &mut c.guide_wheel,
+            &mut c.stabilizing_wheel,
+        ] {
+            t.radial_damping = 0.0;
+            t.cornering_stiffness = 0.0;
+            t.aligning_stiffness = 0.0;
+            t.longitudinal_stiffness = 0.0;
+        }
+    }
+    cars
+}
+
+fn route(n_spans: usize, xi: f64, start: f64, theory: Theory, modes: usize) -> Route {
+    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.0).unwrap();
+    let s = Section::new(
+        s.youngs_modulus,
+        s.shear_modulus,
+        s.density,
+        s.area,
+        s.inertia_vertical,
+        s.inertia_lateral,
+        s.torsion_constant,
+        SectionOptions {
+            damping_ratio: xi,
+            ..SectionOptions::default()
+        },
+    )
+    .unwrap();
+    let spans = (0..n_spans)
+        .map(|_| Span::new(22.0, s, theory, modes).unwrap())
+        .collect();
+    Route::new(spans, start).unwrap()
+}
+
+fn system(cars: Vec<CarParams>, route: Route, speed: f64) -> TrainOnRoute {
+    let train = Train::new(cars).unwrap();
+    let eq = train.static_equilibrium(9.81).unwrap();
+    let opts = CouplingOptions {
+        speed,
+        front_station: 0.0,
+        shear_centre_depth: 0.75,
+    };
+    TrainOnRoute::new(train, route, &eq, opts).unwrap()
+}
+
+#[test]
+fn six_car_train_on_rigid_smooth_track_stays_at_rest() {
+    // The route lies far ahead: every tire is on rigid ground for the whole second.
+    let mut sys = system(
+        cars(6),
+        route(1, 0.02, 1e4, Theory::Timoshenko, 4),
+        40.0 / 3.6,
+    );
+    assert_eq!(sys.train().n_dof(), 90);
+    let n = sys.n_dof();
+    let z = vec![0.0; n];
+    for name in ["zhai", "newmark"] {
+        let mut integ = Integrator::new(
+            &mut sys,
+            Method::from_name(name).unwrap(),
+            1e-4,
+            0.0,
+            &z,
+            &z,
+        )
+        .unwrap();
+        for _ in 0..10_000 {
+            integ.step(&mut sys).unwrap();
+        }
+        let a_max = integ.state().a[..90]
+            .iter()
+            .fold(0.0f64, |m, a| m.max(a.abs()));
+        assert!(a_max < 1e-9, "{name}: {a_max}");
+        // Running tires carry their static loads, guide and stabilizing wheels their preloads.
+        for (tire, f) in sys.train().tires().iter().zip(sys.radial_forces()) {
+            if tire.kind != TireKind::Running {
+                assert!((f / tire.params.preload - 1.0).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn energy_is_conserved_without_damping_while_a_car_crosses_flexible_spans() {
+    // Conservation law (NUMERICS.md problem 6): with every damper, creep force and beam damping
+    // off, E(t) - int_0^t P dt = E(0), where P is the power of the contacts moving over the
+    // deflected beam. Newmark (average acceleration) conserves a linear system's energy; the
+    // residual comes from the trapezoidal work integral of the time-varying contact terms,
+    // O(h^2) (5e-8 of the energy swing measured at dt = 2e-4 s). The bound 1e-6 leaves a
+    // factor 20 and would catch any missing or mis-signed term (those change it by > 1e-2).
+    let speed = 40.0 / 3.6;
+    let mut sys = system(
+        undamped(cars(1)),
+        route(2, 0.0, 2.0, Theory::EulerBernoulli, 4),
+        speed,
+    );
+    let n = sys.n_dof();
+    let z = vec![0.0; n];
+    let dt = 2e-4;
+    let mut integ = Integrator::new(
+        &mut sys,
+        Method::from_name("newmark").unwrap(),
+        dt,
+        0.0,
+        &z,
+        &z,
+    )
+    .unwrap();
+    let e0 = sys.mechanical_energy(0.0, &z, &z);
+    let mut work = 0.0;
+    let mut p_old = sys.explicit_power(0.0, &z);
+    let (mut worst, mut swing) = (0.0f64, 0.0f64);
+    let t_end = (2.0 + 44.0 + 14.8) / speed;
+    for _ in 0..(t_end / dt) as usize {
+        integ.step(&mut sys).unwrap();
+        let (t, q, v) = {
+            let s = integ.state();
+            (s.t, s.q.clone(), s.v.clone())
+        };
+        let p = sys.explicit_power(t, &q);
+        work += 0.5 * dt * (p_old + p);
+        p_old = p;
+        let e = sys.mechanical_energy(t, &q, &v);
+        swing = swing.max((e - e0).abs());
+        worst = worst.max((e - e0 - work).abs());
+    }
+    assert!(swing > 1.0, "the crossing must exchange energy: {swing}");
+    assert!(
+        worst < 1e-6 * swing,
+        "balance error {worst:.3e} J vs swing {swing:.3e} J"
+    );
+}
+
+#[test]
+fn a_guide_wheel_pulled_past_its_preload_loses_contact_and_the_event_is_reported() {
+    let mut sys = system(
+        cars(1),
+        route(1, 0.02, 1e4, Theory::Timoshenko, 2),
+        40.0 / 3.6,
+    );
+    let n = sys.n_dof();
+    let mut q0 = vec![0.0; n];
+    let v0 = vec![0.0; n];
+    // Front bogie (body 1) displaced 20 mm to the left: the left guide wheels' compression
+    // drops by 20 mm, 0.9 MN/m x 0.02 m = 18 kN > 10 kN preload.
+    q0[5] = 0.02;
+    let mut integ = Integrator::new(
+        &mut sys,
+        Method::from_name("zhai").unwrap(),
+        1e-4,
+        0.0,
+        &q0,
+        &v0,
+    )
+    .unwrap();
+    for _ in 0..50 {
+        integ.step(&mut sys).unwrap();
+    }
+    let names: Vec<String> = sys
+        .contact_monitor()
+        .events()
+        .iter()
+        .filter(|e| e.lost)
+        .map(|e| sys.train().tire_name(e.tire))
+        .collect();
+    assert!(
+        names.contains(&"MCF.bogie1.guide.front_left".to_string()),
+        "{names:?}"
+    );
+    assert!(
+        names.contains(&"MCF.bogie1.guide.rear_left".to_string()),
+        "{names:?}"
+    );
+    assert!(!names.iter().any(|n| n.contains("right")), "{names:?}");
+}
+
+fn crossing(method: &str, dt: f64) -> (f64, f64) {
+    let speed = 40.0 / 3.6;
+    let mut sys = system(
+        cars(1),
+        route(2, 0.02, 2.0, Theory::EulerBernoulli, 4),
+        speed,
+    );
+    let n = sys.n_dof();
+    let z = vec![0.0; n];
+    let mut integ = Integrator::new(
+        &mut sys,
+        Method::from_name(method).unwrap(),
+        dt,
+        0.0,
+        &z,
+        &z,
+    )
+    .unwrap();
+    let (mut acc_peak, mut defl_peak) = (0.0f64, 0.0f64);
+    let mid = sys.beam_offset() + sys.route().spans()[0].vertical_dof(1);
+    for _ in 0..((2.0 + 44.0 + 14.8) / speed / dt) as usize {
+        integ.step(&mut sys).unwrap();
+        let s = integ.state();
+        acc_peak = acc_peak.max(s.a[1].abs()); // car body vertical acceleration
+        defl_peak = defl_peak.max(s.q[mid].abs());
+    }
+    (acc_peak, defl_peak)
+}
+
+#[test]
+fn zhai_and_newmark_agree_and_converge_as_dt_halves() {
+    // The two integrators solve the same equations (one force law and its exact tangent);
+    // their peaks must approach each other as dt halves, at second order (measured gaps of the
+    // mid-span modal deflection 7.5e-7, 1.9e-7, 4.7e-8: ratio 4 per halving).
+    let dts = [4e-4, 2e-4, 1e-4];
+    let z: Vec<(f64, f64)> = dts.iter().map(|&dt| crossing("zhai", dt)).collect();
+    let nm: Vec<(f64, f64)> = dts.iter().map(|&dt| crossing("newmark", dt)).collect();
+    let gaps: Vec<f64> = z
+        .iter()
+        .zip(&nm)
+        .map(|(a, b)| (a.1 - b.1).abs() / b.1)
+        .collect();
+    assert!(gaps[2] < 1e-6, "{gaps:?}");
+    assert!(
+        gaps[2] < gaps[0] / 10.0,
+        "two halvings must shrink the gap ~16x: {gaps:?}"
+    );
+    // Car-body vertical acceleration peaks agree to 1e-6 measured; bound 1e-4.
+    let acc_gap = (z[2].0 - nm[2].0).abs() / nm[2].0;
+    assert!(acc_gap < 1e-4, "{z:?} vs {nm:?}");
+}
