@@ -4,11 +4,15 @@
 pub mod beam_benchmarks;
 pub mod error;
 pub mod moving_loads;
+pub mod run;
+pub mod scenario;
 pub mod sprung_mass;
 pub mod train_system;
 
 pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, moving_sprung_mass};
 pub use error::SimError;
 pub use moving_loads::{MovingLoad, MovingLoads};
+pub use run::{NamedEvent, Record, simulate};
+pub use scenario::{BeamPreset, Scenario};
 pub use sprung_mass::SprungMass;
 pub use train_system::{CouplingOptions, TrainOnRoute};

@@ -245,3 +245,34 @@ fn zhai_and_newmark_agree_and_converge_as_dt_halves() {
     let acc_gap = (z[2].0 - nm[2].0).abs() / nm[2].0;
     assert!(acc_gap < 1e-4, "{z:?} vs {nm:?}");
 }
+
+#[test]
+fn a_scenario_runs_and_records_named_channels() {
+    use monorail_sim::{Scenario, simulate};
+    let mut s = Scenario::default();
+    s.train.cars = Some(1);
+    s.route.n_spans = 2;
+    s.route.n_modes = 4;
+    s.route.approach = 5.0;
+    s.route.exit = 0.0;
+    s.solver.output_rate = 500.0;
+    let rec = simulate(&s).unwrap();
+    let n = rec.n_samples();
+    // t_end = (5 + 44 + 0 + 14.8) m / (40 / 3.6) m/s, sampled at 500 Hz from t = 0.
+    let t_end = (5.0 + 44.0 + 14.8) / (40.0 / 3.6);
+    assert_eq!(n, ((t_end / 1e-4f64).ceil() as usize) / 20 + 1);
+    assert!((rec.t[1] - 0.002).abs() < 1e-12);
+    for name in [
+        "MCF.car_body.acceleration.vertical",
+        "MCF.bogie1.guide.front_left.force",
+        "MCF.bogie2.running.rear_right.force",
+        "span2.midspan.deflection",
+    ] {
+        assert!(rec.channel(name).is_some(), "{name}");
+    }
+    // The loaded span deflects downward by about the static deflection of the car's weight.
+    let defl = rec.channel("span1.midspan.deflection").unwrap();
+    let peak = defl.iter().cloned().fold(0.0, f64::max);
+    assert!(peak > 1e-4 && peak < 1e-2, "{peak}");
+    assert!(rec.events.is_empty(), "{:?}", rec.events);
+}

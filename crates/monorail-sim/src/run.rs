@@ -1,0 +1,171 @@
+//! Running a scenario and recording its channels.
+
+use monorail_beam::ModeShapes;
+use monorail_contact::BODY_DOF;
+use monorail_integrate::{Integrator, SecondOrderSystem};
+use monorail_vehicle::BodyKind;
+
+use crate::error::SimError;
+use crate::scenario::Scenario;
+use crate::train_system::{CouplingOptions, TrainOnRoute};
+
+/// A contact event with the tire's name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedEvent {
+    pub t: f64,
+    pub tire: String,
+    /// `true`: contact lost; `false`: regained.
+    pub lost: bool,
+}
+
+/// Recorded time series: `data[c * n_samples + k]` is channel `c` at `t[k]`.
+#[derive(Debug, Clone, Default)]
+pub struct Record {
+    pub t: Vec<f64>,
+    pub channels: Vec<String>,
+    pub units: Vec<&'static str>,
+    pub data: Vec<f64>,
+    pub events: Vec<NamedEvent>,
+}
+
+impl Record {
+    pub fn n_samples(&self) -> usize {
+        self.t.len()
+    }
+
+    /// The samples of one channel.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        let c = self.channels.iter().position(|n| n == name)?;
+        let n = self.n_samples();
+        Some(&self.data[c * n..(c + 1) * n])
+    }
+}
+
+/// What one channel reads from the state.
+enum Source {
+    /// Acceleration of a coordinate.
+    Acceleration(usize),
+    /// Radial force of a tire.
+    TireForce(usize),
+    /// Mid-span deflection (positive downward) or its acceleration, of a span.
+    Midspan { span: usize, acceleration: bool },
+}
+
+/// Run a scenario: the train starts at rest in static equilibrium on rigid ground with its
+/// front `route.approach` before the first span and runs until `solver.t_end`.
+pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
+    let b = scenario.build()?;
+    let eq = b
+        .train
+        .static_equilibrium(b.gravity)
+        .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))?;
+    let opts = CouplingOptions {
+        speed: b.speed,
+        front_station: 0.0,
+        shear_centre_depth: b.shear_centre_depth,
+    };
+    let mut system = TrainOnRoute::new(b.train, b.route, &eq, opts)?;
+    let n_steps = (b.t_end / b.dt).ceil() as usize;
+    let n_samples = n_steps / b.record_every + 1;
+    let (channels, units, sources) = channel_list(&system);
+    if channels.len().saturating_mul(n_samples) > 400_000_000 {
+        return Err(SimError::invalid(
+            "solver.output_rate",
+            "low enough for at most 4e8 recorded values",
+            scenario.solver.output_rate,
+        ));
+    }
+    let n = system.n_dof();
+    let zeros = vec![0.0; n];
+    let mut integ = Integrator::new(&mut system, b.method, b.dt, 0.0, &zeros, &zeros)?;
+    let mut record = Record {
+        t: Vec::with_capacity(n_samples),
+        channels,
+        units,
+        data: vec![0.0; sources.len() * n_samples],
+        events: Vec::new(),
+    };
+    let midspan: Vec<ModeShapes> = system
+        .route()
+        .spans()
+        .iter()
+        .map(|s| {
+            let mut m = ModeShapes::new(s.n_modes());
+            m.evaluate(s.length(), 0.5 * s.length());
+            m
+        })
+        .collect();
+    let beam0 = system.beam_offset();
+    let mut sample = 0;
+    for step in 0..=n_steps {
+        if step > 0 {
+            integ.step(&mut system)?;
+        }
+        if step % b.record_every != 0 {
+            continue;
+        }
+        let s = integ.state();
+        record.t.push(s.t);
+        for (c, src) in sources.iter().enumerate() {
+            let value = match *src {
+                Source::Acceleration(i) => s.a[i],
+                Source::TireForce(i) => system.radial_forces()[i],
+                Source::Midspan { span, acceleration } => {
+                    let o = beam0 + system.route().dof_offset(span);
+                    let sp = &system.route().spans()[span];
+                    let x = if acceleration { &s.a } else { &s.q };
+                    -sp.section_motion(&midspan[span], &x[o..o + sp.n_dof()]).w
+                }
+            };
+            record.data[c * n_samples + sample] = value;
+        }
+        sample += 1;
+    }
+    debug_assert_eq!(sample, n_samples);
+    record.events = system
+        .contact_monitor()
+        .events()
+        .iter()
+        .map(|e| NamedEvent {
+            t: e.t,
+            tire: system.train().tire_name(e.tire),
+            lost: e.lost,
+        })
+        .collect();
+    Ok(record)
+}
+
+fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {
+    let mut names = Vec::new();
+    let mut units = Vec::new();
+    let mut sources = Vec::new();
+    let train = system.train();
+    for (i, body) in train.bodies().iter().enumerate() {
+        if body.kind == BodyKind::CarBody {
+            let car = &train.cars()[body.car].name;
+            for (dir, k) in [("vertical", 1), ("lateral", 0)] {
+                names.push(format!("{car}.car_body.acceleration.{dir}"));
+                units.push("m/s^2");
+                sources.push(Source::Acceleration(i * BODY_DOF + k));
+            }
+        }
+    }
+    for t in 0..train.tires().len() {
+        names.push(format!("{}.force", train.tire_name(t)));
+        units.push("N");
+        sources.push(Source::TireForce(t));
+    }
+    for s in 0..system.route().spans().len() {
+        for (what, acceleration, unit) in
+            [("deflection", false, "m"), ("acceleration", true, "m/s^2")]
+        {
+            names.push(format!("span{}.midspan.{what}", s + 1));
+            units.push(unit);
+            sources.push(Source::Midspan {
+                span: s,
+                acceleration,
+            });
+        }
+    }
+    (names, units, sources)
+}
