@@ -1,11 +1,70 @@
 """monorail: straddle-type monorail trains on flexible track beams, with a Rust core.
 
-The package is being built issue by issue; today it offers the track-beam model
-(:mod:`monorail.beam`) and its verification against closed-form solutions
-(:mod:`monorail.verification`). SI units everywhere.
+- :class:`Scenario` and :func:`simulate`: the six-car train over flexible spans;
+- :func:`vehicle_modes`: the train's natural frequencies on rigid track;
+- :func:`presets` / :func:`preset_text`: the embedded train and beam presets;
+- :mod:`monorail.beam`: beam-only tools (moving force, moving sprung mass);
+- :mod:`monorail.verification`: closed-form references and the beam verification report.
+
+SI units everywhere; km/h only in ``train.speed_kmh``.
 """
 
-from monorail import beam, verification
-from monorail._native import SimulationError, __version__
+from __future__ import annotations
 
-__all__ = ["SimulationError", "__version__", "beam", "verification"]
+import numpy as np
+import numpy.typing as npt
+
+from monorail import _native, beam, verification
+from monorail._native import SimulationError, __version__
+from monorail.results import ContactEvent, Result
+from monorail.scenario import Scenario
+
+__all__ = [
+    "ContactEvent",
+    "Result",
+    "Scenario",
+    "SimulationError",
+    "__version__",
+    "beam",
+    "preset_text",
+    "presets",
+    "simulate",
+    "vehicle_modes",
+    "verification",
+]
+
+
+def simulate(scenario: Scenario) -> Result:
+    """Run a scenario (the GIL is released while the core runs).
+
+    Raises
+    ------
+    ValueError
+        A bad scenario field, or ``solver.dt`` above the explicit stability limit.
+    SimulationError
+        The run diverged (the message says when and in which coordinate) or an implicit
+        step did not converge.
+    """
+    return Result(_native.simulate(scenario.to_json()))
+
+
+def presets() -> dict[str, list[str]]:
+    """Return the names of the embedded presets by kind (``"train"``, ``"beam"``)."""
+    return {k: list(v) for k, v in _native.presets().items()}
+
+
+def preset_text(kind: str, name: str) -> str:
+    """Return the TOML text of an embedded preset, with every value's source tag."""
+    return _native.preset_text(kind, name)
+
+
+def vehicle_modes(scenario: Scenario) -> dict[str, npt.NDArray[np.float64] | list[str]]:
+    """Return the natural modes of the scenario's train on rigid track.
+
+    Returns
+    -------
+    dict
+        ``frequency`` (Hz, ascending), ``label`` (e.g. ``"MCF car body bounce"``),
+        ``dominant`` (the coordinate with the largest kinetic-energy share) and ``share``.
+    """
+    return dict(_native.vehicle_modes(scenario.to_json()))

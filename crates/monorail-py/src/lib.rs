@@ -4,7 +4,7 @@
 use monorail_beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
 use monorail_integrate::Method;
 use monorail_sim::SimError;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -354,6 +354,121 @@ fn zhai_critical_omega_h(damping_ratio: f64, psi: f64, phi: f64) -> PyResult<f64
     Ok(monorail_integrate::zhai::critical_omega_h(p, damping_ratio))
 }
 
+fn scenario_from_json(text: &str) -> Result<monorail_sim::Scenario, PySimError> {
+    Ok(monorail_sim::Scenario::from_json(text)?)
+}
+
+/// The default scenario as JSON.
+#[pyfunction]
+fn scenario_default() -> String {
+    monorail_sim::Scenario::default().to_json()
+}
+
+/// Parse and validate a TOML scenario; returns it as JSON with every default filled in.
+#[pyfunction]
+fn scenario_from_toml(text: &str) -> PyResult<String> {
+    Ok(monorail_sim::Scenario::from_toml(text)
+        .map_err(PySimError::from)?
+        .to_json())
+}
+
+/// Validate a JSON scenario; returns it as JSON with every default filled in.
+#[pyfunction]
+fn scenario_validate(text: &str) -> PyResult<String> {
+    Ok(scenario_from_json(text)?.to_json())
+}
+
+/// A JSON scenario as TOML.
+#[pyfunction]
+fn scenario_to_toml(text: &str) -> PyResult<String> {
+    Ok(scenario_from_json(text)?.to_toml())
+}
+
+/// Run a JSON scenario with the GIL released; returns the record as a dict.
+#[pyfunction]
+fn simulate<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = scenario_from_json(text)?;
+    let rec = py
+        .detach(move || monorail_sim::simulate(&scenario))
+        .map_err(PySimError::from)?;
+    let n = rec.n_samples();
+    let d = PyDict::new(py);
+    let n_ch = rec.channels.len();
+    let data = numpy::PyArray1::from_vec(py, rec.data);
+    d.set_item("data", data.reshape([n_ch, n])?)?;
+    d.set_item("t", rec.t.into_pyarray(py))?;
+    d.set_item("channels", rec.channels)?;
+    d.set_item("units", rec.units)?;
+    let events: Vec<(f64, String, bool)> = rec
+        .events
+        .into_iter()
+        .map(|e| (e.t, e.tire, e.lost))
+        .collect();
+    d.set_item("events", events)?;
+    Ok(d)
+}
+
+/// Names of the embedded presets by kind.
+#[pyfunction]
+fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("train", monorail_vehicle::TrainPreset::names())?;
+    d.set_item("beam", monorail_sim::BeamPreset::names())?;
+    Ok(d)
+}
+
+/// The TOML text of an embedded preset (with its source tags).
+#[pyfunction]
+fn preset_text(kind: &str, name: &str) -> PyResult<String> {
+    match kind {
+        "train" => Ok(monorail_vehicle::TrainPreset::embedded_text(name)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .to_owned()),
+        "beam" => Ok(monorail_sim::BeamPreset::embedded_text(name, "name")
+            .map_err(PySimError::from)?
+            .to_owned()),
+        other => Err(PyValueError::new_err(format!(
+            "kind: must be one of \"train\", \"beam\", got {other:?}"
+        ))),
+    }
+}
+
+/// Natural modes of the scenario's train on rigid track: frequencies (Hz), labels, dominant
+/// coordinates and their kinetic-energy shares.
+#[pyfunction]
+fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = scenario_from_json(text)?;
+    let built = scenario.build().map_err(PySimError::from)?;
+    let modes = monorail_vehicle::rigid_track_modes(&built.train, built.gravity)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let d = PyDict::new(py);
+    d.set_item(
+        "frequency",
+        modes
+            .iter()
+            .map(|m| m.frequency)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "label",
+        modes.iter().map(|m| m.label.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "dominant",
+        modes.iter().map(|m| m.dominant.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "share",
+        modes
+            .iter()
+            .map(|m| m.share)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
@@ -361,6 +476,14 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(moving_force, m)?)?;
     m.add_function(wrap_pyfunction!(moving_sprung_mass, m)?)?;
     m.add_function(wrap_pyfunction!(zhai_critical_omega_h, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_default, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_from_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_validate, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(preset_text, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_modes, m)?)?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -44,9 +44,9 @@ impl BeamPreset {
         BEAM_PRESETS.iter().map(|(n, _)| *n).collect()
     }
 
-    /// An embedded beam preset; `field` names the scenario field that asked for it.
-    pub fn embedded(name: &str, field: &str) -> Result<Self, SimError> {
-        let text = BEAM_PRESETS
+    /// The TOML text of an embedded beam preset (with its tags and comments).
+    pub fn embedded_text(name: &str, field: &str) -> Result<&'static str, SimError> {
+        BEAM_PRESETS
             .iter()
             .find(|(n, _)| *n == name)
             .map(|(_, t)| *t)
@@ -56,7 +56,12 @@ impl BeamPreset {
                     &format!("one of {:?}", Self::names()),
                     format!("{name:?}"),
                 )
-            })?;
+            })
+    }
+
+    /// An embedded beam preset; `field` names the scenario field that asked for it.
+    pub fn embedded(name: &str, field: &str) -> Result<Self, SimError> {
+        let text = Self::embedded_text(name, field)?;
         toml::from_str(text).map_err(|e| SimError::invalid(field, "a valid beam preset", e))
     }
 
