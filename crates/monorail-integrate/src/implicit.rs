@@ -79,6 +79,10 @@ pub struct NewtonSettings {
     pub absolute: f64,
     pub relative: f64,
     pub max_iterations: usize,
+    /// For non-linear systems, keep the last factorisation across steps and iterate with it
+    /// (modified Newton); refactorise only when the sparsity pattern changes or a correction
+    /// shrinks by less than 4x. Linear systems always use the exact tangent.
+    pub reuse_jacobian: bool,
 }
 
 impl Default for NewtonSettings {
@@ -87,6 +91,7 @@ impl Default for NewtonSettings {
             absolute: 1e-12,
             relative: 1e-10,
             max_iterations: 25,
+            reuse_jacobian: true,
         }
     }
 }
@@ -99,7 +104,6 @@ pub struct Implicit {
     state: State,
     lu: Option<SparseLu>,
     pattern_key: Option<u64>,
-    factorized_once: bool,
     q_new: Vec<f64>,
     a_new: Vec<f64>,
     v_new: Vec<f64>,
@@ -129,7 +133,6 @@ impl Implicit {
             state,
             lu: None,
             pattern_key: None,
-            factorized_once: false,
             q_new: vec![0.0; n],
             a_new: vec![0.0; n],
             v_new: vec![0.0; n],
@@ -175,6 +178,11 @@ impl Implicit {
         }
         let linear = system.is_linear();
         let constant = system.tangent_is_constant();
+        let reuse = !linear && self.newton.reuse_jacobian;
+        let pattern_changed = self.pattern_key != Some(system.pattern_key(t_mid));
+        let mut need_factor = self.lu.is_none() || pattern_changed || !(constant || reuse);
+        let mut fresh = false;
+        let mut previous = f64::INFINITY;
         let mut converged = false;
         let mut correction = f64::INFINITY;
         for _ in 0..self.newton.max_iterations.max(1) {
@@ -188,8 +196,10 @@ impl Implicit {
             for i in 0..self.residual.len() {
                 self.residual[i] = self.scratch[i] - self.residual[i]; // = -g
             }
-            if !(constant && self.factorized_once) {
+            if need_factor {
                 self.refactor(system, t_mid, cm, cc, ck)?;
+                need_factor = false;
+                fresh = true;
             }
             let lu = self.lu.as_mut().expect("factorized above");
             lu.solve_in_place(&mut self.residual);
@@ -207,6 +217,11 @@ impl Implicit {
                 converged = true;
                 break;
             }
+            // A stale Jacobian that contracts poorly is replaced by the exact one.
+            if reuse && !fresh && dmax > 0.25 * previous {
+                need_factor = true;
+            }
+            previous = dmax;
         }
         if !converged && correction.is_finite() {
             return Err(IntegrateError::NoConvergence {
@@ -262,7 +277,6 @@ impl Implicit {
         }
         lu.factorize()
             .map_err(|message| IntegrateError::LinearSolver { t, message })?;
-        self.factorized_once = true;
         Ok(())
     }
 }

@@ -276,3 +276,59 @@ fn a_scenario_runs_and_records_named_channels() {
     assert!(peak > 1e-4 && peak < 1e-2, "{peak}");
     assert!(rec.events.is_empty(), "{:?}", rec.events);
 }
+
+#[test]
+fn the_explicit_limit_bounds_the_vehicle_on_its_tires() {
+    // stiffest_modes must bound every natural frequency of the train on rigid track (the
+    // eigen-analysis is the reference); otherwise the explicit check could pass an unstable dt.
+    let sys = system(
+        cars(1),
+        route(1, 0.02, 1e4, Theory::Timoshenko, 2),
+        40.0 / 3.6,
+    );
+    let modes = monorail_vehicle::rigid_track_modes(sys.train(), 9.81).unwrap();
+    let highest = 2.0 * std::f64::consts::PI * modes.last().unwrap().frequency;
+    let bound = sys
+        .stiffest_modes()
+        .iter()
+        .filter(|(_, _, name)| name.starts_with("the tires of"))
+        .map(|(w, _, _)| *w)
+        .fold(0.0, f64::max);
+    assert!(
+        bound >= highest,
+        "bound {bound} < highest natural frequency {highest}"
+    );
+}
+
+#[test]
+fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
+    use monorail_integrate::zhai::{Zhai, ZhaiParams};
+    let mut sys = system(
+        cars(1),
+        route(2, 0.02, 2.0, Theory::Timoshenko, 4),
+        40.0 / 3.6,
+    );
+    let n = sys.n_dof();
+    let z = vec![0.0; n];
+    // Three times the limit, check disabled: the shear spectrum of the spans blows up once the
+    // car loads them.
+    let (limit, ..) =
+        monorail_integrate::zhai::stability_limit(&sys, ZhaiParams::default()).unwrap();
+    let mut integ = Zhai::new(
+        &mut sys,
+        ZhaiParams::default(),
+        3.0 * limit,
+        0.0,
+        &z,
+        &z,
+        false,
+    )
+    .unwrap();
+    let err = (0..2_000_000)
+        .find_map(|_| integ.step(&mut sys).err())
+        .expect("must diverge");
+    let msg = err.to_string();
+    assert!(msg.starts_with("simulation diverged at t = "), "{msg}");
+    assert!(msg.contains("span "), "names the coordinate: {msg}");
+    assert!(msg.contains("stability limit"), "{msg}");
+}

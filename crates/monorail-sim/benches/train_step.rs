@@ -1,0 +1,69 @@
+//! The coupled train: one integrator step with the six-car train over ten 22 m spans
+//! (10 modes per direction, 40 km/h), from one fixed state per iteration so the figure does not
+//! drift as the train moves; and a full run until the train has left the last span.
+
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use monorail_integrate::{Integrator, Method, SecondOrderSystem};
+use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute, simulate};
+
+/// The default scenario's model with the train's front 60 m onto the route (all six cars on
+/// spans), advanced 200 steps from rest so that every coordinate is non-trivial.
+fn loaded_system(method: &str) -> (TrainOnRoute, Vec<f64>, Vec<f64>) {
+    let b = Scenario::default().build().unwrap();
+    let eq = b.train.static_equilibrium(b.gravity).unwrap();
+    let opts = CouplingOptions {
+        speed: b.speed,
+        front_station: b.route.start() + 60.0,
+        shear_centre_depth: b.shear_centre_depth,
+    };
+    let mut sys = TrainOnRoute::new(b.train, b.route, &eq, opts).unwrap();
+    let z = vec![0.0; sys.n_dof()];
+    let mut integ = Integrator::new(
+        &mut sys,
+        Method::from_name(method).unwrap(),
+        b.dt,
+        0.0,
+        &z,
+        &z,
+    )
+    .unwrap();
+    for _ in 0..200 {
+        integ.step(&mut sys).unwrap();
+    }
+    let (q, v) = (integ.state().q.clone(), integ.state().v.clone());
+    (sys, q, v)
+}
+
+fn bench(c: &mut Criterion) {
+    for method in ["zhai", "newmark"] {
+        let (mut sys, q, v) = loaded_system(method);
+        let dt = Scenario::default().solver.dt;
+        let m = Method::from_name(method).unwrap();
+        // Each timed step starts from the same state: a fresh integrator, one untimed step
+        // (the implicit one factorises there), then the timed, steady-state step.
+        c.bench_function(&format!("train_step/6_cars_10_spans/{method}"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let mut integ = Integrator::new(&mut sys, m, dt, 200.0 * dt, &q, &v).unwrap();
+                    integ.step(&mut sys).unwrap();
+                    let start = Instant::now();
+                    integ.step(&mut sys).unwrap();
+                    total += start.elapsed();
+                }
+                total
+            })
+        });
+    }
+    let mut group = c.benchmark_group("full_run");
+    group.sample_size(10);
+    group.bench_function("default_scenario/zhai", |b| {
+        b.iter(|| simulate(&Scenario::default()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
