@@ -110,3 +110,42 @@ def test_vehicle_modes_are_labelled_and_include_body_bounce() -> None:
     assert len(f) == 15 and np.all(np.diff(f) >= 0)
     bounce = f[m["label"].index("MCF car body bounce")]
     assert abs(bounce / 1.15 - 1) < 0.08  # PARAMETERS.md check figure
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("mass = 4000.0", "mass = -4000.0", "train.MCF.bogie.mass: must be finite and > 0"),
+        (
+            "radial_stiffness = 1.2e6",
+            "radial_stiffness = -1.2e6",
+            "train.MCF.running_tire.radial_stiffness: must be finite and > 0",
+        ),
+    ],
+)
+def test_a_user_train_preset_is_validated_with_field_paths(
+    tmp_path, old: str, new: str, message: str
+) -> None:
+    text = monorail.preset_text("train", "chongqing-line2")
+    assert old in text
+    path = tmp_path / "train.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(ValueError) as err:
+        monorail.Scenario.default().replace(train={"preset_file": str(path)})
+    assert str(err.value).startswith(message), str(err.value)
+
+
+def test_a_user_train_preset_changes_the_model(tmp_path) -> None:
+    # Doubling the air-spring vertical stiffness raises body bounce by up to sqrt(2).
+    text = monorail.preset_text("train", "chongqing-line2")
+    stiff = text.replace(
+        "air_spring_vertical_stiffness = 0.30e6", "air_spring_vertical_stiffness = 0.60e6"
+    )
+    path = tmp_path / "stiff.toml"
+    path.write_text(stiff)
+    base = small()
+    f0 = monorail.vehicle_modes(base)
+    f1 = monorail.vehicle_modes(base.replace(train={"preset_file": str(path)}))
+    b0 = f0["frequency"][f0["label"].index("MCF car body bounce")]
+    b1 = f1["frequency"][f1["label"].index("MCF car body bounce")]
+    assert 1.2 < b1 / b0 < 2**0.5

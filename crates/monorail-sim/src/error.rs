@@ -2,6 +2,7 @@
 
 use monorail_beam::BeamError;
 use monorail_integrate::IntegrateError;
+use monorail_vehicle::VehicleError;
 use thiserror::Error;
 
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -10,6 +11,8 @@ pub enum SimError {
     Beam(#[from] BeamError),
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
     /// A simulation input outside its range.
     #[error("{field}: must be {allowed}, got {got}")]
     InvalidParameter {
@@ -35,6 +38,7 @@ impl SimError {
             self,
             Self::Beam(BeamError::InvalidParameter { .. })
                 | Self::InvalidParameter { .. }
+                | Self::Vehicle(_)
                 | Self::Integrate(
                     IntegrateError::InvalidParameter { .. }
                         | IntegrateError::StepAboveStabilityLimit { .. }

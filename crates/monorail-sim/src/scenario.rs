@@ -84,6 +84,9 @@ impl BeamPreset {
 pub struct TrainSection {
     /// Train preset name.
     pub preset: String,
+    /// A train preset TOML file of the user's (same format as the embedded ones); replaces
+    /// `preset` when given.
+    pub preset_file: Option<String>,
     /// `"AW0"`, `"AW2"` or `"AW3"`.
     pub load_case: String,
     /// Number of cars from the front of the preset's formation (default: all).
@@ -96,6 +99,7 @@ impl Default for TrainSection {
     fn default() -> Self {
         Self {
             preset: "chongqing-line2".into(),
+            preset_file: None,
             load_case: "AW0".into(),
             cars: None,
             speed_kmh: 40.0,
@@ -248,13 +252,7 @@ impl Scenario {
                 format!("{:?}", t.load_case),
             )
         })?;
-        let preset = TrainPreset::embedded(&t.preset).map_err(|_| {
-            SimError::invalid(
-                "train.preset",
-                &format!("one of {:?}", TrainPreset::names()),
-                format!("{:?}", t.preset),
-            )
-        })?;
+        let preset = self.train_preset()?;
         if let Some(n) = t.cars {
             let max = preset.formation.len();
             check(
@@ -264,6 +262,7 @@ impl Scenario {
                 n,
             )?;
         }
+        self.cars()?; // every vehicle parameter, with its field path
         let r = &self.route;
         let beam = BeamPreset::embedded(&r.beam, "route.beam")?;
         check(
@@ -345,24 +344,49 @@ impl Scenario {
         Ok(())
     }
 
-    /// Validate and build the model.
-    pub fn build(&self) -> Result<BuiltScenario, SimError> {
-        self.validate()?;
-        let preset = TrainPreset::embedded(&self.train.preset)
-            .map_err(|e| SimError::invalid("train.preset", "an embedded preset", e))?;
-        let load: LoadCase = self
-            .train
-            .load_case
-            .parse()
-            .map_err(|e| SimError::invalid("train.load_case", "AW0, AW2 or AW3", e))?;
-        let mut cars = preset
-            .cars(load)
-            .map_err(|e| SimError::invalid("train", "valid parameters", e))?;
+    /// The train preset: the user's file if given, else the embedded one.
+    pub fn train_preset(&self) -> Result<TrainPreset, SimError> {
+        match &self.train.preset_file {
+            Some(path) => {
+                let text = std::fs::read_to_string(path).map_err(|e| {
+                    SimError::invalid(
+                        "train.preset_file",
+                        "a readable TOML file",
+                        format!("{path:?} ({e})"),
+                    )
+                })?;
+                Ok(TrainPreset::from_toml(path, &text)?)
+            }
+            None => TrainPreset::embedded(&self.train.preset).map_err(|_| {
+                SimError::invalid(
+                    "train.preset",
+                    &format!("one of {:?}", TrainPreset::names()),
+                    format!("{:?}", self.train.preset),
+                )
+            }),
+        }
+    }
+
+    /// The validated cars of the scenario's train, front first.
+    pub fn cars(&self) -> Result<Vec<monorail_vehicle::CarParams>, SimError> {
+        let load: LoadCase = self.train.load_case.parse().map_err(|_| {
+            SimError::invalid(
+                "train.load_case",
+                "one of \"AW0\", \"AW2\", \"AW3\"",
+                format!("{:?}", self.train.load_case),
+            )
+        })?;
+        let mut cars = self.train_preset()?.cars(load)?;
         if let Some(n) = self.train.cars {
             cars.truncate(n);
         }
-        let train =
-            Train::new(cars).map_err(|e| SimError::invalid("train", "valid parameters", e))?;
+        Ok(cars)
+    }
+
+    /// Validate and build the model.
+    pub fn build(&self) -> Result<BuiltScenario, SimError> {
+        self.validate()?;
+        let train = Train::new(self.cars()?)?;
         let beam = BeamPreset::embedded(&self.route.beam, "route.beam")?;
         let section = beam.section()?;
         let theory: Theory = self.route.theory.parse()?;
