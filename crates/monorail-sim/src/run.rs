@@ -101,10 +101,11 @@ pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
         if step > 0 {
             integ.step(&mut system)?;
         }
+        let s = integ.state();
+        system.observe_contacts(s.t, &s.q, &s.v);
         if step % b.record_every != 0 {
             continue;
         }
-        let s = integ.state();
         record.t.push(s.t);
         for (c, src) in sources.iter().enumerate() {
             let value = match *src {

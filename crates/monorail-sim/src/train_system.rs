@@ -95,7 +95,6 @@ pub struct TrainOnRoute {
     local_q: Vec<f64>,
     local_v: Vec<f64>,
     dense: Vec<f64>,
-    track_time: f64,
 }
 
 impl TrainOnRoute {
@@ -181,7 +180,6 @@ impl TrainOnRoute {
             local_q: vec![0.0; len],
             local_v: vec![0.0; len],
             dense: vec![0.0; len * len],
-            track_time: f64::NEG_INFINITY,
         })
     }
 
@@ -195,9 +193,22 @@ impl TrainOnRoute {
     pub fn beam_offset(&self) -> usize {
         self.n_vehicle
     }
-    /// Radial force of every tire at the last force evaluation (N).
+    /// Radial force of every tire at the last [`TrainOnRoute::observe_contacts`] (N).
     pub fn radial_forces(&self) -> &[f64] {
         &self.radial_forces
+    }
+
+    /// Evaluate every tire's radial force at an accepted state `(t, q, v)`, keep them for
+    /// [`TrainOnRoute::radial_forces`] and record every loss or regain of contact. Call it
+    /// once per accepted step (not from inside an implicit iteration).
+    pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        for i in 0..self.tires.len() {
+            self.build_map(i, t);
+            self.gather(q, v);
+            let radial = self.tire_state(i).0.max(0.0);
+            self.radial_forces[i] = radial;
+            self.monitor.observe(t, i, radial);
+        }
     }
     pub fn contact_monitor(&self) -> &ContactMonitor {
         &self.monitor
@@ -386,7 +397,6 @@ impl SecondOrderSystem for TrainOnRoute {
             f[i] -= k * q[j] + c * v[j];
         }
         self.route.internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
-        let record = t > self.track_time;
         for i in 0..self.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
@@ -394,10 +404,6 @@ impl SecondOrderSystem for TrainOnRoute {
             let tire = self.tires[i];
             let len = self.map.len;
             let radial = raw.max(0.0);
-            self.radial_forces[i] = radial;
-            if record {
-                self.monitor.observe(t, i, radial);
-            }
             // Force vector on the tire point: radial along n, creep only while in contact.
             let (side_force, moment, fx) = if radial > 0.0 {
                 (
@@ -430,9 +436,6 @@ impl SecondOrderSystem for TrainOnRoute {
                 }
                 f[m.idx[k]] += g;
             }
-        }
-        if record {
-            self.track_time = t;
         }
     }
 
@@ -486,7 +489,8 @@ impl SecondOrderSystem for TrainOnRoute {
                 ));
             }
         }
-        // Beam modes, stiffened by every tire that can stand on one span.
+        // Beam modes, stiffened by every tire of the train at once (an over-estimate that
+        // keeps the bound safe), against the deflection modes' modal mass rho A L / 2.
         let k_total: f64 = self.tires.iter().map(|t| t.k).sum();
         for (i, span) in self.route.spans().iter().enumerate() {
             let (w, xi) = span.highest_mode();

@@ -87,6 +87,9 @@ fn six_car_train_on_rigid_smooth_track_stays_at_rest() {
         for _ in 0..10_000 {
             integ.step(&mut sys).unwrap();
         }
+        let s = integ.state();
+        sys.observe_contacts(s.t, &s.q, &s.v);
+        assert!(sys.contact_monitor().events().is_empty());
         let a_max = integ.state().a[..90]
             .iter()
             .fold(0.0f64, |m, a| m.max(a.abs()));
@@ -175,6 +178,8 @@ fn a_guide_wheel_pulled_past_its_preload_loses_contact_and_the_event_is_reported
     .unwrap();
     for _ in 0..50 {
         integ.step(&mut sys).unwrap();
+        let s = integ.state();
+        sys.observe_contacts(s.t, &s.q, &s.v);
     }
     let names: Vec<String> = sys
         .contact_monitor()

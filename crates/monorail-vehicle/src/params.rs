@@ -328,11 +328,12 @@ impl CarParams {
                 g.stabilizing_wheel_height,
             ));
         }
+        let axis = ["longitudinal", "lateral", "vertical"];
         for (i, k) in self.air_spring_stiffness.iter().enumerate() {
-            pos(&format!("air_spring.stiffness[{}]", ["x", "y", "z"][i]), *k)?;
+            pos(&format!("suspension.air_spring_{}_stiffness", axis[i]), *k)?;
         }
         for (i, c) in self.air_spring_damping.iter().enumerate() {
-            nonneg(&format!("air_spring.damping[{}]", ["x", "y", "z"][i]), *c)?;
+            nonneg(&format!("suspension.air_spring_{}_damping", axis[i]), *c)?;
         }
         nonneg("lateral_damper", self.lateral_damper)?;
         for (name, t) in [
@@ -355,8 +356,42 @@ impl CarParams {
 mod tests {
     use super::*;
 
+    /// Dotted paths of every value in a TOML table (tags, names and the car-type map aside).
+    fn leaf_paths(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+        for (k, v) in table {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::Table(t) => leaf_paths(t, &path, out),
+                _ => out.push(path),
+            }
+        }
+    }
+
     #[test]
-    fn embedded_preset_parses_and_every_value_of_the_head_car_is_tagged() {
+    fn every_value_of_the_embedded_preset_carries_a_source_tag() {
+        for name in TrainPreset::names() {
+            let text = TrainPreset::embedded_text(name).unwrap();
+            let mut table: toml::Table = text.parse().unwrap();
+            for skip in ["name", "description", "tags", "car_types"] {
+                table.remove(skip);
+            }
+            let mut paths = Vec::new();
+            leaf_paths(&table, "", &mut paths);
+            let preset = TrainPreset::embedded(name).unwrap();
+            let untagged: Vec<_> = paths
+                .iter()
+                .filter(|p| !preset.tags.contains_key(*p))
+                .collect();
+            assert!(untagged.is_empty(), "{name}: untagged {untagged:?}");
+        }
+    }
+
+    #[test]
+    fn embedded_preset_parses_with_the_published_masses() {
         let p = TrainPreset::embedded("chongqing-line2").unwrap();
         assert_eq!(p.formation.len(), 6);
         let cars = p.cars(LoadCase::AW0).unwrap();

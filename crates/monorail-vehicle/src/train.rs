@@ -373,7 +373,7 @@ impl Train {
     }
 
     /// Static equilibrium under `gravity` on rigid, smooth, straight track: solve
-    /// `(K_s + K_tires) q = F_g` and read each tire's radial force `P0 + k d(q)`.
+    /// `(K_s + K_tires) q = F_g + sum G' n P0` and read each tire's radial force `P0 + k d(q)`.
     pub fn static_equilibrium(&self, gravity: f64) -> Result<StaticEquilibrium, VehicleError> {
         if !(gravity.is_finite() && gravity >= 0.0) {
             return Err(VehicleError::invalid("gravity", "finite and >= 0", gravity));
@@ -383,6 +383,14 @@ impl Train {
         let mut f = DVector::zeros(self.n_dof());
         for (i, b) in self.bodies.iter().enumerate() {
             f[i * BODY_DOF + 1] = -b.inertia.mass * gravity;
+        }
+        // Tire preloads push their bogies along the outward normal (G' n P0).
+        for t in &self.tires {
+            let g = point_jacobian(t.offset);
+            for j in 0..BODY_DOF {
+                f[t.body * BODY_DOF + j] +=
+                    (0..3).map(|d| g[d][j] * t.normal[d]).sum::<f64>() * t.params.preload;
+            }
         }
         let q = k.lu().solve(&f).ok_or_else(|| {
             VehicleError::invalid(

@@ -49,10 +49,15 @@ fn running_tire_loads_sum_to_the_weight_and_side_wheels_hold_their_preloads() {
     }
 }
 
+/// The lowest mode whose label matches; "bogie" labels match either bogie, because the front
+/// and rear bogies of a car are identical and which of the pair dominates a mode is round-off.
 fn frequency_of(modes: &[monorail_vehicle::VehicleMode], label: &str) -> f64 {
+    let matches = |m: &str| {
+        m == label || (label.contains(" bogie 1 ") && m == label.replace(" bogie 1 ", " bogie 2 "))
+    };
     modes
         .iter()
-        .find(|m| m.label == label)
+        .find(|m| matches(&m.label))
         .unwrap_or_else(|| {
             panic!(
                 "no mode {label}; have {:?}",
@@ -187,4 +192,30 @@ fn geometric_stiffness_is_the_hessian_of_the_exact_load_potential() {
             );
         }
     }
+}
+
+#[test]
+fn running_tire_preloads_enter_the_equilibrium_and_loads_still_sum_to_the_weight() {
+    // A running-tire preload is a prestressed spring: equilibrium must include it, so the
+    // tires still carry exactly the weight (a missing G' n P0 would add 4 P0 per bogie).
+    let mut cars = TrainPreset::embedded("chongqing-line2")
+        .unwrap()
+        .cars(LoadCase::AW0)
+        .unwrap();
+    cars.truncate(1);
+    cars[0].running_tire.preload = 40e3;
+    let t = Train::new(cars).unwrap();
+    let eq = t.static_equilibrium(9.81).unwrap();
+    let weight: f64 = t.bodies().iter().map(|b| b.inertia.mass * 9.81).sum();
+    let running: f64 = t
+        .tires()
+        .iter()
+        .zip(&eq.tire_forces)
+        .filter(|(tire, _)| tire.kind == TireKind::Running)
+        .map(|(_, f)| f)
+        .sum();
+    assert!(
+        (running / weight - 1.0).abs() < 1e-10,
+        "{running} vs {weight}"
+    );
 }
