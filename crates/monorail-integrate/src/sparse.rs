@@ -118,6 +118,15 @@ impl SparseLu {
         );
     }
 
+    /// The value at `(row, col)` (0 outside the pattern); for diagnostics and tests.
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        let (cp, ri) = (self.symbolic.col_ptr(), self.symbolic.row_idx());
+        let (lo, hi) = (cp[col], cp[col + 1]);
+        ri[lo..hi]
+            .binary_search(&row)
+            .map_or(0.0, |k| self.values[lo + k])
+    }
+
     /// Number of stored entries.
     pub fn nnz(&self) -> usize {
         self.values.len()

@@ -337,3 +337,68 @@ fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
     assert!(msg.contains("span "), "names the coordinate: {msg}");
     assert!(msg.contains("stability limit"), "{msg}");
 }
+
+#[test]
+fn the_tangent_is_the_derivative_of_the_force() {
+    // K_t = -df/dq and C_t = -df/dq' by central differences of force() at a state with the
+    // front bogie's tires on span 1 and the rear bogie's on rigid ground (all in contact).
+    // Step 1e-7 on coordinates of size 1e-4: truncation ~1e-14 (f is piecewise linear in q),
+    // rounding ~eps |f| / h ~ 1e-2 N/m against column maxima of 1e5..1e11: bound 1e-6 of
+    // each column's largest entry (a wrong creep or radial term is > 1e-2 of its column).
+    use monorail_integrate::TangentSystem;
+    use monorail_integrate::sparse::SparseLu;
+    let train = Train::new(cars(1)).unwrap();
+    let eq = train.static_equilibrium(9.81).unwrap();
+    let opts = CouplingOptions {
+        speed: 11.0,
+        front_station: 8.0,
+        shear_centre_depth: 0.75,
+    };
+    let mut sys =
+        TrainOnRoute::new(train, route(1, 0.02, 0.0, Theory::Timoshenko, 3), &eq, opts).unwrap();
+    let n = sys.n_dof();
+    let q: Vec<f64> = (0..n)
+        .map(|i| 1e-4 * (((i * 37) % 17) as f64 / 8.0 - 1.0))
+        .collect();
+    let v: Vec<f64> = (0..n)
+        .map(|i| 1e-3 * (((i * 53) % 13) as f64 / 6.0 - 1.0))
+        .collect();
+    let t = 0.0;
+    let mut pattern = Vec::new();
+    sys.pattern(t, &mut pattern);
+    for (cm, cc, ck) in [(0.0, 0.0, 1.0), (0.0, 1.0, 0.0)] {
+        let mut lu = SparseLu::new(n, &pattern).unwrap();
+        {
+            let mut asm = lu.assembler();
+            sys.tangent(t, &q, &v, cm, cc, ck, &mut asm);
+        }
+        let mut largest = 0.0f64;
+        let mut worst = 0.0f64; // relative to each column's largest entry
+        let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..n {
+            let h = 1e-7;
+            let (mut qp, mut qm, mut vp, mut vm) = (q.clone(), q.clone(), v.clone(), v.clone());
+            if ck == 1.0 {
+                qp[j] += h;
+                qm[j] -= h;
+            } else {
+                vp[j] += h;
+                vm[j] -= h;
+            }
+            sys.force(t, &qp, &vp, &mut fp);
+            sys.force(t, &qm, &vm, &mut fm);
+            let column_max = (0..n).map(|i| lu.get(i, j).abs()).fold(1.0, f64::max);
+            for i in 0..n {
+                let fd = -(fp[i] - fm[i]) / (2.0 * h);
+                let kt = lu.get(i, j);
+                largest = largest.max(kt.abs());
+                worst = worst.max((fd - kt).abs() / column_max);
+            }
+        }
+        assert!(largest > 1e5);
+        assert!(
+            worst < 1e-6,
+            "cc={cc} ck={ck}: {worst:.3e} of the column maximum"
+        );
+    }
+}
