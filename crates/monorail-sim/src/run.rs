@@ -102,7 +102,11 @@ pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
             integ.step(&mut system)?;
         }
         let s = integ.state();
-        system.observe_contacts(s.t, &s.q, &s.v);
+        match integ {
+            // Zhai's last force evaluation was at this accepted state.
+            Integrator::Explicit(_) => system.commit_contacts(s.t),
+            Integrator::Implicit(_) => system.observe_contacts(s.t, &s.q, &s.v),
+        }
         if step % b.record_every != 0 {
             continue;
         }

@@ -193,7 +193,8 @@ impl TrainOnRoute {
     pub fn beam_offset(&self) -> usize {
         self.n_vehicle
     }
-    /// Radial force of every tire at the last [`TrainOnRoute::observe_contacts`] (N).
+    /// Radial force of every tire at the last force evaluation or
+    /// [`TrainOnRoute::observe_contacts`] (N).
     pub fn radial_forces(&self) -> &[f64] {
         &self.radial_forces
     }
@@ -208,6 +209,15 @@ impl TrainOnRoute {
             let radial = self.tire_state(i).0.max(0.0);
             self.radial_forces[i] = radial;
             self.monitor.observe(t, i, radial);
+        }
+    }
+
+    /// Record contact changes from the radial forces of the last force evaluation, which an
+    /// explicit integrator makes exactly at the accepted state `t`: the cheap form of
+    /// [`TrainOnRoute::observe_contacts`].
+    pub fn commit_contacts(&mut self, t: f64) {
+        for (i, &f) in self.radial_forces.iter().enumerate() {
+            self.monitor.observe(t, i, f);
         }
     }
     pub fn contact_monitor(&self) -> &ContactMonitor {
@@ -404,6 +414,7 @@ impl SecondOrderSystem for TrainOnRoute {
             let tire = self.tires[i];
             let len = self.map.len;
             let radial = raw.max(0.0);
+            self.radial_forces[i] = radial;
             // Force vector on the tire point: radial along n, creep only while in contact.
             let (side_force, moment, fx) = if radial > 0.0 {
                 (
