@@ -23,17 +23,7 @@ INTEGRATORS = ["zhai", "newmark", "generalized_alpha"]
 
 
 def section_with_damping(xi: float) -> Section:
-    s = chongqing_section()
-    return Section(
-        s.youngs_modulus,
-        s.shear_modulus,
-        s.density,
-        s.area,
-        s.inertia_vertical,
-        s.inertia_lateral,
-        s.torsion_constant,
-        damping_ratio=xi,
-    )
+    return Section.rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, xi)
 
 
 @pytest.mark.parametrize("integrator", INTEGRATORS)

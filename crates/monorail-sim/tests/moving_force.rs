@@ -1,27 +1,13 @@
 //! Moving constant force on a simply supported beam against Fryba's closed form
 //! (NUMERICS.md section 3, problem 2), for every integrator.
 
-use monorail_beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_beam::{Direction, Section, Span, Spectrum, Theory};
 use monorail_integrate::Method;
 use monorail_sim::moving_force;
 use std::f64::consts::PI;
 
 fn section(xi: f64) -> Section {
-    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.0).unwrap();
-    Section::new(
-        s.youngs_modulus,
-        s.shear_modulus,
-        s.density,
-        s.area,
-        s.inertia_vertical,
-        s.inertia_lateral,
-        s.torsion_constant,
-        SectionOptions {
-            damping_ratio: xi,
-            ..SectionOptions::default()
-        },
-    )
-    .unwrap()
+    Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, xi).unwrap()
 }
 
 /// Response from rest of `q'' + 2 xi w q' + w^2 q = p sin(W t)`, then free vibration after

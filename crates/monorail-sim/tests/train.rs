@@ -1,7 +1,7 @@
 //! The train on flexible spans (straight track): rest on rigid track, energy conservation
 //! without damping, contact loss, integrator agreement and dt convergence.
 
-use monorail_beam::{Route, Section, SectionOptions, Span, Theory};
+use monorail_beam::{Route, Section, Span, Theory};
 use monorail_contact::TireKind;
 use monorail_integrate::{Integrator, Method, SecondOrderSystem};
 use monorail_sim::{CouplingOptions, TrainOnRoute};
@@ -31,21 +31,7 @@ fn undamped(mut cars: Vec<CarParams>) -> Vec<CarParams> {
 }
 
 fn route(n_spans: usize, xi: f64, start: f64, theory: Theory, modes: usize) -> Route {
-    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.0).unwrap();
-    let s = Section::new(
-        s.youngs_modulus,
-        s.shear_modulus,
-        s.density,
-        s.area,
-        s.inertia_vertical,
-        s.inertia_lateral,
-        s.torsion_constant,
-        SectionOptions {
-            damping_ratio: xi,
-            ..SectionOptions::default()
-        },
-    )
-    .unwrap();
+    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, xi).unwrap();
     let spans = (0..n_spans)
         .map(|_| Span::new(22.0, s, theory, modes).unwrap())
         .collect();

@@ -4,6 +4,16 @@
 use monorail_contact::TireKind;
 use monorail_vehicle::{LoadCase, Train, TrainPreset, rigid_track_modes};
 
+/// Sum of the running tires' static forces (N).
+fn running_load(t: &Train, eq: &monorail_vehicle::StaticEquilibrium) -> f64 {
+    t.tires()
+        .iter()
+        .zip(&eq.tire_forces)
+        .filter(|(tire, _)| tire.kind == TireKind::Running)
+        .map(|(_, f)| f)
+        .sum()
+}
+
 fn train(load: LoadCase) -> Train {
     Train::new(
         TrainPreset::embedded("chongqing-line2")
@@ -20,13 +30,7 @@ fn running_tire_loads_sum_to_the_weight_and_side_wheels_hold_their_preloads() {
         let t = train(load);
         let eq = t.static_equilibrium(9.81).unwrap();
         let weight: f64 = t.bodies().iter().map(|b| b.inertia.mass * 9.81).sum();
-        let running: f64 = t
-            .tires()
-            .iter()
-            .zip(&eq.tire_forces)
-            .filter(|(tire, _)| tire.kind == TireKind::Running)
-            .map(|(_, f)| f)
-            .sum();
+        let running = running_load(&t, &eq);
         // Equilibrium of vertical forces: exact up to the linear solve's rounding.
         assert!(
             (running / weight - 1.0).abs() < 1e-10,
@@ -207,13 +211,7 @@ fn running_tire_preloads_enter_the_equilibrium_and_loads_still_sum_to_the_weight
     let t = Train::new(cars).unwrap();
     let eq = t.static_equilibrium(9.81).unwrap();
     let weight: f64 = t.bodies().iter().map(|b| b.inertia.mass * 9.81).sum();
-    let running: f64 = t
-        .tires()
-        .iter()
-        .zip(&eq.tire_forces)
-        .filter(|(tire, _)| tire.kind == TireKind::Running)
-        .map(|(_, f)| f)
-        .sum();
+    let running = running_load(&t, &eq);
     assert!(
         (running / weight - 1.0).abs() < 1e-10,
         "{running} vs {weight}"
