@@ -1,0 +1,364 @@
+//! The horizontal alignment: tangents, clothoid transitions and circular arcs, with cant.
+//!
+//! A clothoid takes its end curvatures and cants from its neighbours, so a transition is
+//! continuous by construction; a direct junction of elements with different curvature (a
+//! tangent straight into an arc) is an error naming the station unless explicitly allowed.
+//! Beyond both ends the alignment continues as a tangent along its end heading.
+
+use std::collections::BTreeMap;
+
+use crate::error::{TrackError, positive};
+
+/// An element of the horizontal alignment, as the user specifies it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Element {
+    /// Straight, no cant.
+    Tangent { length: f64 },
+    /// Transition: curvature linear in s between its neighbours' curvatures, cant ramped
+    /// between their cants.
+    Clothoid { length: f64 },
+    /// Circular arc of signed radius (> 0 left-hand) with constant cant (rad, < 0 on a
+    /// left-hand curve: outer rail raised).
+    Arc { length: f64, radius: f64, cant: f64 },
+}
+
+/// How cant changes along a transition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CantRamp {
+    /// Linear in s (kinks in the cant rate at both ends).
+    #[default]
+    Linear,
+    /// Half-cosine in s: zero cant rate at both ends.
+    Smooth,
+}
+
+/// A point of the plan: position (m) and heading (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanPoint {
+    pub x: f64,
+    pub y: f64,
+    pub heading: f64,
+}
+
+/// A resolved element: stations, end curvatures and cants, start pose.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    s0: f64,
+    length: f64,
+    kappa0: f64,
+    kappa1: f64,
+    cant0: f64,
+    cant1: f64,
+    ramp: bool,
+    start: PlanPoint,
+}
+
+/// The horizontal alignment from station `start`.
+#[derive(Debug, Clone)]
+pub struct HorizontalAlignment {
+    segments: Vec<Segment>,
+    cant_ramp: CantRamp,
+    points: BTreeMap<String, f64>,
+    end: PlanPoint,
+}
+
+// Gauss-Legendre, 8 points on [-1, 1].
+const GL_X: [f64; 8] = [
+    -0.960_289_856_497_536_3,
+    -0.796_666_477_413_626_7,
+    -0.525_532_409_916_329,
+    -0.183_434_642_495_649_8,
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+const GL_W: [f64; 8] = [
+    0.101_228_536_290_376_26,
+    0.222_381_034_453_374_47,
+    0.313_706_645_877_887_3,
+    0.362_683_783_378_362,
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_47,
+    0.101_228_536_290_376_26,
+];
+
+impl Segment {
+    #[inline]
+    fn curvature(&self, u: f64) -> f64 {
+        self.kappa0 + (self.kappa1 - self.kappa0) * u / self.length
+    }
+
+    #[inline]
+    fn heading(&self, u: f64) -> f64 {
+        self.start.heading
+            + self.kappa0 * u
+            + 0.5 * (self.kappa1 - self.kappa0) * u * u / self.length
+    }
+
+    /// Position at local coordinate `u` by composite Gauss-Legendre on `(cos, sin)(theta)`.
+    /// The heading is a quadratic in u; over sub-intervals of at most 2 m its change is at most
+    /// 0.02 rad on a 100 m radius, and the 8-point rule is exact to round-off there.
+    fn point(&self, u: f64) -> PlanPoint {
+        let n = ((u / 2.0).ceil() as usize).max(1);
+        let h = u / n as f64;
+        let (mut x, mut y) = (self.start.x, self.start.y);
+        for k in 0..n {
+            let a = k as f64 * h;
+            for (xi, wi) in GL_X.iter().zip(&GL_W) {
+                let th = self.heading(a + 0.5 * h * (1.0 + xi));
+                x += 0.5 * h * wi * th.cos();
+                y += 0.5 * h * wi * th.sin();
+            }
+        }
+        PlanPoint {
+            x,
+            y,
+            heading: self.heading(u),
+        }
+    }
+
+    #[inline]
+    fn cant(&self, u: f64, ramp: CantRamp) -> f64 {
+        if !self.ramp {
+            return self.cant0;
+        }
+        let f = u / self.length;
+        let w = match ramp {
+            CantRamp::Linear => f,
+            CantRamp::Smooth => 0.5 * (1.0 - (std::f64::consts::PI * f).cos()),
+        };
+        self.cant0 + (self.cant1 - self.cant0) * w
+    }
+}
+
+impl HorizontalAlignment {
+    /// Build from `elements` starting at station `start` at the origin, heading 0.
+    /// `allow_curvature_jumps` permits direct junctions of different curvature.
+    pub fn new(
+        start: f64,
+        elements: &[Element],
+        cant_ramp: CantRamp,
+        allow_curvature_jumps: bool,
+    ) -> Result<Self, TrackError> {
+        if !start.is_finite() {
+            return Err(TrackError::invalid("alignment.start", "finite", start));
+        }
+        if elements.is_empty() {
+            return Err(TrackError::invalid(
+                "alignment.elements",
+                "at least one element",
+                0,
+            ));
+        }
+        // End curvature and cant of each element as seen by a neighbouring clothoid.
+        let ends = |e: &Element| -> (f64, f64) {
+            match *e {
+                Element::Tangent { .. } => (0.0, 0.0),
+                Element::Arc { radius, cant, .. } => (1.0 / radius, cant),
+                Element::Clothoid { .. } => (f64::NAN, f64::NAN),
+            }
+        };
+        let mut segments = Vec::with_capacity(elements.len());
+        let mut points = BTreeMap::new();
+        let mut pose = PlanPoint {
+            x: 0.0,
+            y: 0.0,
+            heading: 0.0,
+        };
+        let mut s = start;
+        let (mut n_in, mut n_out) = (0, 0);
+        for (i, e) in elements.iter().enumerate() {
+            let field = format!("alignment.elements[{i}]");
+            let (length, k0, k1, c0, c1, ramp) = match *e {
+                Element::Tangent { length } => (
+                    positive(&format!("{field}.length"), length)?,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    false,
+                ),
+                Element::Arc {
+                    length,
+                    radius,
+                    cant,
+                } => {
+                    let length = positive(&format!("{field}.length"), length)?;
+                    if !(radius.is_finite() && radius.abs() >= 1.0) {
+                        return Err(TrackError::invalid(
+                            &format!("{field}.radius"),
+                            "finite with |radius| >= 1 m (> 0 left, < 0 right)",
+                            radius,
+                        ));
+                    }
+                    if !(cant.is_finite() && cant.abs() <= 0.2) {
+                        return Err(TrackError::invalid(
+                            &format!("{field}.cant"),
+                            "finite with |cant| <= 0.2 rad",
+                            cant,
+                        ));
+                    }
+                    (length, 1.0 / radius, 1.0 / radius, cant, cant, false)
+                }
+                Element::Clothoid { length } => {
+                    let length = positive(&format!("{field}.length"), length)?;
+                    let before = if i == 0 {
+                        (0.0, 0.0)
+                    } else {
+                        ends(&elements[i - 1])
+                    };
+                    let after = elements.get(i + 1).map_or((0.0, 0.0), ends);
+                    if before.0.is_nan() || after.0.is_nan() {
+                        return Err(TrackError::invalid(
+                            &field,
+                            "a clothoid between two non-clothoid elements",
+                            "two adjacent clothoids",
+                        ));
+                    }
+                    if before.0 == 0.0 && after.0 != 0.0 {
+                        n_in += 1;
+                        let tag = if n_in == 1 {
+                            String::new()
+                        } else {
+                            n_in.to_string()
+                        };
+                        points.insert(format!("ZH{tag}"), s);
+                        points.insert(format!("HY{tag}"), s + length);
+                    } else if before.0 != 0.0 && after.0 == 0.0 {
+                        n_out += 1;
+                        let tag = if n_out == 1 {
+                            String::new()
+                        } else {
+                            n_out.to_string()
+                        };
+                        points.insert(format!("YH{tag}"), s);
+                        points.insert(format!("HZ{tag}"), s + length);
+                    }
+                    (length, before.0, after.0, before.1, after.1, true)
+                }
+            };
+            if let Some(prev) = segments.last() {
+                let prev: &Segment = prev;
+                let jump = (prev.kappa1 - k0).abs();
+                if jump > 1e-12 && !allow_curvature_jumps {
+                    return Err(TrackError::invalid(
+                        &field,
+                        &format!(
+                            "continuous in curvature at station {s} m (insert a clothoid, or allow \
+                             curvature jumps explicitly)"
+                        ),
+                        format!("a jump of {jump:.6} 1/m"),
+                    ));
+                }
+            } else if k0.abs() > 1e-12 && !allow_curvature_jumps {
+                return Err(TrackError::invalid(
+                    &field,
+                    &format!("continuous in curvature at station {s} m (the line starts straight)"),
+                    format!("a jump of {k0:.6} 1/m"),
+                ));
+            }
+            let seg = Segment {
+                s0: s,
+                length,
+                kappa0: k0,
+                kappa1: k1,
+                cant0: c0,
+                cant1: c1,
+                ramp,
+                start: pose,
+            };
+            pose = seg.point(length);
+            s += length;
+            segments.push(seg);
+        }
+        let last = segments.last().expect("at least one element");
+        if last.kappa1.abs() > 1e-12 && !allow_curvature_jumps {
+            return Err(TrackError::invalid(
+                &format!("alignment.elements[{}]", elements.len() - 1),
+                &format!("continuous in curvature at station {s} m (the line ends straight)"),
+                format!("a jump of {:.6} 1/m", last.kappa1),
+            ));
+        }
+        Ok(Self {
+            segments,
+            cant_ramp,
+            points,
+            end: pose,
+        })
+    }
+
+    /// Station of the first element's start and of the last element's end (m).
+    pub fn range(&self) -> (f64, f64) {
+        let last = self.segments.last().expect("non-empty");
+        (self.segments[0].s0, last.s0 + last.length)
+    }
+
+    /// Named stations: ZH, HY, YH, HZ (numbered from the second curve on: ZH2, ...).
+    pub fn points(&self) -> &BTreeMap<String, f64> {
+        &self.points
+    }
+
+    fn locate(&self, s: f64) -> Option<(&Segment, f64)> {
+        let (a, b) = self.range();
+        if s < a || s > b {
+            return None;
+        }
+        let i = self
+            .segments
+            .partition_point(|g| g.s0 <= s)
+            .saturating_sub(1);
+        let g = &self.segments[i];
+        Some((g, (s - g.s0).min(g.length)))
+    }
+
+    /// Curvature (1/m) at station `s`; 0 beyond the ends.
+    pub fn curvature(&self, s: f64) -> f64 {
+        self.locate(s).map_or(0.0, |(g, u)| g.curvature(u))
+    }
+
+    /// d(curvature)/ds (1/m^2) at `s`.
+    pub fn curvature_rate(&self, s: f64) -> f64 {
+        self.locate(s)
+            .map_or(0.0, |(g, _)| (g.kappa1 - g.kappa0) / g.length)
+    }
+
+    /// Cant (rad) at `s`; 0 beyond the ends.
+    pub fn cant(&self, s: f64) -> f64 {
+        self.locate(s)
+            .map_or(0.0, |(g, u)| g.cant(u, self.cant_ramp))
+    }
+
+    /// Position and heading at `s` (beyond the ends: the tangent continuation).
+    pub fn point(&self, s: f64) -> PlanPoint {
+        let (a, b) = self.range();
+        let straight = |p: PlanPoint, d: f64| PlanPoint {
+            x: p.x + d * p.heading.cos(),
+            y: p.y + d * p.heading.sin(),
+            heading: p.heading,
+        };
+        if s < a {
+            return straight(self.segments[0].start, s - a);
+        }
+        if s > b {
+            return straight(self.end, s - b);
+        }
+        let (g, u) = self.locate(s).expect("inside the range");
+        g.point(u)
+    }
+
+    /// Where the point at station `s_b` lies in the frame of station `s_a` (m): along the
+    /// tangent at `s_a` (chord) and to its left (versine-type offset), and the heading of
+    /// `s_b` relative to `s_a` (rad).
+    pub fn relative(&self, s_a: f64, s_b: f64) -> (f64, f64, f64) {
+        let (pa, pb) = (self.point(s_a), self.point(s_b));
+        let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
+        let (sn, cs) = pa.heading.sin_cos();
+        (
+            cs * dx + sn * dy,
+            -sn * dx + cs * dy,
+            pb.heading - pa.heading,
+        )
+    }
+}

@@ -1,0 +1,18 @@
+//! Track geometry of a straddle monorail line: the horizontal alignment (tangents, clothoid
+//! transitions, circular arcs) with its cant, the vertical profile (grades joined by parabolic
+//! vertical curves), named stations (ZH, HY, YH, HZ, slope-changing points) and the compound
+//! placement the paper studies.
+//!
+//! Frames (MODEL.md section 1): arc length `s` along the design centreline of the running
+//! surface; plan coordinates `(X, Y)` with heading `theta` measured anticlockwise from X;
+//! curvature `kappa > 0` for a left-hand curve; cant `phi_t < 0` on a left-hand curve (outer,
+//! right side raised); elevation `z` up; grade `dz/ds` (small). Derivations:
+//! `docs/alignment.md`.
+
+pub mod error;
+pub mod horizontal;
+pub mod vertical;
+
+pub use error::TrackError;
+pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint};
+pub use vertical::{SlopeChange, VerticalProfile};
