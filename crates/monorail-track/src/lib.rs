@@ -11,8 +11,10 @@
 
 pub mod error;
 pub mod horizontal;
+pub mod irregularity;
 pub mod vertical;
 
 pub use error::TrackError;
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint};
+pub use irregularity::{Profile, Psd, Synthesis, synthesize};
 pub use vertical::{SlopeChange, VerticalProfile};

@@ -1,0 +1,321 @@
+//! Beam-surface irregularities: one-sided power spectral densities and seeded synthesis of
+//! stationary random profiles by harmonic superposition.
+//!
+//! Convention (stated once, used everywhere): `Omega` in rad/m, one-sided PSD `G(Omega)` in
+//! m^2/(rad/m), so that `Var r = int G dOmega` over the band. The paper's Table 1 spectra
+//! `gamma / (Omega^n + beta^n)` are read in cm^2/(rad/m) (PARAMETERS.md) and converted by
+//! 1e-4 m^2/cm^2.
+//!
+//! Synthesis (NUMERICS.md section 4): `N` harmonics at `Omega_k = Omega_l + (k - 1/2) dOmega`
+//! (optionally jittered within their bin so the profile does not repeat), phases uniform in
+//! `[0, 2 pi)` from a ChaCha8 generator seeded by the user, amplitudes `sqrt(2 G(Omega_k) dOmega)`:
+//! `r(x) = sum_k A_k cos(Omega_k x + phi_k)`, `Var r = sum_k A_k^2 / 2` exactly over a period.
+
+use rand_chacha::ChaCha8Rng;
+use rand_core::{Rng, SeedableRng};
+
+use crate::error::{TrackError, positive};
+
+/// A one-sided PSD with its band.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Psd {
+    /// `scale * gamma / (Omega^n + beta^n)` (paper Table 1; `scale` converts to SI).
+    Rational {
+        gamma: f64,
+        beta: f64,
+        n: f64,
+        scale: f64,
+        band: (f64, f64),
+    },
+    /// US FRA track-geometry spectrum `scale * k A Omega_c^2 / (Omega^2 (Omega^2 + Omega_c^2))`.
+    Fra {
+        a: f64,
+        omega_c: f64,
+        k: f64,
+        scale: f64,
+        band: (f64, f64),
+    },
+    /// A user table `(Omega, G)` in SI, interpolated log-log; the band is the table's range.
+    Table { omega: Vec<f64>, psd: Vec<f64> },
+}
+
+/// Wavelengths 0.5-100 m as a band in rad/m.
+pub const DEFAULT_BAND: (f64, f64) = (
+    2.0 * std::f64::consts::PI / 100.0,
+    2.0 * std::f64::consts::PI / 0.5,
+);
+
+impl Psd {
+    /// A named preset: `"running"`, `"guide"`, `"stabilizing"` (paper Table 1, cm^2/(rad/m),
+    /// wavelengths 0.5-100 m), `"fra6-vertical"`, `"fra6-lateral"` (FRA class 6, k = 0.25).
+    pub fn preset(name: &str) -> Result<Self, TrackError> {
+        let cm2 = 1e-4;
+        let table1 = |gamma, beta, n| Psd::Rational {
+            gamma,
+            beta,
+            n,
+            scale: cm2,
+            band: DEFAULT_BAND,
+        };
+        Ok(match name {
+            "running" => table1(0.0005, 0.35, 3.00),
+            "guide" => table1(0.0006, 0.50, 2.80),
+            "stabilizing" => table1(0.0006, 0.50, 2.60),
+            // FRA class 6: A_v = A_a = 0.0339 cm^2 rad/m, Omega_c = 0.8245 rad/m.
+            "fra6-vertical" | "fra6-lateral" => Psd::Fra {
+                a: 0.0339,
+                omega_c: 0.8245,
+                k: 0.25,
+                scale: cm2,
+                band: DEFAULT_BAND,
+            },
+            other => {
+                return Err(TrackError::invalid(
+                    "psd",
+                    "one of \"running\", \"guide\", \"stabilizing\", \"fra6-vertical\", \"fra6-lateral\"",
+                    format!("{other:?}"),
+                ));
+            }
+        })
+    }
+
+    /// A user table, validated: at least 2 points, Omega strictly increasing and > 0, G > 0.
+    pub fn table(omega: Vec<f64>, psd: Vec<f64>) -> Result<Self, TrackError> {
+        if omega.len() < 2 || omega.len() != psd.len() {
+            return Err(TrackError::invalid(
+                "psd.table",
+                "two equal-length columns of at least 2 rows",
+                format!("{} and {} values", omega.len(), psd.len()),
+            ));
+        }
+        for (i, w) in omega.windows(2).enumerate() {
+            if !(w[0] > 0.0 && w[1] > w[0] && w[1].is_finite()) {
+                return Err(TrackError::invalid(
+                    &format!("psd.table.omega[{}]", i + 1),
+                    "finite, > 0 and strictly increasing (rad/m)",
+                    w[1],
+                ));
+            }
+        }
+        for (i, g) in psd.iter().enumerate() {
+            positive(&format!("psd.table.psd[{i}]"), *g)?;
+        }
+        Ok(Psd::Table { omega, psd })
+    }
+
+    /// The band `(Omega_l, Omega_u)` (rad/m).
+    pub fn band(&self) -> (f64, f64) {
+        match self {
+            Psd::Rational { band, .. } | Psd::Fra { band, .. } => *band,
+            Psd::Table { omega, .. } => (omega[0], omega[omega.len() - 1]),
+        }
+    }
+
+    /// `G(Omega)` in m^2/(rad/m); 0 outside the band.
+    pub fn eval(&self, omega: f64) -> f64 {
+        let (lo, hi) = self.band();
+        if !(omega >= lo && omega <= hi) {
+            return 0.0;
+        }
+        match self {
+            Psd::Rational {
+                gamma,
+                beta,
+                n,
+                scale,
+                ..
+            } => scale * gamma / (omega.powf(*n) + beta.powf(*n)),
+            Psd::Fra {
+                a,
+                omega_c,
+                k,
+                scale,
+                ..
+            } => {
+                scale * k * a * omega_c * omega_c
+                    / (omega * omega * (omega * omega + omega_c * omega_c))
+            }
+            Psd::Table { omega: w, psd } => {
+                let i = w.partition_point(|&x| x <= omega).clamp(1, w.len() - 1);
+                let t = (omega.ln() - w[i - 1].ln()) / (w[i].ln() - w[i - 1].ln());
+                (psd[i - 1].ln() + t * (psd[i].ln() - psd[i - 1].ln())).exp()
+            }
+        }
+    }
+}
+
+/// A synthesized profile on a uniform grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Station of sample 0 and the grid step (m).
+    pub start: f64,
+    pub dx: f64,
+    /// Samples (m).
+    pub values: Vec<f64>,
+    /// Harmonic frequencies (rad/m) and amplitudes (m) used.
+    pub omega: Vec<f64>,
+    pub amplitude: Vec<f64>,
+}
+
+impl Profile {
+    /// The sum of the harmonics' variances `sum A_k^2 / 2` (m^2).
+    pub fn discrete_variance(&self) -> f64 {
+        self.amplitude.iter().map(|a| 0.5 * a * a).sum()
+    }
+
+    /// Value at station `s` by linear interpolation (0 outside the grid).
+    #[inline]
+    pub fn at(&self, s: f64) -> f64 {
+        let u = (s - self.start) / self.dx;
+        if !(u >= 0.0) {
+            return 0.0;
+        }
+        let i = u as usize;
+        if i + 1 >= self.values.len() {
+            return 0.0;
+        }
+        let f = u - i as f64;
+        self.values[i] * (1.0 - f) + self.values[i + 1] * f
+    }
+}
+
+/// Synthesis settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Synthesis {
+    /// Number of harmonics.
+    pub harmonics: usize,
+    /// Jitter each frequency uniformly within its bin (no periodicity).
+    pub jitter: bool,
+    /// Multiply the profile by this factor (>= 0).
+    pub scale: f64,
+}
+
+impl Default for Synthesis {
+    fn default() -> Self {
+        Self {
+            harmonics: 2000,
+            jitter: true,
+            scale: 1.0,
+        }
+    }
+}
+
+#[inline]
+fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+    // 53 random bits -> [0, 1)
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Synthesize a profile of `length` (m) from station `start` on a grid `dx` (m) from `psd`,
+/// reproducibly from `seed`: the same inputs give bitwise the same profile on any machine.
+pub fn synthesize(
+    psd: &Psd,
+    start: f64,
+    length: f64,
+    dx: f64,
+    seed: u64,
+    settings: Synthesis,
+) -> Result<Profile, TrackError> {
+    let length = positive("length", length)?;
+    let dx = positive("dx", dx)?;
+    let (lo, hi) = psd.band();
+    if dx > std::f64::consts::PI / hi {
+        return Err(TrackError::invalid(
+            "dx",
+            &format!(
+                "<= pi / Omega_u = {} m (the band's shortest wavelength needs two samples)",
+                std::f64::consts::PI / hi
+            ),
+            dx,
+        ));
+    }
+    if settings.harmonics == 0 || settings.harmonics > 1_000_000 {
+        return Err(TrackError::invalid(
+            "harmonics",
+            "in [1, 1000000]",
+            settings.harmonics,
+        ));
+    }
+    if !(settings.scale.is_finite() && settings.scale >= 0.0) {
+        return Err(TrackError::invalid(
+            "scale",
+            "finite and >= 0",
+            settings.scale,
+        ));
+    }
+    let n_samples = (length / dx).ceil() as usize + 1;
+    if n_samples > 50_000_000 {
+        return Err(TrackError::invalid(
+            "dx",
+            "large enough for at most 5e7 samples",
+            dx,
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let d_omega = (hi - lo) / settings.harmonics as f64;
+    let mut omega = Vec::with_capacity(settings.harmonics);
+    let mut amplitude = Vec::with_capacity(settings.harmonics);
+    let mut phase = Vec::with_capacity(settings.harmonics);
+    for k in 0..settings.harmonics {
+        let offset = if settings.jitter {
+            uniform(&mut rng)
+        } else {
+            0.5
+        };
+        let w = lo + (k as f64 + offset) * d_omega;
+        omega.push(w);
+        amplitude.push(settings.scale * (2.0 * psd.eval(w) * d_omega).sqrt());
+        phase.push(2.0 * std::f64::consts::PI * uniform(&mut rng));
+    }
+    // Each harmonic by the angle-addition recurrence along the grid (one sin/cos per harmonic).
+    let mut values = vec![0.0; n_samples];
+    for k in 0..omega.len() {
+        let (a, w) = (amplitude[k], omega[k]);
+        let (ds, dc) = (w * dx).sin_cos();
+        let (mut s, mut c) = (w * start + phase[k]).sin_cos();
+        for (j, v) in values.iter_mut().enumerate() {
+            *v += a * c;
+            let c_next = c * dc - s * ds;
+            s = s * dc + c * ds;
+            c = c_next;
+            // Re-anchor every 4096 samples so rounding cannot accumulate.
+            if j % 4096 == 4095 {
+                let (s2, c2) = (w * (start + (j + 1) as f64 * dx) + phase[k]).sin_cos();
+                s = s2;
+                c = c2;
+            }
+        }
+    }
+    Ok(Profile {
+        start,
+        dx,
+        values,
+        omega,
+        amplitude,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table1_presets_give_the_rms_stated_in_parameters_md() {
+        // PARAMETERS.md: running-surface RMS about 0.65 mm, guide/stabilizing about 0.47 mm
+        // over 0.5-100 m (cm^2 reading), quoted to two digits: within 5 % (computed 0.648,
+        // 0.483, 0.460 mm). Integral by the midpoint rule on 2e5 bins (1e-6 relative).
+        for (name, rms) in [
+            ("running", 0.65e-3),
+            ("guide", 0.47e-3),
+            ("stabilizing", 0.47e-3),
+        ] {
+            let p = Psd::preset(name).unwrap();
+            let (lo, hi) = p.band();
+            let n = 200_000;
+            let h = (hi - lo) / n as f64;
+            let var: f64 = (0..n).map(|k| p.eval(lo + (k as f64 + 0.5) * h) * h).sum();
+            let got = var.sqrt();
+            assert!((got / rms - 1.0).abs() < 0.05, "{name}: {got}");
+        }
+    }
+}
