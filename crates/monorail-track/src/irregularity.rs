@@ -167,7 +167,7 @@ impl Profile {
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
         let u = (s - self.start) / self.dx;
-        if !(u >= 0.0) {
+        if u.is_nan() || u < 0.0 {
             return 0.0;
         }
         let i = u as usize;
