@@ -9,11 +9,13 @@
 //! right side raised); elevation `z` up; grade `dz/ds` (small). Derivations:
 //! `docs/alignment.md`.
 
+pub mod compound;
 pub mod error;
 pub mod horizontal;
 pub mod irregularity;
 pub mod vertical;
 
+pub use compound::{CompoundSpec, balance_cant, compound};
 pub use error::TrackError;
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint};
 pub use irregularity::{Profile, Psd, Synthesis, synthesize};

@@ -1,0 +1,148 @@
+//! The compound alignment the paper studies (Section 3.4): a curve of radius R with clothoid
+//! transitions, and a slope-changing point at distance D from the straight-slowing point ZH
+//! (paper's sign: D < 0 when the slope-changing point lies after ZH).
+
+use crate::error::{TrackError, positive};
+use crate::horizontal::{CantRamp, Element, HorizontalAlignment};
+use crate::vertical::{SlopeChange, VerticalProfile};
+
+/// Largest superelevation of the balance-cant default: tan(cant) <= 12 % (PARAMETERS.md).
+pub const MAX_SUPERELEVATION: f64 = 0.12;
+
+/// A compound curve-and-grade alignment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompoundSpec {
+    /// Signed radius (m): > 0 left-hand, < 0 right-hand.
+    pub radius: f64,
+    /// Length of each clothoid transition (m).
+    pub transition_length: f64,
+    /// Length of the circular arc (m).
+    pub arc_length: f64,
+    /// Tangent before ZH and after HZ (m).
+    pub lead_tangent: f64,
+    pub exit_tangent: f64,
+    /// Grades before and after the slope-changing point (-).
+    pub grade_before: f64,
+    pub grade_after: f64,
+    /// D: station of ZH minus station of the slope-changing point (m).
+    pub offset_d: f64,
+    /// Vertical-curve radius (m); `None`: a sharp slope change (must be allowed).
+    pub vertical_radius: Option<f64>,
+    pub allow_sharp: bool,
+    /// Cant on the arc (rad); `None`: balance at `design_speed`, capped at 12 %.
+    pub cant: Option<f64>,
+    /// Design speed for the balance cant (m/s).
+    pub design_speed: f64,
+    pub cant_ramp: CantRamp,
+    pub gravity: f64,
+}
+
+/// The balance cant `-atan(v^2 kappa / g)` capped at `atan(0.12)` in magnitude.
+pub fn balance_cant(speed: f64, curvature: f64, gravity: f64) -> f64 {
+    let tan = (speed * speed * curvature / gravity).clamp(-MAX_SUPERELEVATION, MAX_SUPERELEVATION);
+    -tan.atan()
+}
+
+/// Build the plan and profile of a compound spec, from station 0 at the lead tangent's start.
+pub fn compound(spec: &CompoundSpec) -> Result<(HorizontalAlignment, VerticalProfile), TrackError> {
+    let t = positive("alignment.transition_length", spec.transition_length)?;
+    let arc = positive("alignment.arc_length", spec.arc_length)?;
+    let lead = positive("alignment.lead_tangent", spec.lead_tangent)?;
+    let exit = positive("alignment.exit_tangent", spec.exit_tangent)?;
+    if !(spec.radius.is_finite() && spec.radius.abs() >= 10.0) {
+        return Err(TrackError::invalid(
+            "alignment.radius",
+            "finite with |radius| >= 10 m (> 0 left, < 0 right)",
+            spec.radius,
+        ));
+    }
+    if !spec.offset_d.is_finite() {
+        return Err(TrackError::invalid(
+            "alignment.offset_d",
+            "finite (m)",
+            spec.offset_d,
+        ));
+    }
+    let cant = match spec.cant {
+        Some(c) => c,
+        None => balance_cant(
+            positive("alignment.design_speed", spec.design_speed)?,
+            1.0 / spec.radius,
+            spec.gravity,
+        ),
+    };
+    let plan = HorizontalAlignment::new(
+        0.0,
+        &[
+            Element::Tangent { length: lead },
+            Element::Clothoid { length: t },
+            Element::Arc {
+                length: arc,
+                radius: spec.radius,
+                cant,
+            },
+            Element::Clothoid { length: t },
+            Element::Tangent { length: exit },
+        ],
+        spec.cant_ramp,
+        false,
+    )?;
+    let zh = plan.points()["ZH"];
+    let profile = VerticalProfile::new(
+        0.0,
+        0.0,
+        spec.grade_before,
+        &[SlopeChange {
+            station: zh - spec.offset_d,
+            grade_after: spec.grade_after,
+            radius: spec.vertical_radius,
+        }],
+        spec.allow_sharp,
+    )?;
+    Ok((plan, profile))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(d: f64) -> CompoundSpec {
+        CompoundSpec {
+            radius: 100.0,
+            transition_length: 30.0,
+            arc_length: 40.0,
+            lead_tangent: 60.0,
+            exit_tangent: 60.0,
+            grade_before: 0.0,
+            grade_after: 0.06,
+            offset_d: d,
+            vertical_radius: Some(1000.0),
+            allow_sharp: false,
+            cant: None,
+            design_speed: 40.0 / 3.6,
+            cant_ramp: CantRamp::Linear,
+            gravity: 9.81,
+        }
+    }
+
+    #[test]
+    fn slope_changing_point_sits_at_minus_d_from_zh_with_the_papers_sign() {
+        for d in [-15.0, 0.0, 20.0] {
+            let (plan, profile) = compound(&spec(d)).unwrap();
+            let zh = plan.points()["ZH"];
+            assert_eq!(profile.points()["SCP"], zh - d); // D < 0: after ZH
+        }
+    }
+
+    #[test]
+    fn balance_cant_is_capped_at_12_percent() {
+        // 40 km/h on R = 100 m: v^2 / (g R) = 0.126 > 0.12, so the cap applies.
+        let (plan, _) = compound(&spec(0.0)).unwrap();
+        let hy = plan.points()["HY"];
+        assert!((plan.cant(hy + 1.0) + 0.12f64.atan()).abs() < 1e-15);
+        // At 30 km/h the balance value is below the cap: v^2 kappa + g tan(phi) = 0.
+        let v: f64 = 30.0 / 3.6;
+        let c = balance_cant(v, 0.01, 9.81);
+        assert!((v * v * 0.01 + 9.81 * c.tan()).abs() < 1e-12);
+    }
+}
