@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from monorail import _native, beam, verification
+from monorail import _native, beam, track, verification
 from monorail._native import SimulationError, __version__
 from monorail.results import ContactEvent, Result
 from monorail.scenario import Scenario
@@ -29,6 +29,7 @@ __all__ = [
     "preset_text",
     "presets",
     "simulate",
+    "track",
     "vehicle_modes",
     "verification",
 ]

@@ -469,6 +469,191 @@ fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
+fn track_err(e: monorail_track::TrackError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A one-sided PSD of a beam-surface irregularity, SI: m^2/(rad/m) over Omega in rad/m.
+#[pyclass(frozen, skip_from_py_object, name = "Psd", module = "monorail._native")]
+#[derive(Clone)]
+struct PyPsd {
+    inner: monorail_track::Psd,
+    name: String,
+}
+
+#[pymethods]
+impl PyPsd {
+    /// A preset by name.
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        Ok(Self {
+            inner: monorail_track::Psd::preset(name).map_err(track_err)?,
+            name: name.to_owned(),
+        })
+    }
+
+    /// A user table (Omega in rad/m, G in m^2/(rad/m)), interpolated log-log.
+    #[staticmethod]
+    fn table(omega: Vec<f64>, psd: Vec<f64>) -> PyResult<Self> {
+        Ok(Self {
+            inner: monorail_track::Psd::table(omega, psd).map_err(track_err)?,
+            name: "table".into(),
+        })
+    }
+
+    /// The band (Omega_l, Omega_u) in rad/m.
+    #[getter]
+    fn band(&self) -> (f64, f64) {
+        self.inner.band()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    /// G(Omega) for an array of Omega (rad/m); 0 outside the band.
+    fn evaluate<'py>(&self, py: Python<'py>, omega: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        omega
+            .iter()
+            .map(|&w| self.inner.eval(w))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+
+    fn __repr__(&self) -> String {
+        let (lo, hi) = self.inner.band();
+        format!("Psd({:?}, band=({lo:.4}, {hi:.4}) rad/m)", self.name)
+    }
+}
+
+/// Synthesize a profile; returns (s, r) in metres.
+#[pyfunction]
+#[pyo3(signature = (psd, length, dx, seed, harmonics=2000, jitter=true, scale=1.0))]
+#[allow(clippy::too_many_arguments)]
+fn irregularity<'py>(
+    py: Python<'py>,
+    psd: PyRef<'py, PyPsd>,
+    length: f64,
+    dx: f64,
+    seed: u64,
+    harmonics: i64,
+    jitter: bool,
+    scale: f64,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let p = psd.inner.clone();
+    let settings = monorail_track::Synthesis {
+        harmonics: usize::try_from(harmonics).unwrap_or(0),
+        jitter,
+        scale,
+    };
+    let prof = py
+        .detach(move || monorail_track::synthesize(&p, 0.0, length, dx, seed, settings))
+        .map_err(track_err)?;
+    let s: Vec<f64> = (0..prof.values.len())
+        .map(|i| prof.start + i as f64 * prof.dx)
+        .collect();
+    Ok((s.into_pyarray(py), prof.values.into_pyarray(py)))
+}
+
+/// A spatial alignment: plan (curvature, cant) and profile (elevation, grade).
+#[pyclass(frozen, name = "Alignment", module = "monorail._native")]
+struct PyAlignment {
+    plan: monorail_track::HorizontalAlignment,
+    profile: monorail_track::VerticalProfile,
+}
+
+#[pymethods]
+impl PyAlignment {
+    /// The paper's compound case (see monorail.track.Alignment.compound).
+    #[staticmethod]
+    #[pyo3(signature = (radius, transition_length, arc_length, lead_tangent, exit_tangent,
+        grade_before, grade_after, offset_d, vertical_radius, allow_sharp, cant, design_speed,
+        smooth_cant_ramp, gravity))]
+    #[allow(clippy::too_many_arguments)]
+    fn compound(
+        radius: f64,
+        transition_length: f64,
+        arc_length: f64,
+        lead_tangent: f64,
+        exit_tangent: f64,
+        grade_before: f64,
+        grade_after: f64,
+        offset_d: f64,
+        vertical_radius: Option<f64>,
+        allow_sharp: bool,
+        cant: Option<f64>,
+        design_speed: f64,
+        smooth_cant_ramp: bool,
+        gravity: f64,
+    ) -> PyResult<Self> {
+        let spec = monorail_track::CompoundSpec {
+            radius,
+            transition_length,
+            arc_length,
+            lead_tangent,
+            exit_tangent,
+            grade_before,
+            grade_after,
+            offset_d,
+            vertical_radius,
+            allow_sharp,
+            cant,
+            design_speed,
+            cant_ramp: if smooth_cant_ramp {
+                monorail_track::CantRamp::Smooth
+            } else {
+                monorail_track::CantRamp::Linear
+            },
+            gravity,
+        };
+        let (plan, profile) = monorail_track::compound(&spec).map_err(track_err)?;
+        Ok(Self { plan, profile })
+    }
+
+    fn curvature<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.plan.curvature(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn cant<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.plan.cant(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn elevation<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.profile.elevation(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn grade<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.profile.grade(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    /// Plan coordinates (x, y, heading) at stations s.
+    fn plan<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = s
+            .iter()
+            .flat_map(|&x| {
+                let p = self.plan.point(x);
+                [p.x, p.y, p.heading]
+            })
+            .collect();
+        v.into_pyarray(py)
+    }
+    /// Named stations: ZH, HY, YH, HZ, SCP (m).
+    fn points(&self) -> std::collections::BTreeMap<String, f64> {
+        let mut m = self.plan.points().clone();
+        m.extend(self.profile.points().iter().map(|(k, v)| (k.clone(), *v)));
+        m
+    }
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
@@ -484,6 +669,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(preset_text, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_modes, m)?)?;
+    m.add_class::<PyPsd>()?;
+    m.add_class::<PyAlignment>()?;
+    m.add_function(wrap_pyfunction!(irregularity, m)?)?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -1,0 +1,192 @@
+"""Track tools: irregularity spectra and profiles, and the spatial alignment.
+
+- :func:`psd` -- a one-sided PSD by name (``"running"``, ``"guide"``, ``"stabilizing"`` from
+  the paper's Table 1, read in cm^2/(rad/m) over 0.5-100 m wavelengths; ``"fra6-vertical"``,
+  ``"fra6-lateral"``), or :func:`psd_table` for a user table. Callable on Omega (rad/m),
+  returning G in m^2/(rad/m); ``.band`` gives its band.
+- :func:`irregularity` -- a seeded random profile ``(s, r)`` in metres by harmonic
+  superposition; the same seed gives bitwise the same profile.
+- :class:`Alignment` -- plan and profile of a line: ``curvature(s)``, ``cant(s)``,
+  ``elevation(s)``, ``grade(s)``, ``plan(s)``, ``points()``; :meth:`Alignment.compound` builds
+  the paper's curve-plus-grade case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from monorail import _native
+
+__all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class Psd:
+    """A one-sided irregularity PSD, SI: ``G(Omega)`` in m^2/(rad/m), Omega in rad/m."""
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: _native.Psd) -> None:
+        self._native = native
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """The band ``(Omega_l, Omega_u)`` in rad/m; G is 0 outside it."""
+        return self._native.band
+
+    @property
+    def name(self) -> str:
+        """The preset name, or ``"table"``."""
+        return self._native.name
+
+    def __call__(self, omega: npt.ArrayLike) -> FloatArray:
+        """Evaluate G at ``omega`` (rad/m), array in, array out."""
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        return self._native.evaluate(w.ravel().tolist()).reshape(w.shape)
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+def psd(name: str) -> Psd:
+    """Return a PSD preset by name (see the module docs)."""
+    return Psd(_native.Psd.preset(name))
+
+
+def psd_table(omega: npt.ArrayLike, values: npt.ArrayLike) -> Psd:
+    """Return a user PSD from a table (Omega in rad/m, G in m^2/(rad/m)), log-log interpolated."""
+    w = np.asarray(omega, dtype=float).tolist()
+    g = np.asarray(values, dtype=float).tolist()
+    return Psd(_native.Psd.table(w, g))
+
+
+def irregularity(
+    spectrum: str | Psd,
+    length: float,
+    dx: float,
+    seed: int,
+    harmonics: int = 2000,
+    jitter: bool = True,
+    scale: float = 1.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Synthesize a random profile by harmonic superposition.
+
+    Parameters
+    ----------
+    spectrum : str or Psd
+        A preset name or a :class:`Psd`.
+    length : float
+        Profile length (m), > 0.
+    dx : float
+        Grid step (m), at most ``pi / Omega_u`` (two samples per shortest wavelength).
+    seed : int
+        Seed (>= 0) of the ChaCha8 generator drawing phases and frequency jitter.
+    harmonics : int
+        Number of harmonics over the band.
+    jitter : bool
+        Place each harmonic at a random frequency within its bin (no periodicity).
+    scale : float
+        Factor on the profile (>= 0).
+
+    Returns
+    -------
+    (s, r) : tuple of ndarray
+        Stations and profile values, metres.
+    """
+    p = spectrum if isinstance(spectrum, Psd) else psd(spectrum)
+    if not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
+    return _native.irregularity(p._native, length, dx, int(seed), harmonics, jitter, scale)
+
+
+class Alignment:
+    """A spatial alignment: plan (curvature, cant, coordinates) and profile (elevation, grade).
+
+    Stations ``s`` are arc lengths (m) along the running-surface centreline; curvature > 0 for a
+    left-hand curve; cant < 0 on a left-hand curve (outer side raised); grade is rise over run.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: _native.Alignment) -> None:
+        self._native = native
+
+    @classmethod
+    def compound(
+        cls,
+        radius: float = 100.0,
+        transition_length: float = 30.0,
+        arc_length: float = 60.0,
+        lead_tangent: float = 60.0,
+        exit_tangent: float = 60.0,
+        grade_before: float = 0.0,
+        grade_after: float = 0.06,
+        offset_d: float = 0.0,
+        vertical_radius: float | None = 1000.0,
+        allow_sharp: bool = False,
+        cant: float | None = None,
+        design_speed_kmh: float = 40.0,
+        smooth_cant_ramp: bool = False,
+        gravity: float = 9.81,
+    ) -> Alignment:
+        """Build the paper's compound case (Section 3.4).
+
+        A curve of signed ``radius`` (m, > 0 left) with clothoid transitions, and a
+        slope-changing point at ``D = offset_d`` from the straight-slowing point ZH (the
+        paper's sign: D < 0 when the slope-changing point lies after ZH). ``cant=None`` gives
+        the balance cant at ``design_speed_kmh``, capped at 12 % superelevation.
+        """
+        return cls(
+            _native.Alignment.compound(
+                radius,
+                transition_length,
+                arc_length,
+                lead_tangent,
+                exit_tangent,
+                grade_before,
+                grade_after,
+                offset_d,
+                vertical_radius,
+                allow_sharp,
+                cant,
+                design_speed_kmh / 3.6,
+                smooth_cant_ramp,
+                gravity,
+            )
+        )
+
+    @staticmethod
+    def _stations(s: npt.ArrayLike) -> tuple[list[float], tuple[int, ...]]:
+        a = np.asarray(s, dtype=float)
+        return np.atleast_1d(a).ravel().tolist(), a.shape
+
+    def curvature(self, s: npt.ArrayLike) -> FloatArray:
+        """Horizontal curvature (1/m) at stations ``s``."""
+        v, shape = self._stations(s)
+        return self._native.curvature(v).reshape(shape)
+
+    def cant(self, s: npt.ArrayLike) -> FloatArray:
+        """Cant (rad) at stations ``s``."""
+        v, shape = self._stations(s)
+        return self._native.cant(v).reshape(shape)
+
+    def elevation(self, s: npt.ArrayLike) -> FloatArray:
+        """Elevation (m) of the running surface at stations ``s``."""
+        v, shape = self._stations(s)
+        return self._native.elevation(v).reshape(shape)
+
+    def grade(self, s: npt.ArrayLike) -> FloatArray:
+        """Grade (rise over run) at stations ``s``."""
+        v, shape = self._stations(s)
+        return self._native.grade(v).reshape(shape)
+
+    def plan(self, s: npt.ArrayLike) -> FloatArray:
+        """Plan coordinates, shape ``(..., 3)``: x (m), y (m), heading (rad)."""
+        v, shape = self._stations(s)
+        return self._native.plan(v).reshape((*shape, 3))
+
+    def points(self) -> dict[str, float]:
+        """Named stations (m): ZH, HY, YH, HZ and the slope-changing point SCP."""
+        return dict(self._native.points())
