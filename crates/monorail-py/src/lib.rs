@@ -527,6 +527,9 @@ impl PyPsd {
     }
 }
 
+/// Two NumPy arrays, e.g. stations and values.
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// Synthesize a profile; returns (s, r) in metres.
 #[pyfunction]
 #[pyo3(signature = (psd, length, dx, seed, harmonics=2000, jitter=true, scale=1.0))]
@@ -540,7 +543,7 @@ fn irregularity<'py>(
     harmonics: i64,
     jitter: bool,
     scale: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<ArrayPair<'py>> {
     let p = psd.inner.clone();
     let settings = monorail_track::Synthesis {
         harmonics: usize::try_from(harmonics).unwrap_or(0),
