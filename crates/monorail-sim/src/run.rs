@@ -159,15 +159,15 @@ pub fn simulate_with_progress(
                 Source::CarBody { body, x, lateral } => {
                     let o = body * BODY_DOF;
                     if lateral {
-                        // In the car-body floor: y'' + x psi'' + v^2 (kappa + x kappa') + g phi
-                        // (the point's motion in the yawing frame, the frame's centripetal and
-                        // yaw accelerations, and gravity's share along the rolled floor).
+                        // Along the rolled car-body floor: cos(phi) times the point's lateral
+                        // acceleration in the yawing frame, y'' + x psi'' + v^2 (kappa + x
+                        // kappa') (with the frame's centripetal and yaw accelerations), plus
+                        // sin(phi) times its vertical specific force g + z'' - x theta''.
                         let ps = system.track().plan.state(system.body_station(body, s.t));
                         let v2 = system.speed().powi(2);
-                        s.a[o]
-                            + x * s.a[o + 4]
-                            + v2 * (ps.curvature + x * ps.curvature_rate)
-                            + b_gravity * s.q[o + 2]
+                        let (sp, cp) = s.q[o + 2].sin_cos();
+                        cp * (s.a[o] + x * s.a[o + 4] + v2 * (ps.curvature + x * ps.curvature_rate))
+                            + sp * (b_gravity + s.a[o + 1] - x * s.a[o + 3])
                     } else {
                         // u_z = z - theta x
                         s.a[o + 1] - x * s.a[o + 3]

@@ -41,42 +41,112 @@ enum Entry {
 /// A tire's radial force before clipping, its slip angle and the relative velocity `R q'`.
 type TireResponse = (f64, f64, [f64; 3]);
 
-/// `Rz(heading) Rx(cant)`: section axes at a contact station into a body's frame.
+/// A rotation `Rz(heading) Ry(pitch) Rx(roll)`: section axes at a contact station, or a
+/// body's rest orientation, into a body's frame.
 #[derive(Debug, Clone, Copy)]
 struct Rot {
-    ch: f64,
-    sh: f64,
-    cp: f64,
-    sp: f64,
+    m: [[f64; 3]; 3],
 }
 
 impl Rot {
-    fn new(heading: f64, cant: f64) -> Self {
+    fn new(heading: f64, pitch: f64, roll: f64) -> Self {
         let (sh, ch) = heading.sin_cos();
-        let (sp, cp) = cant.sin_cos();
-        Self { ch, sh, cp, sp }
+        let (sp, cp) = pitch.sin_cos();
+        let (sr, cr) = roll.sin_cos();
+        // Ry Rx, then rows 0 and 1 turned by Rz.
+        let ry_rx = [
+            [cp, sp * sr, sp * cr],
+            [0.0, cr, -sr],
+            [-sp, cp * sr, cp * cr],
+        ];
+        let mut m = [[0.0; 3]; 3];
+        for k in 0..3 {
+            m[0][k] = ch * ry_rx[0][k] - sh * ry_rx[1][k];
+            m[1][k] = sh * ry_rx[0][k] + ch * ry_rx[1][k];
+            m[2][k] = ry_rx[2][k];
+        }
+        Self { m }
     }
+
+    const IDENTITY: Self = Self {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
 
     #[inline]
     fn apply(&self, v: [f64; 3]) -> [f64; 3] {
-        let a = v[1] * self.cp - v[2] * self.sp;
-        let b = v[1] * self.sp + v[2] * self.cp;
-        [
-            self.ch * v[0] - self.sh * a,
-            self.sh * v[0] + self.ch * a,
-            b,
-        ]
+        let m = &self.m;
+        [0, 1, 2].map(|r| m[r][0] * v[0] + m[r][1] * v[1] + m[r][2] * v[2])
     }
 
     #[inline]
     fn apply_transpose(&self, v: [f64; 3]) -> [f64; 3] {
-        let w0 = self.ch * v[0] + self.sh * v[1];
-        let w1 = -self.sh * v[0] + self.ch * v[1];
-        [
-            w0,
-            self.cp * w1 + self.sp * v[2],
-            -self.sp * w1 + self.cp * v[2],
-        ]
+        let m = &self.m;
+        [0, 1, 2].map(|c| m[0][c] * v[0] + m[1][c] * v[1] + m[2][c] * v[2])
+    }
+}
+
+#[inline]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `cos(atan G)` at station `s`: the horizontal share of a length along the track.
+#[inline]
+fn cos_grade(track: &Track, s: f64) -> f64 {
+    let g = track.profile.grade(s);
+    1.0 / (1.0 + g * g).sqrt()
+}
+
+/// Grade angle `atan(G)` and its rate along the station `d(atan G)/ds` at station `s`.
+#[inline]
+fn grade_angle(track: &Track, s: f64) -> (f64, f64) {
+    let g = track.profile.grade(s);
+    (
+        g.atan(),
+        track.profile.vertical_curvature(s) / (1.0 + g * g),
+    )
+}
+
+/// The rest pose of a body on the track at one time: pitched by the grade and rolled by the
+/// cant at its own station, its centre of gravity on the tilted normal of the running surface
+/// at its height above it. Bodies, springs and contacts are linearised about it.
+#[derive(Debug, Clone, Copy)]
+struct BodyRest {
+    /// `R0 = Ry(-atan G) Rx(cant)` in the body's frame.
+    rot: Rot,
+    /// Rest coordinates `(y, z, phi, theta, psi)` of the body (from level static
+    /// equilibrium; the yaw of a car body on its chord is not included).
+    q: [f64; BODY_DOF],
+    /// Their time rates.
+    v: [f64; BODY_DOF],
+    /// Prescribed longitudinal position of the centre of gravity in the frame (m) and its
+    /// rate (m/s): behind the station by `H sin(atan G)` on an up-grade.
+    x: f64,
+    x_rate: f64,
+    /// Height of the centre of gravity above the running surface (m).
+    height: f64,
+}
+
+impl BodyRest {
+    /// Where the point at level offset `r` from the centre of gravity is, in the body's frame,
+    /// less its motion `G(R0 r) q` from the body's coordinates: with the exact rest geometry,
+    /// `(x, 0, H) + R0 r - omega0 x (R0 r)`, so the point sits at `R0 r` from the centre at
+    /// rest and moves by `G(R0 r)` about it.
+    fn point(&self, r: [f64; 3]) -> ([f64; 3], PointJacobian) {
+        let rr = self.rot.apply(r);
+        let w = cross([self.q[2], self.q[3], 0.0], rr);
+        (
+            [
+                self.x + rr[0] - w[0],
+                rr[1] - w[1],
+                self.height + rr[2] - w[2],
+            ],
+            point_jacobian(rr),
+        )
     }
 }
 
@@ -93,10 +163,6 @@ struct TireData {
     rest: [f64; 3],
     surface: Surface,
     left: bool,
-    /// Station of the contact point relative to the train's front at t = 0 (m).
-    station_offset: f64,
-    /// Station of its bogie's centre relative to the train's front at t = 0 (m).
-    body_station_offset: f64,
     /// Contact point relative to the beam's shear-centre axis: lateral offset and height (m).
     beam_y: f64,
     beam_h: f64,
@@ -115,9 +181,14 @@ struct TireGeometry {
     s: [f64; 3],
     /// Surface tangent.
     t: [f64; 3],
+    /// The bogie's point Jacobian at the contact, `G(R0 r)` (about the rest pose).
+    g: PointJacobian,
     /// Rest geometry `delta` of `u_rel` and its time rate.
     delta: [f64; 3],
     delta_rate: [f64; 3],
+    /// Traction (running tires, N along `t`): the share of the along-track weight component
+    /// this tire holds, `F0 sin(atan G)`.
+    traction: f64,
     /// Slip angle of the rest motion: the bogie frame's yaw rate moving the contact point.
     alpha: f64,
     /// Irregularity (outward, m) and its time rate (m/s).
@@ -134,16 +205,29 @@ struct StationGeometry {
     cant_rate: f64,
     elevation: f64,
     grade: f64,
+    /// Grade angle `atan G` and its rate along the station (rad/m).
+    pitch: f64,
+    pitch_rate: f64,
     /// Curvature at the body's own station.
     body_curvature: f64,
 }
 
-/// The frame geometry of a connection at one time.
+/// The frame geometry of a connection at one time: the car body's frame relative to the
+/// bogie's, the spring axes (the bogie's rest orientation), the roll of the static force by
+/// the cant, and each end's rest point and Jacobian about its body's rest pose.
 #[derive(Debug, Clone, Copy)]
 struct ConnectionGeometry {
     rel: monorail_track::Relative,
     rz: Rot,
-    rx: Rot,
+    axes: Rot,
+    roll: Rot,
+    rest_a: [f64; 3],
+    rest_b: [f64; 3],
+    ga: PointJacobian,
+    gb: PointJacobian,
+    /// Prescribed longitudinal rates of the two ends' bodies (m/s).
+    x_rate_a: f64,
+    x_rate_b: f64,
 }
 
 /// A suspension connection (car body `a` to bogie `b`), precomputed.
@@ -151,9 +235,10 @@ struct ConnectionGeometry {
 struct ConnectionData {
     body_a: usize,
     body_b: usize,
-    /// Attachment points at rest relative to each body's frame origin (m).
-    rest_a: [f64; 3],
-    rest_b: [f64; 3],
+    /// Attachment points relative to each body's centre of gravity (m, level).
+    offset_a: [f64; 3],
+    offset_b: [f64; 3],
+    /// Their level Jacobians (for the static part, in equilibrium with gravity).
     ga: PointJacobian,
     gb: PointJacobian,
     stiffness: [f64; 3],
@@ -163,27 +248,25 @@ struct ConnectionData {
 }
 
 /// A connection at one time: its deflection and rate in the bogie's frame, the car body's
-/// frame relative to it (`rz`, turning at `heading_rate`, rad/s) and the cant roll of the
-/// spring axes.
+/// frame relative to it (`rz`, turning at `heading_rate`, rad/s), the spring axes and the
+/// roll of the static force.
 #[derive(Debug, Clone, Copy)]
 struct ConnectionState {
     deflection: [f64; 3],
     deflection_rate: [f64; 3],
     rz: Rot,
     heading_rate: f64,
-    rx: Rot,
+    axes: Rot,
+    roll: Rot,
 }
 
 impl ConnectionState {
-    /// `d(Rz w)/dt = h' (-sin h w_x - cos h w_y, cos h w_x - sin h w_y, 0)`.
+    /// `d(Rz w)/dt = h' e_z x (Rz w)`.
     #[inline]
     fn turn(&self, w: [f64; 3]) -> [f64; 3] {
-        let (rz, hr) = (&self.rz, self.heading_rate);
-        [
-            hr * (-rz.sh * w[0] - rz.ch * w[1]),
-            hr * (rz.ch * w[0] - rz.sh * w[1]),
-            0.0,
-        ]
+        let rw = self.rz.apply(w);
+        let hr = self.heading_rate;
+        [-hr * rw[1], hr * rw[0], 0.0]
     }
 
     /// The car body's map `Ja = Rz Ga` and its rate `La = d(Ja)/dt` (the tangent's).
@@ -229,7 +312,7 @@ impl TireMap {
             cv: [v(), v(), v()],
             a: v(),
             geometry: TireGeometry::default(),
-            rot: Rot::new(0.0, 0.0),
+            rot: Rot::IDENTITY,
         }
     }
 }
@@ -267,6 +350,12 @@ pub struct TrainOnRoute {
     connection_geometry: Vec<ConnectionGeometry>,
     /// Curvature and its rate at each body's station.
     body_frames: Vec<(f64, f64)>,
+    /// Rest pose of each body on the track, valid at `geometry_time`.
+    body_rest: Vec<BodyRest>,
+    /// Per body: its car body's station relative to the train's front at t = 0, and its own
+    /// offset from it along the car (0 for a car body; a bogie's `+-l_c`, measured along the
+    /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
+    body_stations: Vec<(f64, f64)>,
     monitor: ContactMonitor,
     radial_forces: Vec<f64>,
     local_q: Vec<f64>,
@@ -326,19 +415,16 @@ impl TrainOnRoute {
             .connections()
             .iter()
             .zip(&equilibrium.connection_forces)
-            .map(|(c, &f0)| {
-                let lift = |r: [f64; 3], body: usize| [r[0], r[1], r[2] + bodies[body].cg_height];
-                ConnectionData {
-                    body_a: c.body_a,
-                    body_b: c.body_b,
-                    rest_a: lift(c.offset_a, c.body_a),
-                    rest_b: lift(c.offset_b, c.body_b),
-                    ga: point_jacobian(c.offset_a),
-                    gb: point_jacobian(c.offset_b),
-                    stiffness: c.stiffness,
-                    damping: c.damping,
-                    static_force: f0,
-                }
+            .map(|(c, &f0)| ConnectionData {
+                body_a: c.body_a,
+                body_b: c.body_b,
+                offset_a: c.offset_a,
+                offset_b: c.offset_b,
+                ga: point_jacobian(c.offset_a),
+                gb: point_jacobian(c.offset_b),
+                stiffness: c.stiffness,
+                damping: c.damping,
+                static_force: f0,
             })
             .collect();
         let tires: Vec<TireData> = train
@@ -362,8 +448,6 @@ impl TrainOnRoute {
                         TireKind::Stabilizing => Surface::Stabilizing,
                     },
                     left: t.offset[1] > 0.0,
-                    station_offset: body.station_offset + t.offset[0],
-                    body_station_offset: body.station_offset,
                     beam_y: t.offset[1],
                     beam_h: contact_height + opts.shear_centre_depth,
                     static_force: f0,
@@ -377,6 +461,16 @@ impl TrainOnRoute {
                         0.0
                     },
                 }
+            })
+            .collect();
+        let body_stations = bodies
+            .iter()
+            .map(|b| {
+                let car_body = bodies
+                    .iter()
+                    .find(|x| x.car == b.car && x.kind == monorail_vehicle::BodyKind::CarBody)
+                    .map_or(b.station_offset, |x| x.station_offset);
+                (car_body, b.station_offset - car_body)
             })
             .collect();
         let max_span = route.spans().iter().map(|s| s.n_dof()).max().unwrap_or(0);
@@ -397,9 +491,11 @@ impl TrainOnRoute {
             shapes_at: None,
             map: TireMap::new(len.max(2 * BODY_DOF)),
             geometry_time: f64::NAN,
-            tire_geometry: vec![(Rot::new(0.0, 0.0), TireGeometry::default()); n_tires],
+            tire_geometry: vec![(Rot::IDENTITY, TireGeometry::default()); n_tires],
             connection_geometry: Vec::new(),
             body_frames: Vec::new(),
+            body_rest: Vec::new(),
+            body_stations,
             monitor: ContactMonitor::new(n_tires),
             radial_forces: vec![0.0; n_tires],
             local_q: vec![0.0; len],
@@ -451,38 +547,75 @@ impl TrainOnRoute {
             .sum()
     }
 
-    /// Station of body `b`'s centre at time `t` (m).
+    /// Station of body `b`'s centre at time `t` (m). A bogie's offset from its car body is
+    /// measured along the car, so on a grade its station is `l_c cos(atan G)` from the car
+    /// body's (the stations are horizontal arc lengths).
     #[inline]
     pub fn body_station(&self, b: usize, t: f64) -> f64 {
-        self.opts.front_station + self.opts.speed * t + self.train.bodies()[b].station_offset
+        let (car_body, along) = self.body_stations[b];
+        let s = self.opts.front_station + self.opts.speed * t + car_body;
+        if along == 0.0 {
+            s
+        } else {
+            s + along * cos_grade(&self.track, s)
+        }
     }
 
-    /// The state in which the train starts: static equilibrium, carried by the track at each
-    /// body's own station: elevation, pitch `-grade` and their rates; roll with the cant about
-    /// the running surface (and its rate); the car body centred on the chord between its
-    /// bogies, yawed along it. On straight level track it is exactly static equilibrium; a
-    /// train starting on a curve starts close to its steady state.
+    /// The rest pose of body `b` at time `t` (time only).
+    fn body_rest_at(&self, b: usize, t: f64) -> BodyRest {
+        let s = self.body_station(b, t);
+        let vel = self.opts.speed;
+        let ps = self.track.plan.state(s);
+        let (pitch, pitch_rate) = grade_angle(&self.track, s);
+        let (gamma, phi) = (pitch, ps.cant);
+        let h = self.train.bodies()[b].cg_height;
+        let rot = Rot::new(0.0, -gamma, phi);
+        let (sg, cg) = gamma.sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        let (dg, dp) = (vel * pitch_rate, vel * ps.cant_rate);
+        // The centre of gravity at R0 (0, 0, H) from the running surface under the station:
+        // (-H sin g cos p, -H sin p, H cos g cos p), z above the elevation.
+        let q = [
+            -h * sp,
+            self.track.profile.elevation(s) + h * (cg * cp - 1.0),
+            phi,
+            -gamma,
+            0.0,
+        ];
+        let v = [
+            -h * cp * dp,
+            vel * self.track.profile.grade(s) - h * (sg * cp * dg + cg * sp * dp),
+            dp,
+            -dg,
+            0.0,
+        ];
+        BodyRest {
+            rot,
+            q,
+            v,
+            x: -h * sg * cp,
+            x_rate: -h * (cg * cp * dg - sg * sp * dp),
+            height: h,
+        }
+    }
+
+    /// The state in which the train starts: every body in its rest pose on the track at its
+    /// own station (elevation, pitch by the grade, roll with the cant about the running
+    /// surface) with the rates of that pose, the car body centred on the chord between its
+    /// bogies, yawed along it. On a straight track of constant grade and cant it is the rest
+    /// state; a train starting on a curve starts close to its steady state.
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
         let n = self.n_dof();
         let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
-        let (plan, p) = (&self.track.plan, &self.track.profile);
-        let vel = self.opts.speed;
+        let plan = &self.track.plan;
         let bodies = self.train.bodies();
         for (b, body) in bodies.iter().enumerate() {
-            let s = self.body_station(b, 0.0);
+            let rest = self.body_rest_at(b, 0.0);
             let o = b * BODY_DOF;
-            let ps = plan.state(s);
-            let (sp, cp) = ps.cant.sin_cos();
-            let h = body.cg_height;
-            q[o] = -h * sp;
-            q[o + 1] = p.elevation(s) + h * (cp - 1.0);
-            q[o + 2] = ps.cant;
-            q[o + 3] = -p.grade(s);
-            v[o] = -h * cp * vel * ps.cant_rate;
-            v[o + 1] = vel * p.grade(s);
-            v[o + 2] = vel * ps.cant_rate;
-            v[o + 3] = -vel * p.vertical_curvature(s);
+            q[o..o + BODY_DOF].copy_from_slice(&rest.q);
+            v[o..o + BODY_DOF].copy_from_slice(&rest.v);
             if body.kind == monorail_vehicle::BodyKind::CarBody {
+                let s = self.body_station(b, 0.0);
                 let bogies: Vec<f64> = bodies
                     .iter()
                     .enumerate()
@@ -548,7 +681,7 @@ impl TrainOnRoute {
         }
         for c in 0..self.connections.len() {
             let st = self.connection_state(c, t, q, v);
-            let d = st.rx.apply_transpose(st.deflection);
+            let d = st.axes.apply_transpose(st.deflection);
             let k = self.connections[c].stiffness;
             e += 0.5 * (0..3).map(|x| k[x] * d[x] * d[x]).sum::<f64>();
         }
@@ -584,10 +717,22 @@ impl TrainOnRoute {
         p
     }
 
-    /// Station of tire `i`'s contact point at time `t`.
+    /// Station of tire `i`'s contact point at time `t`: its offset along the bogie, measured
+    /// along the track, projected by the grade at the bogie's station.
     #[inline]
     fn tire_station(&self, i: usize, t: f64) -> f64 {
-        self.opts.front_station + self.opts.speed * t + self.tires[i].station_offset
+        let tire = &self.tires[i];
+        let sb = self.body_station(tire.body, t);
+        sb + tire.rest[0] * cos_grade(&self.track, sb)
+    }
+
+    /// The rest poses of every body at `t`: those of `update_geometry` when they are current.
+    fn rest_of(&self, b: usize, t: f64) -> BodyRest {
+        if self.geometry_time == t {
+            self.body_rest[b]
+        } else {
+            self.body_rest_at(b, t)
+        }
     }
 
     /// The frame geometry of connection `c` at time `t` (time only).
@@ -599,42 +744,58 @@ impl TrainOnRoute {
             self.body_station(cn.body_b, t),
         );
         let rel = plan.relative_motion(sb, sa);
+        let (ra, rb) = (self.rest_of(cn.body_a, t), self.rest_of(cn.body_b, t));
+        let (rest_a, ga) = ra.point(cn.offset_a);
+        let (rest_b, gb) = rb.point(cn.offset_b);
         ConnectionGeometry {
             rel,
-            rz: Rot::new(rel.heading, 0.0),
-            rx: Rot::new(0.0, plan.cant(sb)),
+            rz: Rot::new(rel.heading, 0.0, 0.0),
+            axes: rb.rot,
+            roll: Rot::new(0.0, 0.0, plan.cant(sb)),
+            rest_a,
+            rest_b,
+            ga,
+            gb,
+            x_rate_a: ra.x_rate,
+            x_rate_b: rb.x_rate,
         }
     }
 
-    /// The geometry of connection `c` at `(t, q, v)`: deflection `Delta = chord + Rz (r_a +
-    /// Ga q_a) - (r_b + Gb q_b)` in the bogie's frame and its rate.
+    /// The geometry of connection `c` at `(t, q, v)`: deflection `D = chord + Rz (p_a + Ga
+    /// q_a) - (p_b + Gb q_b)` in the bogie's frame (`p` each end's rest point less its
+    /// body's rest motion, `G` about the rest pose) and its rate.
     fn connection_state(&self, c: usize, t: f64, q: &[f64], v: &[f64]) -> ConnectionState {
         let cn = &self.connections[c];
-        let ConnectionGeometry { rel, rz, rx } = if self.geometry_time == t {
+        let geo = if self.geometry_time == t {
             self.connection_geometry[c]
         } else {
             self.connection_frame(c, t)
         };
+        let (rel, rz) = (geo.rel, geo.rz);
         let vel = self.opts.speed;
         let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
-        let ua = motion(&cn.ga, q, oa);
-        let pa_local = [0, 1, 2].map(|d| cn.rest_a[d] + ua[d]);
+        let ua = motion(&geo.ga, q, oa);
+        let pa_local = [0, 1, 2].map(|d| geo.rest_a[d] + ua[d]);
         let pa = rz.apply(pa_local);
-        let ub = motion(&cn.gb, q, ob);
+        let ub = motion(&geo.gb, q, ob);
         let deflection = [
-            rel.chord + pa[0] - cn.rest_b[0] - ub[0],
-            rel.offset + pa[1] - cn.rest_b[1] - ub[1],
-            pa[2] - cn.rest_b[2] - ub[2],
+            rel.chord + pa[0] - geo.rest_b[0] - ub[0],
+            rel.offset + pa[1] - geo.rest_b[1] - ub[1],
+            pa[2] - geo.rest_b[2] - ub[2],
         ];
         let mut st = ConnectionState {
             deflection,
             deflection_rate: [0.0; 3],
             rz,
             heading_rate: vel * rel.heading_rate,
-            rx,
+            axes: geo.axes,
+            roll: geo.roll,
         };
-        let va = rz.apply(motion(&cn.ga, v, oa));
-        let vb = motion(&cn.gb, v, ob);
+        let mut va_local = motion(&geo.ga, v, oa);
+        va_local[0] += geo.x_rate_a;
+        let va = rz.apply(va_local);
+        let mut vb = motion(&geo.gb, v, ob);
+        vb[0] += geo.x_rate_b;
         let turn = st.turn(pa_local);
         st.deflection_rate = [
             vel * rel.chord_rate + turn[0] + va[0] - vb[0],
@@ -644,8 +805,8 @@ impl TrainOnRoute {
         st
     }
 
-    /// Force of connection `c` in rolled axes (without static part) and the total force on
-    /// the bogie in frame axes (with the static part rolled by the cant).
+    /// Force of connection `c` in its spring axes (without static part) and the total force
+    /// on the bogie in frame axes (with the static part rolled by the cant).
     fn connection_force(&self, c: usize, t: f64, q: &[f64], v: &[f64]) -> ([f64; 3], [f64; 3]) {
         let st = self.connection_state(c, t, q, v);
         self.connection_force_of(c, &st)
@@ -653,59 +814,69 @@ impl TrainOnRoute {
 
     fn connection_force_of(&self, c: usize, st: &ConnectionState) -> ([f64; 3], [f64; 3]) {
         let cn = &self.connections[c];
-        let d = st.rx.apply_transpose(st.deflection);
-        let dr = st.rx.apply_transpose(st.deflection_rate);
+        let d = st.axes.apply_transpose(st.deflection);
+        let dr = st.axes.apply_transpose(st.deflection_rate);
         let fc = [0, 1, 2].map(|x| cn.stiffness[x] * d[x] + cn.damping[x] * dr[x]);
-        let total = st.rx.apply([0, 1, 2].map(|x| fc[x] + cn.static_force[x]));
-        (fc, total)
+        let (dynamic, stat) = (st.axes.apply(fc), st.roll.apply(cn.static_force));
+        (fc, [0, 1, 2].map(|x| dynamic[x] + stat[x]))
     }
 
-    /// Fill `self.map` for tire `i` at time `t`: its bogie's columns, those of the span under
-    /// it (if any), and the alignment at its station.
-    /// The alignment at the station `x_offset` ahead of body `body`'s centre at time `t`.
-    fn station_geometry(&self, body_offset: f64, x_offset: f64, t: f64) -> StationGeometry {
-        let base = self.opts.front_station + self.opts.speed * t;
-        let (s_body, s) = (base + body_offset, base + body_offset + x_offset);
+    /// The alignment at station `s` seen from a body's station `s_body`.
+    fn station_geometry(&self, s_body: f64, s: f64) -> StationGeometry {
         let track = &self.track;
         let ps = track.plan.state(s);
+        let (pitch, pitch_rate) = grade_angle(track, s);
         StationGeometry {
             rel: track.plan.relative_motion(s_body, s),
             cant: ps.cant,
             cant_rate: ps.cant_rate,
             elevation: track.profile.elevation(s),
             grade: track.profile.grade(s),
+            pitch,
+            pitch_rate,
             body_curvature: track.plan.curvature(s_body),
         }
     }
 
-    /// The time-only geometry of tire `i` from the alignment at its station.
-    fn tire_frame(&self, i: usize, t: f64, g: &StationGeometry) -> (Rot, TireGeometry) {
+    /// The time-only geometry of tire `i` from the alignment at its station and its bogie's
+    /// rest pose.
+    fn tire_frame(
+        &self,
+        i: usize,
+        t: f64,
+        g: &StationGeometry,
+        bogie: &BodyRest,
+    ) -> (Rot, TireGeometry) {
         let tire = &self.tires[i];
         let vel = self.opts.speed;
         let rel = &g.rel;
-        let rot = Rot::new(rel.heading, g.cant);
+        let rot = Rot::new(rel.heading, -g.pitch, g.cant);
         let n = rot.apply(tire.n0);
         let side = rot.apply(tire.s0);
-        let tangent = [rot.ch, rot.sh, 0.0];
-        // Rest surface point: (chord, offset, elevation) + T (0, eta, zeta).
-        let (eta, zeta) = (tire.rest[1], tire.rest[2]);
-        let a = eta * rot.cp - zeta * rot.sp;
-        let b = eta * rot.sp + zeta * rot.cp;
-        let tp = [-rot.sh * a, rot.ch * a, b];
+        let tangent = rot.apply([1.0, 0.0, 0.0]);
+        // Rest surface point: (chord, offset, elevation) + T (0, eta, zeta); the tire's point
+        // from the bogie's rest pose.
+        let p = [0.0, tire.rest[1], tire.rest[2]];
+        let tp = rot.apply(p);
+        let (point, jacobian) =
+            bogie.point([tire.rest[0], tire.rest[1], tire.rest[2] - bogie.height]);
         let delta = [
-            tire.rest[0] - rel.chord - tp[0],
-            tire.rest[1] - rel.offset - tp[1],
-            tire.rest[2] - g.elevation - tp[2],
+            point[0] - rel.chord - tp[0],
+            point[1] - rel.offset - tp[1],
+            point[2] - g.elevation - tp[2],
         ];
-        // d(T p)/ds with a' = -cant' b, b' = cant' a.
-        let (hr, da, db) = (rel.heading_rate, -g.cant_rate * b, g.cant_rate * a);
-        let dtp = [
-            -rot.ch * hr * a - rot.sh * da,
-            -rot.sh * hr * a + rot.ch * da,
-            db,
-        ];
+        // d(T p)/ds for T = Rz(h) Ry(-g) Rx(c): each factor's rate as a rotation about its
+        // axis, carried through the factors after it.
+        let rx_p = Rot::new(0.0, 0.0, g.cant).apply(p);
+        let ry_rx_p = Rot::new(0.0, -g.pitch, 0.0).apply(rx_p);
+        let rz = Rot::new(rel.heading, 0.0, 0.0);
+        let roll_part =
+            rz.apply(Rot::new(0.0, -g.pitch, 0.0).apply(cross([g.cant_rate, 0.0, 0.0], rx_p)));
+        let pitch_part = rz.apply(cross([0.0, -g.pitch_rate, 0.0], ry_rx_p));
+        let heading_part = cross([0.0, 0.0, rel.heading_rate], tp);
+        let dtp = [0, 1, 2].map(|d| roll_part[d] + pitch_part[d] + heading_part[d]);
         let delta_rate = [
-            -vel * (rel.chord_rate + dtp[0]),
+            bogie.x_rate - vel * (rel.chord_rate + dtp[0]),
             -vel * (rel.offset_rate + dtp[1]),
             -vel * (g.grade + dtp[2]),
         ];
@@ -713,14 +884,21 @@ impl TrainOnRoute {
             self.track
                 .irregularity
                 .at(tire.surface, tire.left, self.tire_station(i, t));
+        let traction = if tire.surface == Surface::Running {
+            tire.static_force * g.pitch.sin()
+        } else {
+            0.0
+        };
         (
             rot,
             TireGeometry {
                 n,
                 s: side,
                 t: tangent,
+                g: jacobian,
                 delta,
                 delta_rate,
+                traction,
                 alpha: g.body_curvature * (-tire.rest[1] * side[0] + tire.rest[0] * side[1]),
                 irregularity: irr,
                 irregularity_rate: vel * slope,
@@ -728,48 +906,46 @@ impl TrainOnRoute {
         )
     }
 
-    /// Evaluate the time-only geometry of every tire, connection and body frame at `t`, once
-    /// per time (an implicit step's Newton iterations reuse it). Tires of a bogie at the same
-    /// offset along it (left and right) share one station geometry, and so do the
-    /// connections of one bogie.
+    /// Evaluate the time-only geometry of every body's rest pose, tire, connection and body
+    /// frame at `t`, once per time (an implicit step's Newton iterations reuse it). Tires of
+    /// a bogie at the same offset along it (left and right) share one station geometry.
     fn update_geometry(&mut self, t: f64) {
         if self.geometry_time == t {
             return;
         }
+        let mut rests = std::mem::take(&mut self.body_rest);
+        rests.clear();
+        let mut frames = std::mem::take(&mut self.body_frames);
+        frames.clear();
+        for b in 0..self.train.bodies().len() {
+            rests.push(self.body_rest_at(b, t));
+            let ps = self.track.plan.state(self.body_station(b, t));
+            frames.push((ps.curvature, ps.curvature_rate));
+        }
+        self.body_rest = rests;
+        self.body_frames = frames;
         let mut tires = std::mem::take(&mut self.tire_geometry);
         let mut last: Option<(usize, f64, StationGeometry)> = None;
         for (i, slot) in tires.iter_mut().enumerate() {
             let tire = self.tires[i];
             let g = match last {
                 Some((b, x, g)) if b == tire.body && x == tire.rest[0] => g,
-                _ => self.station_geometry(tire.body_station_offset, tire.rest[0], t),
+                _ => {
+                    self.station_geometry(self.body_station(tire.body, t), self.tire_station(i, t))
+                }
             };
             last = Some((tire.body, tire.rest[0], g));
-            *slot = self.tire_frame(i, t, &g);
+            *slot = self.tire_frame(i, t, &g, &self.body_rest[tire.body]);
         }
         self.tire_geometry = tires;
+        // Connections read the rest poses through `rest_of`, which needs `geometry_time`.
+        self.geometry_time = t;
         let mut conns = std::mem::take(&mut self.connection_geometry);
         conns.clear();
         for c in 0..self.connections.len() {
-            let same = c > 0
-                && self.connections[c - 1].body_a == self.connections[c].body_a
-                && self.connections[c - 1].body_b == self.connections[c].body_b;
-            let g = if same {
-                conns[c - 1]
-            } else {
-                self.connection_frame(c, t)
-            };
-            conns.push(g);
+            conns.push(self.connection_frame(c, t));
         }
         self.connection_geometry = conns;
-        let mut frames = std::mem::take(&mut self.body_frames);
-        frames.clear();
-        for b in 0..self.train.bodies().len() {
-            let ps = self.track.plan.state(self.body_station(b, t));
-            frames.push((ps.curvature, ps.curvature_rate));
-        }
-        self.body_frames = frames;
-        self.geometry_time = t;
     }
 
     /// Fill `self.map` for tire `i` at time `t`: its bogie's columns, those of the span under
@@ -786,7 +962,7 @@ impl TrainOnRoute {
         for k in 0..BODY_DOF {
             m.idx[k] = b0 + k;
             for d in 0..3 {
-                m.r[d][k] = tire.g[d][k];
+                m.r[d][k] = geometry.g[d][k];
                 m.cv[d][k] = 0.0;
             }
             m.a[k] = 0.0;
@@ -838,12 +1014,16 @@ impl TrainOnRoute {
         let radial = raw.max(0.0);
         self.radial_forces[i] = radial;
         let g = self.tire_geometry[i].1;
-        // Radial along n; creep only while in contact.
+        // Radial along n; creep and traction only while in contact. The longitudinal slip is
+        // the contact point's velocity along the surface tangent relative to the surface point
+        // at its moving station (`R q' + delta'`: on a grade the bogie's climb at `v G` is the
+        // track's, not a slip).
         let (side_force, moment, fx) = if radial > 0.0 {
+            let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
             (
                 -tire.k_alpha * alpha,
                 tire.k_m * alpha,
-                -tire.k_x * dot3(g.t, rv) / self.opts.speed,
+                -tire.k_x * dot3(g.t, slip) / self.opts.speed + g.traction,
             )
         } else {
             (0.0, 0.0, 0.0)
@@ -942,7 +1122,7 @@ impl TrainOnRoute {
         let tire = self.tires[i];
         let (rot, g) = self.tire_geometry[i];
         let ob = tire.body * BODY_DOF;
-        let (mut rq, mut rv) = (motion(&tire.g, q, ob), motion(&tire.g, v, ob));
+        let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
         let located = self.route.locate(self.tire_station(i, t));
         if let Some((span, x)) = located {
@@ -1053,11 +1233,13 @@ impl SecondOrderSystem for TrainOnRoute {
     fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
         let nv = self.n_vehicle;
         f[..nv].fill(0.0);
+        self.update_geometry(t);
+        // The static loads' geometric stiffness acts on the rotations away from the rest pose
+        // (the lever arms are rotated into it exactly).
         for &(i, j, k) in &self.load_stiffness {
-            f[i] -= k * q[j];
+            f[i] -= k * (q[j] - self.body_rest[j / BODY_DOF].q[j % BODY_DOF]);
         }
         // Frame loads of the yawing frames: centrifugal and yaw at each body's own station.
-        self.update_geometry(t);
         let v2 = self.opts.speed * self.opts.speed;
         for (b, body) in self.train.bodies().iter().enumerate() {
             let (kappa, kappa_rate) = self.body_frames[b];
@@ -1069,15 +1251,17 @@ impl SecondOrderSystem for TrainOnRoute {
             let st = self.connection_state(c, t, q, v);
             let (_, total) = self.connection_force_of(c, &st);
             let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
-            // Bogie: +Gb' (F - F0); car body: -(Rz Ga)' F + Ga' F0 = Ga' (F0 - Rz' F) (the
-            // static parts are in equilibrium with gravity on straight track).
+            let geo = &self.connection_geometry[c];
+            // Bogie: Gb' F - Gb0' F0; car body: -(Rz Ga)' F + Ga0' F0 (`G` about the rest
+            // pose, `G0` level: the static parts on level track are in equilibrium with
+            // gravity).
             let back = st.rz.apply_transpose(total);
             for k in 0..BODY_DOF {
                 let mut fb = 0.0;
                 let mut fa = 0.0;
                 for d in 0..3 {
-                    fb += cn.gb[d][k] * (total[d] - cn.static_force[d]);
-                    fa += cn.ga[d][k] * (cn.static_force[d] - back[d]);
+                    fb += geo.gb[d][k] * total[d] - cn.gb[d][k] * cn.static_force[d];
+                    fa += cn.ga[d][k] * cn.static_force[d] - geo.ga[d][k] * back[d];
                 }
                 f[ob + k] += fb;
                 f[oa + k] += fa;
@@ -1092,13 +1276,14 @@ impl SecondOrderSystem for TrainOnRoute {
             let ob = tire.body * BODY_DOF;
             let (response, located) = self.contact(i, t, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
-            // Bogie: G' (F - n0 F0) (the static load on straight track is in equilibrium
-            // with gravity and the suspension preloads) and the moment about n.
+            // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
+            // track, through the level `G0`, is in equilibrium with gravity and the
+            // suspension preloads) and the moment about n.
             let f0 = tire.static_force;
             for k in 0..BODY_DOF {
                 let mut x = 0.0;
                 for d in 0..3 {
-                    x += tire.g[d][k] * (fvec[d] - tire.n0[d] * f0);
+                    x += g.g[d][k] * fvec[d] - tire.g[d][k] * tire.n0[d] * f0;
                 }
                 f[ob + k] += x;
             }
@@ -1256,18 +1441,20 @@ impl TangentSystem for TrainOnRoute {
         for &(i, j, k) in &self.load_stiffness {
             out.add(i, j, ck * k);
         }
+        self.update_geometry(t);
         // Connections: J' (ck (Kr J + Cr L) + cc Cr J) with J = [Ja, -Gb], L = [La, 0] and
-        // Kr = Rx K Rx', Cr = Rx C Rx' (spring axes rolled by the cant).
+        // Kr = R0 K R0', Cr = R0 C R0' (spring axes: the bogie's rest orientation).
         for c in 0..self.connections.len() {
             let cn = self.connections[c];
             let st = self.connection_state(c, t, q, v);
-            let (ja, la) = st.jacobians(&cn.ga);
+            let geo = self.connection_geometry[c];
+            let (ja, la) = st.jacobians(&geo.ga);
             let rolled = |diag: [f64; 3]| -> [[f64; 3]; 3] {
                 let mut m = [[0.0; 3]; 3];
                 for e in 0..3 {
                     let mut unit = [0.0; 3];
                     unit[e] = 1.0;
-                    let col = st.rx.apply(unit); // Rx e_e
+                    let col = st.axes.apply(unit); // R0 e_e
                     for r in 0..3 {
                         for k in 0..3 {
                             m[r][k] += col[r] * diag[e] * col[k];
@@ -1281,7 +1468,7 @@ impl TangentSystem for TrainOnRoute {
                 if k < BODY_DOF {
                     ja[d][k]
                 } else {
-                    -cn.gb[d][k - BODY_DOF]
+                    -geo.gb[d][k - BODY_DOF]
                 }
             };
             let lcol = |k: usize, d: usize| -> f64 { if k < BODY_DOF { la[d][k] } else { 0.0 } };
