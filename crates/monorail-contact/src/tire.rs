@@ -73,7 +73,14 @@ impl TireParams {
 /// `F = max(0, P0 + k d + c d_dot)`. Contact is unilateral: the force is never tensile.
 #[inline]
 pub fn radial_force(p: &TireParams, compression: f64, compression_rate: f64) -> f64 {
-    (p.preload + p.radial_stiffness * compression + p.radial_damping * compression_rate).max(0.0)
+    radial_force_unclipped(p, compression, compression_rate).max(0.0)
+}
+
+/// The radial law before the unilateral clip, `P0 + k d + c d_dot` (N): the tire is in contact
+/// exactly when it is positive, and then [`radial_force`] equals it.
+#[inline]
+pub fn radial_force_unclipped(p: &TireParams, compression: f64, compression_rate: f64) -> f64 {
+    p.preload + p.radial_stiffness * compression + p.radial_damping * compression_rate
 }
 
 /// Side force and aligning moment from the slip of the contact point.

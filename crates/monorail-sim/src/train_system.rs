@@ -23,7 +23,10 @@
 use std::sync::Arc;
 
 use monorail_beam::{ModeShapes, Route, Theory};
-use monorail_contact::{BODY_DOF, ContactMonitor, PointJacobian, TireKind, point_jacobian};
+use monorail_contact::{
+    BODY_DOF, ContactMonitor, PointJacobian, TireKind, TireParams, longitudinal_force,
+    point_jacobian, radial_force_unclipped, side_force_and_moment,
+};
 use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
 use monorail_track::{Surface, Track};
 use monorail_vehicle::{StaticEquilibrium, Train};
@@ -38,8 +41,9 @@ enum Entry {
     A(f64),
 }
 
-/// A tire's radial force before clipping, its slip angle and the relative velocity `R q'`.
-type TireResponse = (f64, f64, [f64; 3]);
+/// A tire's radial force before clipping, its side-slip velocity and heading (the arguments
+/// of [`side_force_and_moment`]) and the relative velocity `R q'`.
+type TireResponse = (f64, f64, f64, [f64; 3]);
 
 /// A rotation `Rz(heading) Ry(pitch) Rx(roll)`: section axes at a contact station, or a
 /// body's rest orientation, into a body's frame.
@@ -166,12 +170,10 @@ struct TireData {
     /// Contact point relative to the beam's shear-centre axis: lateral offset and height (m).
     beam_y: f64,
     beam_h: f64,
-    static_force: f64,
-    k: f64,
-    c: f64,
-    k_alpha: f64,
-    k_m: f64,
-    k_x: f64,
+    /// The tire's laws ([`monorail_contact::tire`]) with the static radial force as the
+    /// reference `P0` (running tires: their share of the weight; side wheels: the preload)
+    /// and no longitudinal creep for the side wheels.
+    law: TireParams,
 }
 
 /// The alignment at one tire at one time, in its bogie's frame.
@@ -450,15 +452,14 @@ impl TrainOnRoute {
                     left: t.offset[1] > 0.0,
                     beam_y: t.offset[1],
                     beam_h: contact_height + opts.shear_centre_depth,
-                    static_force: f0,
-                    k: t.params.radial_stiffness,
-                    c: t.params.radial_damping,
-                    k_alpha: t.params.cornering_stiffness,
-                    k_m: t.params.aligning_stiffness,
-                    k_x: if t.kind == TireKind::Running {
-                        t.params.longitudinal_stiffness
-                    } else {
-                        0.0
+                    law: TireParams {
+                        preload: f0,
+                        longitudinal_stiffness: if t.kind == TireKind::Running {
+                            t.params.longitudinal_stiffness
+                        } else {
+                            0.0
+                        },
+                        ..t.params
                     },
                 }
             })
@@ -529,7 +530,7 @@ impl TrainOnRoute {
 
     /// Static radial force of every tire (N), in [`Train::tires`] order.
     pub fn static_tire_forces(&self) -> Vec<f64> {
-        self.tires.iter().map(|t| t.static_force).collect()
+        self.tires.iter().map(|t| t.law.preload).collect()
     }
 
     /// Quasi-static mid-span deflection of span `span` (m, downward) under the running tires'
@@ -542,7 +543,7 @@ impl TrainOnRoute {
             .filter_map(|i| {
                 let (k, x) = self.route.locate(self.tire_station(i, t))?;
                 (k == span)
-                    .then(|| sp.static_vertical_deflection(x, self.tires[i].static_force, mid))
+                    .then(|| sp.static_vertical_deflection(x, self.tires[i].law.preload, mid))
             })
             .sum()
     }
@@ -696,7 +697,7 @@ impl TrainOnRoute {
             let d = -dot3(n, rq);
             // u_surface = G q_bogie - R q
             let n_surface = dot3(n, [gq[0] - rq[0], gq[1] - rq[1], gq[2] - rq[2]]);
-            e += 0.5 * tire.k * d * d + tire.static_force * n_surface;
+            e += 0.5 * tire.law.radial_stiffness * d * d + tire.law.preload * n_surface;
         }
         e
     }
@@ -712,7 +713,7 @@ impl TrainOnRoute {
             let n = self.map.geometry.n;
             let d = -dot3(n, self.map_times(&self.map.r, &self.local_q));
             let nc = dot3(n, self.map_times(&self.map.cv, &self.local_q));
-            p += (tire.static_force + tire.k * d) * self.opts.speed * nc;
+            p += (tire.law.preload + tire.law.radial_stiffness * d) * self.opts.speed * nc;
         }
         p
     }
@@ -885,7 +886,7 @@ impl TrainOnRoute {
                 .irregularity
                 .at(tire.surface, tire.left, self.tire_station(i, t));
         let traction = if tire.surface == Surface::Running {
-            tire.static_force * g.pitch.sin()
+            tire.law.preload * g.pitch.sin()
         } else {
             0.0
         };
@@ -1009,22 +1010,21 @@ impl TrainOnRoute {
 
     /// The force vector and aligning moment of tire `i` from its response (`tire_response`).
     fn tire_force_from(&mut self, i: usize, response: TireResponse) -> ([f64; 3], f64) {
-        let (raw, alpha, rv) = response;
+        let (raw, side_slip, heading, rv) = response;
         let tire = self.tires[i];
         let radial = raw.max(0.0);
         self.radial_forces[i] = radial;
         let g = self.tire_geometry[i].1;
+        let vel = self.opts.speed;
         // Radial along n; creep and traction only while in contact. The longitudinal slip is
         // the contact point's velocity along the surface tangent relative to the surface point
         // at its moving station (`R q' + delta'`: on a grade the bogie's climb at `v G` is the
         // track's, not a slip).
         let (side_force, moment, fx) = if radial > 0.0 {
             let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
-            (
-                -tire.k_alpha * alpha,
-                tire.k_m * alpha,
-                -tire.k_x * dot3(g.t, slip) / self.opts.speed + g.traction,
-            )
+            let (side, moment) = side_force_and_moment(&tire.law, vel, side_slip, heading);
+            let creep = longitudinal_force(&tire.law, vel, dot3(g.t, slip));
+            (side, moment, creep + g.traction)
         } else {
             (0.0, 0.0, 0.0)
         };
@@ -1103,11 +1103,12 @@ impl TrainOnRoute {
         let ud = [0, 1, 2].map(|d| rv[d] - vel * cq[d] + g.delta_rate[d]);
         let d = -dot3(g.n, u) + g.irregularity;
         let d_dot = -dot3(g.n, ud) + g.irregularity_rate;
-        let raw = tire.static_force + tire.k * d + tire.c * d_dot;
-        // alpha = s . (R q') / v - s . (H q_bogie) + alpha_rest, H q_bogie = (0, psi, -theta).
+        let raw = radial_force_unclipped(&tire.law, d, d_dot);
+        // alpha = s . (R q') / v - heading, heading = s . (H q_bogie) - alpha_rest with
+        // H q_bogie = (0, psi, -theta).
         let s = g.s;
-        let alpha = dot3(s, rv) / vel - (s[1] * psi - s[2] * theta) + g.alpha;
-        (raw, alpha, rv)
+        let heading = s[1] * psi - s[2] * theta - g.alpha;
+        (raw, dot3(s, rv), heading, rv)
     }
 
     /// Tire `i`'s response at `(t, q, v)` (`tire_response`) and the span under it, mode by
@@ -1279,7 +1280,7 @@ impl SecondOrderSystem for TrainOnRoute {
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the
             // suspension preloads) and the moment about n.
-            let f0 = tire.static_force;
+            let f0 = tire.law.preload;
             for k in 0..BODY_DOF {
                 let mut x = 0.0;
                 for d in 0..3 {
@@ -1324,11 +1325,12 @@ impl SecondOrderSystem for TrainOnRoute {
             for t in self.tires.iter().filter(|t| t.body == b) {
                 for (k, m) in inertia.iter().enumerate() {
                     let gn: f64 = (0..3).map(|d| t.g[d][k] * t.n0[d]).sum();
-                    w2 += t.k * gn * gn / m;
-                    c_sum += t.c * gn * gn / m;
+                    w2 += t.law.radial_stiffness * gn * gn / m;
+                    c_sum += t.law.radial_damping * gn * gn / m;
                     let gs: f64 = (0..3).map(|d| t.g[d][k] * t.s0[d]).sum();
-                    creep +=
-                        (t.k_alpha * gs * gs + t.k_x * t.g[0][k].powi(2)) / (m * self.opts.speed);
+                    creep += (t.law.cornering_stiffness * gs * gs
+                        + t.law.longitudinal_stiffness * t.g[0][k].powi(2))
+                        / (m * self.opts.speed);
                 }
             }
             if w2 > 0.0 {
@@ -1351,7 +1353,7 @@ impl SecondOrderSystem for TrainOnRoute {
         }
         // Beam modes, stiffened by every tire of the train at once (an over-estimate that
         // keeps the bound safe), against the deflection modes' modal mass rho A L / 2.
-        let k_total: f64 = self.tires.iter().map(|t| t.k).sum();
+        let k_total: f64 = self.tires.iter().map(|t| t.law.radial_stiffness).sum();
         for (i, span) in self.route.spans().iter().enumerate() {
             let (w, xi) = span.highest_mode();
             let modal_mass = 0.5 * span.section().mass_per_length() * span.length();
@@ -1505,7 +1507,7 @@ impl TangentSystem for TrainOnRoute {
         for i in 0..self.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
-            let (raw, _, _) = self.tire_state(i);
+            let (raw, ..) = self.tire_state(i);
             if raw <= 0.0 {
                 continue; // separated: no force, no tangent
             }
@@ -1544,10 +1546,13 @@ impl TangentSystem for TrainOnRoute {
                     let (rn_c, rs_c, rx_c) = (pn[c], ps[c], pt[c]);
                     let (cn_c, hs_c) = (pc[c], ph[c]);
                     let mut x =
-                        (ck * tire.k + cc * tire.c) * rn * rn_c - ck * tire.c * vel * rn * cn_c;
-                    x += -ck * tire.k_alpha * rs * hs_c + cc * tire.k_alpha / vel * rs * rs_c;
-                    x += ck * tire.k_m * ar * hs_c - cc * tire.k_m / vel * ar * rs_c;
-                    x += cc * tire.k_x / vel * rx * rx_c;
+                        (ck * tire.law.radial_stiffness + cc * tire.law.radial_damping) * rn * rn_c
+                            - ck * tire.law.radial_damping * vel * rn * cn_c;
+                    x += -ck * tire.law.cornering_stiffness * rs * hs_c
+                        + cc * tire.law.cornering_stiffness / vel * rs * rs_c;
+                    x += ck * tire.law.aligning_stiffness * ar * hs_c
+                        - cc * tire.law.aligning_stiffness / vel * ar * rs_c;
+                    x += cc * tire.law.longitudinal_stiffness / vel * rx * rx_c;
                     self.dense[r * len + c] = x;
                 }
             }
