@@ -49,6 +49,63 @@ pub fn add_point_force(g: &PointJacobian, force: [f64; 3], f: &mut [f64]) {
     }
 }
 
+/// A rotation `Rz(heading) Ry(pitch) Rx(roll)` as a 3x3 matrix: the axes of a beam section,
+/// a body's rest orientation or a spring's axes, expressed in a body's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation {
+    pub m: [[f64; 3]; 3],
+}
+
+impl Rotation {
+    pub const IDENTITY: Self = Self {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
+
+    /// `Rz(heading) Ry(pitch) Rx(roll)` (rad), each right-handed about the frame's axes.
+    pub fn new(heading: f64, pitch: f64, roll: f64) -> Self {
+        let (sh, ch) = heading.sin_cos();
+        let (sp, cp) = pitch.sin_cos();
+        let (sr, cr) = roll.sin_cos();
+        // Ry Rx, then rows 0 and 1 turned by Rz.
+        let ry_rx = [
+            [cp, sp * sr, sp * cr],
+            [0.0, cr, -sr],
+            [-sp, cp * sr, cp * cr],
+        ];
+        let mut m = [[0.0; 3]; 3];
+        for k in 0..3 {
+            m[0][k] = ch * ry_rx[0][k] - sh * ry_rx[1][k];
+            m[1][k] = sh * ry_rx[0][k] + ch * ry_rx[1][k];
+            m[2][k] = ry_rx[2][k];
+        }
+        Self { m }
+    }
+
+    /// `R v`.
+    #[inline]
+    pub fn apply(&self, v: [f64; 3]) -> [f64; 3] {
+        let m = &self.m;
+        [0, 1, 2].map(|r| m[r][0] * v[0] + m[r][1] * v[1] + m[r][2] * v[2])
+    }
+
+    /// `R' v`.
+    #[inline]
+    pub fn apply_transpose(&self, v: [f64; 3]) -> [f64; 3] {
+        let m = &self.m;
+        [0, 1, 2].map(|c| m[0][c] * v[0] + m[1][c] * v[1] + m[2][c] * v[2])
+    }
+}
+
+/// `a x b`.
+#[inline]
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,6 +129,36 @@ mod tests {
                 (f[k] - expected[k]).abs() < 1e-9,
                 "{k}: {f:?} vs {expected:?}"
             );
+        }
+    }
+
+    #[test]
+    fn rotation_is_the_product_of_the_three_axis_rotations() {
+        // Rz(h) Ry(p) Rx(r) applied to a vector, one elementary rotation at a time (closed
+        // forms), and its transpose inverts it.
+        let (h, p, r) = (0.3f64, -0.06f64, 0.12f64);
+        let v = [0.75, -0.425, -1.2];
+        let rx = [
+            v[0],
+            r.cos() * v[1] - r.sin() * v[2],
+            r.sin() * v[1] + r.cos() * v[2],
+        ];
+        let ry = [
+            p.cos() * rx[0] + p.sin() * rx[2],
+            rx[1],
+            -p.sin() * rx[0] + p.cos() * rx[2],
+        ];
+        let rz = [
+            h.cos() * ry[0] - h.sin() * ry[1],
+            h.sin() * ry[0] + h.cos() * ry[1],
+            ry[2],
+        ];
+        let rot = Rotation::new(h, p, r);
+        let got = rot.apply(v);
+        let back = rot.apply_transpose(got);
+        for k in 0..3 {
+            assert!((got[k] - rz[k]).abs() < 1e-15, "{got:?} vs {rz:?}");
+            assert!((back[k] - v[k]).abs() < 1e-15);
         }
     }
 

@@ -24,12 +24,12 @@ use std::sync::Arc;
 
 use monorail_beam::{ModeShapes, Route, Theory};
 use monorail_contact::{
-    BODY_DOF, ContactMonitor, PointJacobian, TireKind, TireParams, longitudinal_force,
-    point_jacobian, radial_force_unclipped, side_force_and_moment,
+    BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
+    longitudinal_force, point_jacobian, radial_force_unclipped, side_force_and_moment,
 };
 use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
 use monorail_track::{Surface, Track};
-use monorail_vehicle::{StaticEquilibrium, Train};
+use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
 use crate::error::SimError;
 
@@ -44,59 +44,6 @@ enum Entry {
 /// A tire's radial force before clipping, its side-slip velocity and heading (the arguments
 /// of [`side_force_and_moment`]) and the relative velocity `R q'`.
 type TireResponse = (f64, f64, f64, [f64; 3]);
-
-/// A rotation `Rz(heading) Ry(pitch) Rx(roll)`: section axes at a contact station, or a
-/// body's rest orientation, into a body's frame.
-#[derive(Debug, Clone, Copy)]
-struct Rot {
-    m: [[f64; 3]; 3],
-}
-
-impl Rot {
-    fn new(heading: f64, pitch: f64, roll: f64) -> Self {
-        let (sh, ch) = heading.sin_cos();
-        let (sp, cp) = pitch.sin_cos();
-        let (sr, cr) = roll.sin_cos();
-        // Ry Rx, then rows 0 and 1 turned by Rz.
-        let ry_rx = [
-            [cp, sp * sr, sp * cr],
-            [0.0, cr, -sr],
-            [-sp, cp * sr, cp * cr],
-        ];
-        let mut m = [[0.0; 3]; 3];
-        for k in 0..3 {
-            m[0][k] = ch * ry_rx[0][k] - sh * ry_rx[1][k];
-            m[1][k] = sh * ry_rx[0][k] + ch * ry_rx[1][k];
-            m[2][k] = ry_rx[2][k];
-        }
-        Self { m }
-    }
-
-    const IDENTITY: Self = Self {
-        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-    };
-
-    #[inline]
-    fn apply(&self, v: [f64; 3]) -> [f64; 3] {
-        let m = &self.m;
-        [0, 1, 2].map(|r| m[r][0] * v[0] + m[r][1] * v[1] + m[r][2] * v[2])
-    }
-
-    #[inline]
-    fn apply_transpose(&self, v: [f64; 3]) -> [f64; 3] {
-        let m = &self.m;
-        [0, 1, 2].map(|c| m[0][c] * v[0] + m[1][c] * v[1] + m[2][c] * v[2])
-    }
-}
-
-#[inline]
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
 
 /// `cos(atan G)` at station `s`: the horizontal share of a length along the track.
 #[inline]
@@ -214,77 +161,12 @@ struct StationGeometry {
     body_curvature: f64,
 }
 
-/// The frame geometry of a connection at one time: the car body's frame relative to the
-/// bogie's, the spring axes (the bogie's rest orientation), the roll of the static force by
-/// the cant, and each end's rest point and Jacobian about its body's rest pose.
-#[derive(Debug, Clone, Copy)]
-struct ConnectionGeometry {
-    rel: monorail_track::Relative,
-    rz: Rot,
-    axes: Rot,
-    roll: Rot,
-    rest_a: [f64; 3],
-    rest_b: [f64; 3],
-    ga: PointJacobian,
-    gb: PointJacobian,
-    /// Prescribed longitudinal rates of the two ends' bodies (m/s).
-    x_rate_a: f64,
-    x_rate_b: f64,
-}
-
-/// A suspension connection (car body `a` to bogie `b`), precomputed.
-#[derive(Debug, Clone, Copy)]
+/// A suspension connection (car body `a` to bogie `b`): its law and its static force.
+#[derive(Debug, Clone)]
 struct ConnectionData {
-    body_a: usize,
-    body_b: usize,
-    /// Attachment points relative to each body's centre of gravity (m, level).
-    offset_a: [f64; 3],
-    offset_b: [f64; 3],
-    /// Their level Jacobians (for the static part, in equilibrium with gravity).
-    ga: PointJacobian,
-    gb: PointJacobian,
-    stiffness: [f64; 3],
-    damping: [f64; 3],
-    /// Static force on body `b` (N, frame axes on straight track).
+    law: Connection,
+    /// Static force on body `b` (N, level axes).
     static_force: [f64; 3],
-}
-
-/// A connection at one time: its deflection and rate in the bogie's frame, the car body's
-/// frame relative to it (`rz`, turning at `heading_rate`, rad/s), the spring axes and the
-/// roll of the static force.
-#[derive(Debug, Clone, Copy)]
-struct ConnectionState {
-    deflection: [f64; 3],
-    deflection_rate: [f64; 3],
-    rz: Rot,
-    heading_rate: f64,
-    axes: Rot,
-    roll: Rot,
-}
-
-impl ConnectionState {
-    /// `d(Rz w)/dt = h' e_z x (Rz w)`.
-    #[inline]
-    fn turn(&self, w: [f64; 3]) -> [f64; 3] {
-        let rw = self.rz.apply(w);
-        let hr = self.heading_rate;
-        [-hr * rw[1], hr * rw[0], 0.0]
-    }
-
-    /// The car body's map `Ja = Rz Ga` and its rate `La = d(Ja)/dt` (the tangent's).
-    fn jacobians(&self, ga: &PointJacobian) -> (PointJacobian, PointJacobian) {
-        let mut ja = [[0.0; BODY_DOF]; 3];
-        let mut la = [[0.0; BODY_DOF]; 3];
-        for k in 0..BODY_DOF {
-            let col = [ga[0][k], ga[1][k], ga[2][k]];
-            let (j, l) = (self.rz.apply(col), self.turn(col));
-            for d in 0..3 {
-                ja[d][k] = j[d];
-                la[d][k] = l[d];
-            }
-        }
-        (ja, la)
-    }
 }
 
 /// Per-tire scratch of length `5 + span dofs`: rows of `R`, `C`, the aligning map `a`.
@@ -349,7 +231,7 @@ pub struct TrainOnRoute {
     /// Time-only geometry of every tire, connection and body frame, valid at `geometry_time`.
     geometry_time: f64,
     tire_geometry: Vec<(Rot, TireGeometry)>,
-    connection_geometry: Vec<ConnectionGeometry>,
+    connection_geometry: Vec<ConnectionFrame>,
     /// Curvature and its rate at each body's station.
     body_frames: Vec<(f64, f64)>,
     /// Rest pose of each body on the track, valid at `geometry_time`.
@@ -418,14 +300,7 @@ impl TrainOnRoute {
             .iter()
             .zip(&equilibrium.connection_forces)
             .map(|(c, &f0)| ConnectionData {
-                body_a: c.body_a,
-                body_b: c.body_b,
-                offset_a: c.offset_a,
-                offset_b: c.offset_b,
-                ga: point_jacobian(c.offset_a),
-                gb: point_jacobian(c.offset_b),
-                stiffness: c.stiffness,
-                damping: c.damping,
+                law: c.clone(),
                 static_force: f0,
             })
             .collect();
@@ -663,7 +538,7 @@ impl TrainOnRoute {
     pub fn connection_forces(&self, t: f64, q: &[f64], v: &[f64]) -> Vec<[f64; 3]> {
         (0..self.connections.len())
             .map(|c| {
-                let (fc, _) = self.connection_force(c, t, q, v);
+                let (fc, ..) = self.connection_force(c, t, q, v);
                 fc
             })
             .collect()
@@ -681,9 +556,9 @@ impl TrainOnRoute {
             e += 0.5 * q[i] * k * q[j];
         }
         for c in 0..self.connections.len() {
-            let st = self.connection_state(c, t, q, v);
-            let d = st.axes.apply_transpose(st.deflection);
-            let k = self.connections[c].stiffness;
+            let (d, _, frame) = self.connection_state(c, t, q, v);
+            let d = frame.axes.apply_transpose(d);
+            let k = self.connections[c].law.stiffness;
             e += 0.5 * (0..3).map(|x| k[x] * d[x] * d[x]).sum::<f64>();
         }
         e += self.route.energy(&q[nv..], &v[nv..]);
@@ -736,90 +611,78 @@ impl TrainOnRoute {
         }
     }
 
-    /// The frame geometry of connection `c` at time `t` (time only).
-    fn connection_frame(&self, c: usize, t: f64) -> ConnectionGeometry {
-        let cn = &self.connections[c];
+    /// The frame of connection `c` at time `t` (time only): the car body's frame in the
+    /// bogie's, the spring axes (the bogie's rest orientation), the roll of the static force
+    /// by the cant, and each end's rest point and Jacobian about its body's rest pose.
+    fn connection_frame(&self, c: usize, t: f64) -> ConnectionFrame {
+        let cn = &self.connections[c].law;
         let plan = &self.track.plan;
         let (sa, sb) = (
             self.body_station(cn.body_a, t),
             self.body_station(cn.body_b, t),
         );
         let rel = plan.relative_motion(sb, sa);
+        let vel = self.opts.speed;
         let (ra, rb) = (self.rest_of(cn.body_a, t), self.rest_of(cn.body_b, t));
         let (rest_a, ga) = ra.point(cn.offset_a);
         let (rest_b, gb) = rb.point(cn.offset_b);
-        ConnectionGeometry {
-            rel,
-            rz: Rot::new(rel.heading, 0.0, 0.0),
+        ConnectionFrame {
+            origin: [rel.chord, rel.offset],
+            origin_rate: [vel * rel.chord_rate, vel * rel.offset_rate],
+            yaw: Rot::new(rel.heading, 0.0, 0.0),
+            yaw_rate: vel * rel.heading_rate,
             axes: rb.rot,
-            roll: Rot::new(0.0, 0.0, plan.cant(sb)),
+            preload: Rot::new(0.0, 0.0, plan.cant(sb)),
             rest_a,
-            rest_b,
             ga,
-            gb,
             x_rate_a: ra.x_rate,
+            rest_b,
+            gb,
             x_rate_b: rb.x_rate,
         }
     }
 
-    /// The geometry of connection `c` at `(t, q, v)`: deflection `D = chord + Rz (p_a + Ga
-    /// q_a) - (p_b + Gb q_b)` in the bogie's frame (`p` each end's rest point less its
-    /// body's rest motion, `G` about the rest pose) and its rate.
-    fn connection_state(&self, c: usize, t: f64, q: &[f64], v: &[f64]) -> ConnectionState {
-        let cn = &self.connections[c];
-        let geo = if self.geometry_time == t {
+    /// The frame of connection `c` at `t`: the one of `update_geometry` when current.
+    fn frame_of(&self, c: usize, t: f64) -> ConnectionFrame {
+        if self.geometry_time == t {
             self.connection_geometry[c]
         } else {
             self.connection_frame(c, t)
-        };
-        let (rel, rz) = (geo.rel, geo.rz);
-        let vel = self.opts.speed;
-        let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
-        let ua = motion(&geo.ga, q, oa);
-        let pa_local = [0, 1, 2].map(|d| geo.rest_a[d] + ua[d]);
-        let pa = rz.apply(pa_local);
-        let ub = motion(&geo.gb, q, ob);
-        let deflection = [
-            rel.chord + pa[0] - geo.rest_b[0] - ub[0],
-            rel.offset + pa[1] - geo.rest_b[1] - ub[1],
-            pa[2] - geo.rest_b[2] - ub[2],
-        ];
-        let mut st = ConnectionState {
-            deflection,
-            deflection_rate: [0.0; 3],
-            rz,
-            heading_rate: vel * rel.heading_rate,
-            axes: geo.axes,
-            roll: geo.roll,
-        };
-        let mut va_local = motion(&geo.ga, v, oa);
-        va_local[0] += geo.x_rate_a;
-        let va = rz.apply(va_local);
-        let mut vb = motion(&geo.gb, v, ob);
-        vb[0] += geo.x_rate_b;
-        let turn = st.turn(pa_local);
-        st.deflection_rate = [
-            vel * rel.chord_rate + turn[0] + va[0] - vb[0],
-            vel * rel.offset_rate + turn[1] + va[1] - vb[1],
-            va[2] - vb[2],
-        ];
-        st
+        }
+    }
+
+    /// Deflection and rate of connection `c` at `(t, q, v)` in the bogie's frame, and its frame.
+    fn connection_state(
+        &self,
+        c: usize,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> ([f64; 3], [f64; 3], ConnectionFrame) {
+        let cn = &self.connections[c].law;
+        let frame = self.frame_of(c, t);
+        let (a, b) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
+        let (d, dr) = cn.deflection(
+            &frame,
+            (&q[a..a + BODY_DOF], &v[a..a + BODY_DOF]),
+            (&q[b..b + BODY_DOF], &v[b..b + BODY_DOF]),
+        );
+        (d, dr, frame)
     }
 
     /// Force of connection `c` in its spring axes (without static part) and the total force
-    /// on the bogie in frame axes (with the static part rolled by the cant).
-    fn connection_force(&self, c: usize, t: f64, q: &[f64], v: &[f64]) -> ([f64; 3], [f64; 3]) {
-        let st = self.connection_state(c, t, q, v);
-        self.connection_force_of(c, &st)
-    }
-
-    fn connection_force_of(&self, c: usize, st: &ConnectionState) -> ([f64; 3], [f64; 3]) {
+    /// on the bogie in frame axes (with the static part rolled by the cant), and its frame.
+    fn connection_force(
+        &self,
+        c: usize,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> ([f64; 3], [f64; 3], ConnectionFrame) {
+        let (d, dr, frame) = self.connection_state(c, t, q, v);
         let cn = &self.connections[c];
-        let d = st.axes.apply_transpose(st.deflection);
-        let dr = st.axes.apply_transpose(st.deflection_rate);
-        let fc = [0, 1, 2].map(|x| cn.stiffness[x] * d[x] + cn.damping[x] * dr[x]);
-        let (dynamic, stat) = (st.axes.apply(fc), st.roll.apply(cn.static_force));
-        (fc, [0, 1, 2].map(|x| dynamic[x] + stat[x]))
+        let (fc, total) = cn.law.force(&frame, d, dr, cn.static_force);
+        (fc, total, frame)
     }
 
     /// The alignment at station `s` seen from a body's station `s_body`.
@@ -1248,24 +1111,18 @@ impl SecondOrderSystem for TrainOnRoute {
             f[b * BODY_DOF + 4] -= body.inertia.yaw_inertia * v2 * kappa_rate;
         }
         for c in 0..self.connections.len() {
-            let cn = self.connections[c];
-            let st = self.connection_state(c, t, q, v);
-            let (_, total) = self.connection_force_of(c, &st);
-            let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
-            let geo = &self.connection_geometry[c];
             // Bogie: Gb' F - Gb0' F0; car body: -(Rz Ga)' F + Ga0' F0 (`G` about the rest
             // pose, `G0` level: the static parts on level track are in equilibrium with
             // gravity).
-            let back = st.rz.apply_transpose(total);
+            let (_, total, frame) = self.connection_force(c, t, q, v);
+            let cn = &self.connections[c];
+            let (mut fa, mut fb) = ([0.0; BODY_DOF], [0.0; BODY_DOF]);
+            cn.law
+                .add_generalized_forces(&frame, total, cn.static_force, &mut fa, &mut fb);
+            let (oa, ob) = (cn.law.body_a * BODY_DOF, cn.law.body_b * BODY_DOF);
             for k in 0..BODY_DOF {
-                let mut fb = 0.0;
-                let mut fa = 0.0;
-                for d in 0..3 {
-                    fb += geo.gb[d][k] * total[d] - cn.gb[d][k] * cn.static_force[d];
-                    fa += cn.ga[d][k] * cn.static_force[d] - geo.ga[d][k] * back[d];
-                }
-                f[ob + k] += fb;
-                f[oa + k] += fa;
+                f[oa + k] += fa[k];
+                f[ob + k] += fb[k];
             }
         }
         self.route.internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
@@ -1401,7 +1258,7 @@ impl TangentSystem for TrainOnRoute {
     fn pattern(&self, t: f64, entries: &mut Vec<(usize, usize)>) {
         entries.extend(self.load_stiffness.iter().map(|&(i, j, _)| (i, j)));
         for c in &self.connections {
-            let (oa, ob) = (c.body_a * BODY_DOF, c.body_b * BODY_DOF);
+            let (oa, ob) = (c.law.body_a * BODY_DOF, c.law.body_b * BODY_DOF);
             for r in (oa..oa + BODY_DOF).chain(ob..ob + BODY_DOF) {
                 for k in (oa..oa + BODY_DOF).chain(ob..ob + BODY_DOF) {
                     entries.push((r, k));
@@ -1444,62 +1301,19 @@ impl TangentSystem for TrainOnRoute {
             out.add(i, j, ck * k);
         }
         self.update_geometry(t);
-        // Connections: J' (ck (Kr J + Cr L) + cc Cr J) with J = [Ja, -Gb], L = [La, 0] and
-        // Kr = R0 K R0', Cr = R0 C R0' (spring axes: the bogie's rest orientation).
+        // Connections: the suspension law's tangent in each connection's frame.
         for c in 0..self.connections.len() {
-            let cn = self.connections[c];
-            let st = self.connection_state(c, t, q, v);
-            let geo = self.connection_geometry[c];
-            let (ja, la) = st.jacobians(&geo.ga);
-            let rolled = |diag: [f64; 3]| -> [[f64; 3]; 3] {
-                let mut m = [[0.0; 3]; 3];
-                for e in 0..3 {
-                    let mut unit = [0.0; 3];
-                    unit[e] = 1.0;
-                    let col = st.axes.apply(unit); // R0 e_e
-                    for r in 0..3 {
-                        for k in 0..3 {
-                            m[r][k] += col[r] * diag[e] * col[k];
-                        }
-                    }
-                }
-                m
-            };
-            let (kr, cr) = (rolled(cn.stiffness), rolled(cn.damping));
-            let jcol = |k: usize, d: usize| -> f64 {
-                if k < BODY_DOF {
-                    ja[d][k]
-                } else {
-                    -geo.gb[d][k - BODY_DOF]
-                }
-            };
-            let lcol = |k: usize, d: usize| -> f64 { if k < BODY_DOF { la[d][k] } else { 0.0 } };
+            let frame = self.frame_of(c, t);
+            let cn = &self.connections[c].law;
+            let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
             let idx = |k: usize| {
                 if k < BODY_DOF {
-                    cn.body_a * BODY_DOF + k
+                    oa + k
                 } else {
-                    cn.body_b * BODY_DOF + k - BODY_DOF
+                    ob + k - BODY_DOF
                 }
             };
-            for r in 0..2 * BODY_DOF {
-                for k in 0..2 * BODY_DOF {
-                    let mut x = 0.0;
-                    for d in 0..3 {
-                        let jr = jcol(r, d);
-                        if jr == 0.0 {
-                            continue;
-                        }
-                        for e in 0..3 {
-                            x += jr
-                                * (ck * (kr[d][e] * jcol(k, e) + cr[d][e] * lcol(k, e))
-                                    + cc * cr[d][e] * jcol(k, e));
-                        }
-                    }
-                    if x != 0.0 {
-                        out.add(idx(r), idx(k), x);
-                    }
-                }
-            }
+            cn.for_each_tangent_entry(&frame, cc, ck, |r, k, x| out.add(idx(r), idx(k), x));
         }
         self.route
             .for_each_matrix_entry(nv, cm, cc, ck, |i, j, x| out.add(i, j, x));

@@ -5,11 +5,13 @@
 pub mod error;
 pub mod modes;
 pub mod params;
+pub mod suspension;
 pub mod train;
 
 pub use error::VehicleError;
 pub use modes::{VehicleMode, rigid_track_modes};
 pub use params::{CarParams, LoadCase, TrainPreset};
+pub use suspension::ConnectionFrame;
 pub use train::{
     Body, BodyKind, Connection, StaticEquilibrium, Tire, TirePosition, Train,
     force_geometric_stiffness,

@@ -9,6 +9,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::VehicleError;
 use crate::params::{BodyInertia, CarParams};
+use crate::suspension::ConnectionFrame;
 
 /// What a body is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -305,8 +306,21 @@ impl Train {
             .collect()
     }
 
+    /// The frame of connection `c` on level straight track with every body in its level rest
+    /// pose ([`ConnectionFrame::level`]).
+    pub fn level_frame(&self, c: &Connection) -> ConnectionFrame {
+        let (a, b) = (&self.bodies[c.body_a], &self.bodies[c.body_b]);
+        ConnectionFrame::level(
+            c,
+            a.cg_height,
+            b.cg_height,
+            b.station_offset - a.station_offset,
+        )
+    }
+
     /// Visit every entry of `cc C_s + ck K_s`, the secondary suspension's constant damping and
-    /// stiffness: for each connection `J' diag(.) J` with `J = [G(r_a), -G(r_b)]`.
+    /// stiffness on level straight track: each connection's tangent
+    /// ([`Connection::for_each_tangent_entry`]) in its level frame.
     pub fn for_each_suspension_entry(
         &self,
         cc: f64,
@@ -314,32 +328,16 @@ impl Train {
         mut visit: impl FnMut(usize, usize, f64),
     ) {
         for c in &self.connections {
-            let ga = point_jacobian(c.offset_a);
-            let gb = point_jacobian(c.offset_b);
-            let cols = |k: usize| -> (usize, f64, usize) {
-                // column k of J in the (body_a, body_b) 10-vector
+            let index = |k: usize| {
                 if k < BODY_DOF {
-                    (c.body_a * BODY_DOF + k, 1.0, k)
+                    c.body_a * BODY_DOF + k
                 } else {
-                    (c.body_b * BODY_DOF + k - BODY_DOF, -1.0, k - BODY_DOF)
+                    c.body_b * BODY_DOF + k - BODY_DOF
                 }
             };
-            for a in 0..2 * BODY_DOF {
-                let (ia, sa, ka) = cols(a);
-                let ja = if a < BODY_DOF { &ga } else { &gb };
-                for b in 0..2 * BODY_DOF {
-                    let (ib, sb, kb) = cols(b);
-                    let jb = if b < BODY_DOF { &ga } else { &gb };
-                    let mut v = 0.0;
-                    for d in 0..3 {
-                        let coeff = cc * c.damping[d] + ck * c.stiffness[d];
-                        v += coeff * sa * ja[d][ka] * sb * jb[d][kb];
-                    }
-                    if v != 0.0 {
-                        visit(ia, ib, v);
-                    }
-                }
-            }
+            c.for_each_tangent_entry(&self.level_frame(c), cc, ck, |r, k, x| {
+                visit(index(r), index(k), x)
+            });
         }
     }
 
@@ -415,12 +413,15 @@ impl Train {
                 t.params.preload + t.params.radial_stiffness * (-un)
             })
             .collect();
+        let body_q = |b: usize| &q[b * BODY_DOF..(b + 1) * BODY_DOF];
         let connection_forces = self
             .connections
             .iter()
             .map(|c| {
-                let (ua, ub) = (motion(c.body_a, c.offset_a), motion(c.body_b, c.offset_b));
-                [0, 1, 2].map(|d| c.stiffness[d] * (ua[d] - ub[d]))
+                let frame = self.level_frame(c);
+                let (qa, qb) = (body_q(c.body_a), body_q(c.body_b));
+                let (d, _) = c.deflection(&frame, (qa, qa), (qb, qb));
+                c.force(&frame, d, [0.0; 3], [0.0; 3]).0
             })
             .collect();
         Ok(StaticEquilibrium {
