@@ -397,9 +397,17 @@ mod tests {
         let cars = p.cars(LoadCase::AW0).unwrap();
         assert_eq!(cars[0].name, "MCF");
         assert_eq!(cars[1].length, 13.9);
-        // Tare mass of the head car = body + two bogies = 28.6 t (PARAMETERS.md, S).
+        // Tare mass of the head car = body + two bogies = 28.6 t (S).
         assert!((cars[0].car_body.mass + 2.0 * cars[0].bogie.mass - 28.6e3).abs() < 1.0);
         assert!((cars[1].car_body.mass + 2.0 * cars[1].bogie.mass - 27.6e3).abs() < 1.0);
+        // Side-wheel preloads: 7 kN for the guide and the stabilizing wheels alike (S: Zhang,
+        // Ji, Ren, Proc IMechE F 233(2) 2019; the guide wheels had an estimated 10 kN before).
+        // Exact: the preset states the published value.
+        assert_eq!(p.guide_wheel.preload, 7.0e3);
+        assert_eq!(p.stabilizing_wheel.preload, 7.0e3);
+        // Running-tire cornering stiffness inside the 1-120 kN/rad studied for this tire (E:
+        // Wen, Du et al. 2014); the earlier 250 kN/rad was above that range.
+        assert!((1.0e3..=120.0e3).contains(&p.running_tire.cornering_stiffness));
         for key in [
             "bogie.mass",
             "running_tire.radial_stiffness",

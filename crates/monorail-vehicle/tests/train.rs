@@ -1,5 +1,5 @@
-//! The train on rigid track: static equilibrium, natural modes against the check figures of
-//! PARAMETERS.md and against a hand-built reduced model.
+//! The train on rigid track: static equilibrium, natural modes against the check ranges of the
+//! coupled car modes and against a hand-built reduced model.
 
 use monorail_contact::TireKind;
 use monorail_vehicle::{LoadCase, Train, TrainPreset, rigid_track_modes};
@@ -53,44 +53,111 @@ fn running_tire_loads_sum_to_the_weight_and_side_wheels_hold_their_preloads() {
     }
 }
 
-/// The lowest mode whose label matches; "bogie" labels match either bogie, because the front
-/// and rear bogies of a car are identical and which of the pair dominates a mode is round-off.
-fn frequency_of(modes: &[monorail_vehicle::VehicleMode], label: &str) -> f64 {
-    let matches = |m: &str| {
-        m == label || (label.contains(" bogie 1 ") && m == label.replace(" bogie 1 ", " bogie 2 "))
-    };
-    modes
+/// The check figures of one car, read from the coupled modes of that car alone on rigid track.
+struct CheckFigures {
+    bounce: f64,
+    pitch: f64,
+    /// The lower of the two car-body modes dominated by lateral or roll motion: lateral and
+    /// roll in phase, about a centre low in the car body.
+    lower_sway: f64,
+    /// The higher of the two: roll about a centre high in the car body.
+    upper_sway: f64,
+    yaw: f64,
+    /// Every bogie-dominated mode.
+    bogie: Vec<f64>,
+}
+
+/// Modes of car `index` of the formation at `load`, alone (the cars are not coupled to each
+/// other, and a train of identical cars has degenerate modes whose labels are round-off).
+fn check_figures(load: LoadCase, index: usize) -> CheckFigures {
+    let cars = TrainPreset::embedded("chongqing-line2")
+        .unwrap()
+        .cars(load)
+        .unwrap();
+    let name = cars[index].name.clone();
+    let t = Train::new(vec![cars[index].clone()]).unwrap();
+    let modes = rigid_track_modes(&t, 9.81).unwrap();
+    assert_eq!(modes.len(), 15);
+    let body: Vec<_> = modes
         .iter()
-        .find(|m| matches(&m.label))
-        .unwrap_or_else(|| {
-            panic!(
-                "no mode {label}; have {:?}",
-                modes.iter().map(|m| &m.label).collect::<Vec<_>>()
-            )
-        })
-        .frequency
+        .filter(|m| m.dominant.starts_with(&format!("{name}.car_body.")))
+        .collect();
+    // One car body, five coordinates: five body-dominated modes, each dominated by a
+    // different coordinate (otherwise the figures below would not be well defined).
+    let mut coords: Vec<_> = body.iter().map(|m| m.dominant.as_str()).collect();
+    coords.sort_unstable();
+    coords.dedup();
+    assert_eq!(
+        (body.len(), coords.len()),
+        (5, 5),
+        "{name}: {:?}",
+        modes.iter().map(|m| &m.label).collect::<Vec<_>>()
+    );
+    let of = |coord: &str| {
+        body.iter()
+            .find(|m| m.dominant.ends_with(coord))
+            .unwrap()
+            .frequency
+    };
+    let (lateral, roll) = (of(".lateral"), of(".roll"));
+    CheckFigures {
+        bounce: of(".bounce"),
+        pitch: of(".pitch"),
+        lower_sway: lateral.min(roll),
+        upper_sway: lateral.max(roll),
+        yaw: of(".yaw"),
+        bogie: modes
+            .iter()
+            .filter(|m| m.dominant.contains(".bogie"))
+            .map(|m| m.frequency)
+            .collect(),
+    }
+}
+
+/// The check ranges of the car-body modes (Hz): targets typical of air-sprung passenger cars
+/// (E; no public modal table of this vehicle exists). They are the published targets, not
+/// values read from the model: a mode on either edge passes, one outside fails, no tolerance.
+fn assert_in(label: &str, f: f64, (lo, hi): (f64, f64)) {
+    assert!(
+        (lo..=hi).contains(&f),
+        "{label}: {f:.3} Hz not in [{lo}, {hi}]"
+    );
+}
+
+/// Head car (MCF) and intermediate car (M1): the two car types of the formation.
+const CAR_TYPES: [usize; 2] = [0, 1];
+
+#[test]
+fn vertical_plane_coupled_modes_fall_in_the_check_ranges() {
+    for car in CAR_TYPES {
+        let f = check_figures(LoadCase::AW0, car);
+        assert_in("car body bounce", f.bounce, (1.0, 1.3));
+        assert_in("car body pitch", f.pitch, (1.1, 1.6));
+    }
 }
 
 #[test]
-fn rigid_track_modes_reproduce_the_check_figures() {
-    let modes = rigid_track_modes(&train(LoadCase::AW0), 9.81).unwrap();
-    assert_eq!(modes.len(), 90);
-    // PARAMETERS.md check figures: body bounce ~1.15 Hz, pitch ~1.3 Hz, bogie bounce ~5.8 Hz.
-    // "About" is read as within 8 % (the figures are quoted to two digits and were estimated
-    // from uncoupled one-degree-of-freedom formulas). The lateral-plane figures (roll ~1.1 Hz,
-    // bogie lateral ~5.8 Hz) are uncoupled estimates that the coupled model does not reproduce
-    // (lateral air-spring and guide/stabilizing-wheel forces act below the centres of gravity
-    // and couple lateral motion with roll): see docs/vehicle-model.md, and the test below.
-    for (label, expected) in [
-        ("MCF car body bounce", 1.15),
-        ("MCF car body pitch", 1.3),
-        ("MCF bogie 1 bounce", 5.8),
-    ] {
-        let f = frequency_of(&modes, label);
-        assert!(
-            (f / expected - 1.0).abs() < 0.08,
-            "{label}: {f:.3} Hz vs {expected}"
-        );
+fn lateral_plane_coupled_modes_fall_in_the_check_ranges() {
+    // Lateral air-spring and side-wheel forces act below the centres of gravity, so lateral
+    // motion and roll couple into a lower and an upper sway (docs/vehicle-model.md, 7.1); the
+    // check ranges are set on these coupled modes, not on uncoupled one-coordinate estimates.
+    for car in CAR_TYPES {
+        let f = check_figures(LoadCase::AW0, car);
+        assert_in("car body lower sway", f.lower_sway, (0.5, 0.9));
+        assert_in("car body upper sway", f.upper_sway, (1.2, 2.0));
+        assert_in("car body yaw", f.yaw, (0.8, 1.4));
+    }
+}
+
+#[test]
+fn every_bogie_mode_is_at_or_above_3_hz() {
+    for car in CAR_TYPES {
+        let f = check_figures(LoadCase::AW0, car);
+        // Two bogies, five coordinates each.
+        assert_eq!(f.bogie.len(), 10);
+        for b in f.bogie {
+            assert!(b >= 3.0, "bogie mode at {b:.3} Hz");
+        }
     }
 }
 
@@ -122,34 +189,6 @@ fn car_body_bounce_matches_a_hand_built_two_mass_model() {
             "{f} Hz not found (nearest gap {nearest})"
         );
     }
-}
-
-#[test]
-fn lateral_plane_check_figures_are_the_uncoupled_estimates_not_the_coupled_modes() {
-    // The check figures follow from uncoupled formulas: roll on the air springs with gravity,
-    // sqrt((4 k_z b_s^2 - m g h) / I_roll), and bogie lateral on its six side wheels,
-    // sqrt(6 k_side / m_b). Reproduce them (within 8 %) from the preset, then show that the
-    // coupled model's roll-dominated and bogie-lateral-dominated modes lie elsewhere (a
-    // finding about PARAMETERS.md, recorded in docs/vehicle-model.md).
-    let t = train(LoadCase::AW0);
-    let car = &t.cars()[0];
-    let g = &car.geometry;
-    let h = car.car_body_cg_height - g.air_spring_height;
-    let k_roll = 4.0 * car.air_spring_stiffness[2] * g.air_spring_lateral_offset.powi(2)
-        - car.car_body.mass * 9.81 * h;
-    let roll = (k_roll / car.car_body.roll_inertia).sqrt() / (2.0 * std::f64::consts::PI);
-    let lateral = (6.0 * car.guide_wheel.radial_stiffness / car.bogie.mass).sqrt()
-        / (2.0 * std::f64::consts::PI);
-    assert!((roll / 1.1 - 1.0).abs() < 0.08, "{roll}");
-    assert!((lateral / 5.8 - 1.0).abs() < 0.08, "{lateral}");
-    let modes = rigid_track_modes(&t, 9.81).unwrap();
-    let coupled_roll = frequency_of(&modes, "MCF car body roll");
-    let coupled_lateral = frequency_of(&modes, "MCF bogie 1 lateral");
-    assert!(coupled_roll > 1.2 * roll, "{coupled_roll} vs {roll}");
-    assert!(
-        coupled_lateral < 0.7 * lateral,
-        "{coupled_lateral} vs {lateral}"
-    );
 }
 
 #[test]
