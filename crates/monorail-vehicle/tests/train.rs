@@ -100,6 +100,11 @@ fn check_figures(load: LoadCase, index: usize) -> CheckFigures {
             .frequency
     };
     let (lateral, roll) = (of(".lateral"), of(".roll"));
+    // The lower sway is mostly lateral motion, the upper sway mostly roll.
+    assert!(
+        lateral < roll,
+        "{name}: lateral {lateral} Hz, roll {roll} Hz"
+    );
     CheckFigures {
         bounce: of(".bounce"),
         pitch: of(".pitch"),
@@ -114,9 +119,10 @@ fn check_figures(load: LoadCase, index: usize) -> CheckFigures {
     }
 }
 
-/// The check ranges of the car-body modes (Hz): targets typical of air-sprung passenger cars
-/// (E; no public modal table of this vehicle exists). They are the published targets, not
-/// values read from the model: a mode on either edge passes, one outside fails, no tolerance.
+/// The check ranges of the car-body modes (Hz) are the design's targets, typical of air-sprung
+/// passenger cars (E; no public modal table of this vehicle exists), set for the tare car
+/// (AW0). They are targets, not values read from the model: a mode on either edge passes, one
+/// outside fails, no tolerance.
 fn assert_in(label: &str, f: f64, (lo, hi): (f64, f64)) {
     assert!(
         (lo..=hi).contains(&f),
@@ -156,6 +162,7 @@ fn every_bogie_mode_is_at_or_above_3_hz() {
         // Two bogies, five coordinates each.
         assert_eq!(f.bogie.len(), 10);
         for b in f.bogie {
+            // 3 Hz is the design's lower bound for every bogie mode; no tolerance.
             assert!(b >= 3.0, "bogie mode at {b:.3} Hz");
         }
     }
