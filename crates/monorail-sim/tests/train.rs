@@ -328,8 +328,10 @@ fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
 }
 
 /// A curved, canted, graded and rough track: a clothoid from station 5 to 25 into an arc of
-/// R = 100 m with 10 % cant (smooth ramp), a sag vertical curve around station 15, and
-/// irregularities on every surface (independent sides on the guide faces).
+/// R = 300 m with 10 % cant (smooth ramp), a sag vertical curve around station 15, and
+/// irregularities on every surface (independent sides on the guide faces). (On R = 100 m the
+/// guide wheels' versine against the stabilizing wheels, 1.3^2 / 2R = 8.5 mm, lifts a side
+/// wheel at rest, and the tangent check needs every tire in contact.)
 fn rough_curve() -> Track {
     use monorail_track::*;
     let plan = HorizontalAlignment::new(
@@ -339,7 +341,7 @@ fn rough_curve() -> Track {
             Element::Clothoid { length: 20.0 },
             Element::Arc {
                 length: 30.0,
-                radius: 100.0,
+                radius: 300.0,
                 cant: -0.1,
             },
             Element::Clothoid { length: 20.0 },
