@@ -159,6 +159,25 @@ pub struct SectionMotion {
     pub w_rotation: f64,
 }
 
+/// One non-zero of the map from a span's coordinates to the motion of a point of the section
+/// ([`Span::for_each_point_entry`]): the value multiplies the coordinate it is visited with.
+///
+/// Axes are the span's (`0` = x forward, `1` = y left, `2` = z up); every entry is positive in
+/// that right-handed convention (`docs/beam-model.md` section 7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PointEntry {
+    /// Displacement of the point along axis 0, 1 or 2. Along x it is the axial displacement
+    /// `u` of the beam axis: the fibre's share of the bending rotations is not included.
+    Displacement(usize, f64),
+    /// Slope `d/dx` of the point's displacement along axis 1 or 2 (none along x).
+    Slope(usize, f64),
+    /// Right-handed rotation of the section about axis 0 (the roll `phi`), 1 (`-psi`, the
+    /// vertical bending rotation in slope sense) or 2 (`+theta`, the lateral one).
+    Rotation(usize, f64),
+    /// Rate of twist `d(phi)/dx` of the section.
+    Twist(f64),
+}
+
 /// A simply supported straight span with its modal matrices.
 #[derive(Debug, Clone)]
 pub struct Span {
@@ -169,6 +188,8 @@ pub struct Span {
     blocks: Vec<Block>,
     modes: Vec<NaturalMode>,
     n_dof: usize,
+    /// `k_n = n pi / L` for n = 1..N, so the point map divides nothing per call.
+    wavenumbers: Vec<f64>,
 }
 
 impl Span {
@@ -198,7 +219,9 @@ impl Span {
             blocks: Vec::with_capacity(3 * n_modes),
             modes: Vec::with_capacity(6 * n_modes),
             n_dof: 0,
+            wavenumbers: Vec::new(),
         };
+        span.wavenumbers = (1..=n_modes).map(|n| span.wavenumber(n)).collect();
         span.build_blocks();
         Ok(span)
     }
@@ -612,65 +635,104 @@ impl Span {
         }
     }
 
-    /// Section motion at the station where `shapes` were evaluated (for this span).
-    #[inline]
-    pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
-        let mut m = SectionMotion::default();
+    /// Visit every entry of the map from this span's coordinates to the motion of a point of
+    /// the section at the station where `shapes` were evaluated: the point lies `y` to the
+    /// left of the beam's symmetry plane and `h` above the shear-centre axis. `visit(k, e)`
+    /// gets the local coordinate index `k` and the entry `e` (`docs/beam-model.md` section 7):
+    ///
+    /// ```text
+    /// Displacement:  x: U_n L_n   y: (V_n - h Phi_n) S_n   z: (W_n + y Phi_n) S_n
+    /// Slope:                      y: (V_n - h Phi_n) k C_n  z: (W_n + y Phi_n) k C_n
+    /// Rotation:      x: Phi_n S_n  y: -Psi_n C_n (Euler -W_n k C_n)  z: Theta_n C_n (V_n k C_n)
+    /// Twist:         Phi_n k C_n
+    /// ```
+    ///
+    /// The one place that knows which coordinate each shape multiplies: the section motion,
+    /// the point load and the train's tire map are all built on it. Entries come mode by mode
+    /// in a fixed order; a caller matching on the kind (this is inlined) pays only for the
+    /// kinds it keeps. No allocation, no division.
+    #[inline(always)]
+    pub fn for_each_point_entry(
+        &self,
+        shapes: &ModeShapes,
+        y: f64,
+        h: f64,
+        mut visit: impl FnMut(usize, PointEntry),
+    ) {
+        use PointEntry::{Displacement, Rotation, Slope, Twist};
+        let timoshenko = self.theory == Theory::Timoshenko;
         for n in 1..=self.n_modes {
-            let (s, c, sl) = (
+            let (sn, cn, sl) = (
                 shapes.sin[n - 1],
                 shapes.cos[n - 1],
                 shapes.longitudinal[n - 1],
             );
-            let k = self.wavenumber(n);
-            let wn = q[self.vertical_dof(n)];
-            let vn = q[self.lateral_dof(n)];
-            m.w += wn * s;
-            m.w_slope += wn * k * c;
-            m.v += vn * s;
-            m.v_slope += vn * k * c;
-            let pn = q[self.torsion_dof(n)];
-            m.phi += pn * s;
-            m.phi_slope += pn * k * c;
-            m.u += q[self.longitudinal_dof(n)] * sl;
-            m.w_rotation += match self.vertical_rotation_dof(n) {
-                Some(i) => q[i] * c,
-                None => wn * k * c,
-            };
-            m.v_rotation += match self.lateral_rotation_dof(n) {
-                Some(i) => q[i] * c,
-                None => vn * k * c,
-            };
+            let kc = self.wavenumbers[n - 1] * cn;
+            let (iu, iv, iw, ip) = (
+                self.longitudinal_dof(n),
+                self.lateral_dof(n),
+                self.vertical_dof(n),
+                self.torsion_dof(n),
+            );
+            visit(iu, Displacement(0, sl));
+            visit(iv, Displacement(1, sn));
+            visit(iv, Slope(1, kc));
+            visit(iw, Displacement(2, sn));
+            visit(iw, Slope(2, kc));
+            // The roll about the shear-centre axis moves the point by (0, -h, y) phi.
+            visit(ip, Displacement(1, -h * sn));
+            visit(ip, Displacement(2, y * sn));
+            visit(ip, Slope(1, -h * kc));
+            visit(ip, Slope(2, y * kc));
+            visit(ip, Rotation(0, sn));
+            visit(ip, Twist(kc));
+            if timoshenko {
+                visit(self.lateral_dof(n) + 1, Rotation(2, cn));
+                visit(self.vertical_dof(n) + 1, Rotation(1, -cn));
+            } else {
+                visit(iv, Rotation(2, kc));
+                visit(iw, Rotation(1, -kc));
+            }
         }
+    }
+
+    /// Section motion at the station where `shapes` were evaluated (for this span): the point
+    /// map of [`Span::for_each_point_entry`] on the shear-centre axis.
+    #[inline]
+    pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
+        let mut m = SectionMotion::default();
+        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
+            PointEntry::Displacement(0, v) => m.u += v * q[k],
+            PointEntry::Displacement(1, v) => m.v += v * q[k],
+            PointEntry::Displacement(_, v) => m.w += v * q[k],
+            PointEntry::Slope(1, v) => m.v_slope += v * q[k],
+            PointEntry::Slope(_, v) => m.w_slope += v * q[k],
+            PointEntry::Rotation(0, v) => m.phi += v * q[k],
+            // Slope sense: psi = -theta_y.
+            PointEntry::Rotation(1, v) => m.w_rotation -= v * q[k],
+            PointEntry::Rotation(_, v) => m.v_rotation += v * q[k],
+            PointEntry::Twist(v) => m.phi_slope += v * q[k],
+        });
         m
     }
 
     /// Add the generalized forces of `load` (at the station of `shapes`) into `f`.
     ///
-    /// This is the transpose of [`Span::section_motion`]: the virtual work of the load equals
-    /// `f . delta q`, so forces on the beam and motions read from it stay energy-consistent.
+    /// This is the transpose of [`Span::section_motion`] (the same point map): the virtual
+    /// work of the load equals `f . delta q`, so forces on the beam and motions read from it
+    /// stay energy-consistent. The torque works on the roll, `moment_vertical` on `psi`
+    /// (minus the rotation about y) and `moment_lateral` on `theta`.
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
-        for n in 1..=self.n_modes {
-            let (s, c, sl) = (
-                shapes.sin[n - 1],
-                shapes.cos[n - 1],
-                shapes.longitudinal[n - 1],
-            );
-            let k = self.wavenumber(n);
-            f[self.vertical_dof(n)] += load.fz * s;
-            f[self.lateral_dof(n)] += load.fy * s;
-            f[self.torsion_dof(n)] += load.torque * s;
-            f[self.longitudinal_dof(n)] += load.fx * sl;
-            match self.vertical_rotation_dof(n) {
-                Some(i) => f[i] += load.moment_vertical * c,
-                None => f[self.vertical_dof(n)] += load.moment_vertical * k * c,
-            }
-            match self.lateral_rotation_dof(n) {
-                Some(i) => f[i] += load.moment_lateral * c,
-                None => f[self.lateral_dof(n)] += load.moment_lateral * k * c,
-            }
-        }
+        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
+            PointEntry::Displacement(0, v) => f[k] += load.fx * v,
+            PointEntry::Displacement(1, v) => f[k] += load.fy * v,
+            PointEntry::Displacement(_, v) => f[k] += load.fz * v,
+            PointEntry::Rotation(0, v) => f[k] += load.torque * v,
+            PointEntry::Rotation(1, v) => f[k] -= load.moment_vertical * v,
+            PointEntry::Rotation(_, v) => f[k] += load.moment_lateral * v,
+            PointEntry::Slope(..) | PointEntry::Twist(_) => {}
+        });
     }
 }
 
@@ -773,6 +835,136 @@ mod tests {
                 + load.moment_vertical * m.w_rotation
                 + load.moment_lateral * m.v_rotation;
             assert!((work_modal - work_physical).abs() < 1e-12 * work_physical.abs().max(1.0));
+        }
+    }
+
+    /// The point map evaluated independently: shapes from libm, the coordinate layout written
+    /// out (vertical blocks, lateral-torsion blocks, longitudinal), the section translated by
+    /// `(u, v, w)` and rolled by `phi` about the shear-centre axis, which moves the point
+    /// `(0, y, h)` by `phi e_x x (0, y, h) = (0, -h phi, y phi)`. Returns the point's
+    /// displacement, its slopes `d/dx` (x entry unused), the section's right-handed rotation
+    /// `(phi, -psi, theta)` and the twist `phi'`.
+    fn closed_form_point_motion(
+        theory: Theory,
+        n_modes: usize,
+        length: f64,
+        x: f64,
+        y: f64,
+        h: f64,
+        q: &[f64],
+    ) -> ([f64; 3], [f64; 3], [f64; 3], f64) {
+        let timo = theory == Theory::Timoshenko;
+        let (vd, ld) = if timo { (2, 3) } else { (1, 2) };
+        let (mut u, mut v, mut w, mut phi, mut psi, mut theta) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut dv, mut dw, mut dphi) = (0.0, 0.0, 0.0);
+        for j in 0..n_modes {
+            let k = (j + 1) as f64 * std::f64::consts::PI / length;
+            let kl = (2 * j + 1) as f64 * std::f64::consts::PI / (2.0 * length);
+            let (s, c, sl) = ((k * x).sin(), (k * x).cos(), (kl * x).sin());
+            let wn = q[j * vd];
+            let lat = n_modes * vd + j * ld;
+            let (vn, pn) = (q[lat], q[lat + ld - 1]);
+            let un = q[n_modes * (vd + ld) + j];
+            u += un * sl;
+            v += vn * s;
+            w += wn * s;
+            phi += pn * s;
+            dv += vn * k * c;
+            dw += wn * k * c;
+            dphi += pn * k * c;
+            if timo {
+                psi += q[j * vd + 1] * c;
+                theta += q[lat + 1] * c;
+            } else {
+                psi += wn * k * c;
+                theta += vn * k * c;
+            }
+        }
+        (
+            [u, v - h * phi, w + y * phi],
+            [0.0, dv - h * dphi, dw + y * dphi],
+            [phi, -psi, theta],
+            dphi,
+        )
+    }
+
+    #[test]
+    fn point_map_matches_the_closed_form_and_its_transpose_is_the_point_load() {
+        // Reference: `closed_form_point_motion`, written without the map or the Chebyshev
+        // recurrence. Tolerance 1e-12 relative: the recurrence's rounding at 9 modes is about
+        // 1e-15 (docs/beam-model.md section 8), the sums have ~50 terms of order 1.
+        let base = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        let (length, n_modes) = (22.0, 9);
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+            let span = Span::new(length, base, theory, n_modes).unwrap();
+            let mut shapes = ModeShapes::new(n_modes);
+            for (x, y, h) in [
+                (6.3, 0.22, 0.75),
+                (11.0, -0.425, -0.25),
+                (17.9, 0.425, 0.45),
+            ] {
+                shapes.evaluate(length, x);
+                let q: Vec<f64> = (0..span.n_dof()).map(|_| random()).collect();
+                let (mut disp, mut slope, mut rot, mut twist) = ([0.0; 3], [0.0; 3], [0.0; 3], 0.0);
+                span.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                    PointEntry::Displacement(d, v) => disp[d] += v * q[k],
+                    PointEntry::Slope(d, v) => slope[d] += v * q[k],
+                    PointEntry::Rotation(d, v) => rot[d] += v * q[k],
+                    PointEntry::Twist(v) => twist += v * q[k],
+                });
+                let (d0, s0, r0, t0) =
+                    closed_form_point_motion(theory, n_modes, length, x, y, h, &q);
+                let close = |a: f64, b: f64| (a - b).abs() < 1e-12 * b.abs().max(1.0);
+                for d in 0..3 {
+                    assert!(close(disp[d], d0[d]), "{theory:?} displacement {d}");
+                    assert!(close(slope[d], s0[d]), "{theory:?} slope {d}");
+                    assert!(close(rot[d], r0[d]), "{theory:?} rotation {d}");
+                }
+                assert!(close(twist, t0), "{theory:?} twist");
+
+                // Transpose: a force F at the point and a moment vector M on the section,
+                // moved to the axes as docs/beam-model.md section 7 says (torque about the
+                // shear centre y Fz - h Fy + Mx; slope-sense moments -My, +Mz; the axial
+                // fibre terms of Fx are not part of the point map). Its generalized force
+                // from `add_point_load` must do the work F . u + M . omega of the closed form
+                // on every q, and equal the point map's transpose entry by entry.
+                let (force, moment) = (
+                    [random(), random(), random()],
+                    [random(), random(), random()],
+                );
+                let load = PointLoad {
+                    fx: force[0],
+                    fy: force[1],
+                    fz: force[2],
+                    torque: moment[0] + y * force[2] - h * force[1],
+                    moment_vertical: -moment[1],
+                    moment_lateral: moment[2],
+                };
+                let mut f = vec![0.0; span.n_dof()];
+                span.add_point_load(&shapes, &load, &mut f);
+                let mut f_map = vec![0.0; span.n_dof()];
+                span.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                    PointEntry::Displacement(d, v) => f_map[k] += force[d] * v,
+                    PointEntry::Rotation(d, v) => f_map[k] += moment[d] * v,
+                    _ => {}
+                });
+                for (a, b) in f.iter().zip(&f_map) {
+                    assert!((a - b).abs() < 1e-12, "{theory:?}: {a} vs {b}");
+                }
+                let work_modal: f64 = f.iter().zip(&q).map(|(a, b)| a * b).sum();
+                let work_physical: f64 = (0..3).map(|d| force[d] * d0[d] + moment[d] * r0[d]).sum();
+                assert!(
+                    close(work_modal, work_physical),
+                    "{theory:?}: {work_modal} vs {work_physical}"
+                );
+            }
         }
     }
 

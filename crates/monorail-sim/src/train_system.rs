@@ -22,7 +22,7 @@
 
 use std::sync::Arc;
 
-use monorail_beam::{ModeShapes, Route, Theory};
+use monorail_beam::{ModeShapes, PointEntry, Route};
 use monorail_contact::{BODY_DOF, ContactMonitor, PointJacobian, TireKind, point_jacobian};
 use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
 use monorail_track::{Surface, Track};
@@ -981,43 +981,15 @@ impl TrainOnRoute {
         shapes: &ModeShapes,
         mut visit: impl FnMut(usize, Entry),
     ) {
-        let (y, h) = (tire.beam_y, tire.beam_h);
-        let (ny, nz) = (tire.n0[1], tire.n0[2]);
-        let timoshenko = span.theory() == Theory::Timoshenko;
-        for n in 1..=span.n_modes() {
-            let (sn, cn, sl) = (
-                shapes.sin[n - 1],
-                shapes.cos[n - 1],
-                shapes.longitudinal[n - 1],
-            );
-            let kc = span.wavenumber(n) * cn;
-            let (iu, iv, iw, ip) = (
-                span.longitudinal_dof(n),
-                span.lateral_dof(n),
-                span.vertical_dof(n),
-                span.torsion_dof(n),
-            );
-            visit(iu, Entry::R(0, -sl));
-            visit(iv, Entry::R(1, -sn));
-            visit(iv, Entry::C(1, kc));
-            visit(iw, Entry::R(2, -sn));
-            visit(iw, Entry::C(2, kc));
-            visit(ip, Entry::R(1, h * sn));
-            visit(ip, Entry::R(2, -y * sn));
-            visit(ip, Entry::C(1, -h * kc));
-            visit(ip, Entry::C(2, y * kc));
-            if timoshenko {
-                if let (Some(vr), Some(wr)) =
-                    (span.lateral_rotation_dof(n), span.vertical_rotation_dof(n))
-                {
-                    visit(vr, Entry::A(-nz * cn));
-                    visit(wr, Entry::A(ny * cn));
-                }
-            } else {
-                visit(iv, Entry::A(-nz * kc));
-                visit(iw, Entry::A(ny * kc));
-            }
-        }
+        // The surface point's map `B` (monorail-beam): `R = -B`, `C = +B_x`, and the aligning
+        // map minus the section's rotation about n (n_x = 0: the roll never enters).
+        let n0 = tire.n0;
+        span.for_each_point_entry(shapes, tire.beam_y, tire.beam_h, |k, e| match e {
+            PointEntry::Displacement(d, v) => visit(k, Entry::R(d, -v)),
+            PointEntry::Slope(d, v) => visit(k, Entry::C(d, v)),
+            PointEntry::Rotation(d, v) if d > 0 => visit(k, Entry::A(-n0[d] * v)),
+            PointEntry::Rotation(..) | PointEntry::Twist(_) => {}
+        });
     }
 
     /// The beam surface's motion at tire `i` in section axes from the span's modal
