@@ -149,6 +149,11 @@ def test_to_xarray_round_trips_through_netcdf(tmp_path) -> None:
     assert np.array_equal(back["time"].values, r.t)
     assert list(back["car"].values) == ["MCF"]
     assert back["car_body_acceleration_vertical"].attrs["units"] == "m/s^2"
+    assert back["midspan_torsion"].attrs["units"] == "rad"
+    assert np.array_equal(
+        back["midspan_lateral_deflection"].sel(span=1).values,
+        r.channel("span1.midspan.lateral_deflection"),
+    )
     cg = back["car_body_acceleration_vertical"].sel(car="MCF", position="cg").values
     assert np.array_equal(cg, r.channel("MCF.car_body.acceleration.vertical"))
     assert monorail.Scenario.from_dict(__import__("json").loads(back.attrs["scenario_json"])) == (

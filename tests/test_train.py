@@ -81,6 +81,8 @@ def test_simulate_returns_named_channels_and_static_loads_sum_to_the_weight() ->
     total = sum(r.channel(c)[0] for c in running)
     assert abs(total / (28.6e3 * 9.81) - 1) < 1e-9
     assert r.units["span1.midspan.deflection"] == "m"
+    assert r.units["span1.midspan.lateral_deflection"] == "m"
+    assert r.units["span1.midspan.torsion"] == "rad"
     with pytest.raises(KeyError, match="no channel"):
         r.channel("MCF.nothing")
 

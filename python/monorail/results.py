@@ -44,7 +44,9 @@ class Result:
     channels : list of str
         Channel names, dotted paths starting with the car or span, e.g.
         ``"MCF.car_body.acceleration.vertical"``, ``"MCF.bogie1.guide.front_left.force"``,
-        ``"span3.midspan.deflection"`` (deflection and its acceleration positive downward).
+        ``"span3.midspan.deflection"`` (deflection and its acceleration positive downward;
+        ``.lateral_deflection`` of the shear centre positive to the left, m; ``.torsion``, the
+        section's roll about the beam axis, rad, positive raising the left side).
     units : dict of str to str
         SI unit of every channel.
     data : ndarray
@@ -322,6 +324,22 @@ class Result:
                 ("span", "time"),
                 stack([f"span{s}.midspan.static_deflection" for s in spans]),
                 {"units": "m", "long_name": "quasi-static mid-span deflection"},
+            ),
+            "midspan_lateral_deflection": (
+                ("span", "time"),
+                stack([f"span{s}.midspan.lateral_deflection" for s in spans]),
+                {
+                    "units": "m",
+                    "long_name": "mid-span lateral deflection of the shear centre, positive left",
+                },
+            ),
+            "midspan_torsion": (
+                ("span", "time"),
+                stack([f"span{s}.midspan.torsion" for s in spans]),
+                {
+                    "units": "rad",
+                    "long_name": "mid-span roll about the beam axis, positive up on the left",
+                },
             ),
         }
         coords = {

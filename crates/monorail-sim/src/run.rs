@@ -56,10 +56,21 @@ enum Source {
     CarBody { body: usize, x: f64, lateral: bool },
     /// Radial force of a tire.
     TireForce(usize),
-    /// Mid-span deflection (positive downward) or its acceleration, of a span.
-    Midspan { span: usize, acceleration: bool },
+    /// Mid-span motion of a span: its vertical deflection (positive downward) or that
+    /// deflection's acceleration, the shear centre's lateral deflection (positive left), or
+    /// the section's roll (right-handed about x: positive raises the left side).
+    Midspan { span: usize, quantity: Midspan },
     /// Quasi-static mid-span deflection under the static tire loads, of a span.
     MidspanStatic(usize),
+}
+
+/// What a mid-span channel reads from the section motion.
+#[derive(Clone, Copy)]
+enum Midspan {
+    Deflection,
+    Acceleration,
+    LateralDeflection,
+    Torsion,
 }
 
 /// Run a scenario: the train starts at rest in static equilibrium on rigid ground with its
@@ -174,11 +185,19 @@ pub fn simulate_with_progress(
                     }
                 }
                 Source::TireForce(i) => system.radial_forces()[i],
-                Source::Midspan { span, acceleration } => {
+                Source::Midspan { span, quantity } => {
                     let o = beam0 + system.route().dof_offset(span);
                     let sp = &system.route().spans()[span];
-                    let x = if acceleration { &s.a } else { &s.q };
-                    -sp.section_motion(&midspan[span], &x[o..o + sp.n_dof()]).w
+                    let x = match quantity {
+                        Midspan::Acceleration => &s.a,
+                        _ => &s.q,
+                    };
+                    let m = sp.section_motion(&midspan[span], &x[o..o + sp.n_dof()]);
+                    match quantity {
+                        Midspan::Deflection | Midspan::Acceleration => -m.w,
+                        Midspan::LateralDeflection => m.v,
+                        Midspan::Torsion => m.phi,
+                    }
                 }
                 Source::MidspanStatic(span) => system.static_midspan_deflection(span, s.t),
             };
@@ -237,19 +256,21 @@ fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<S
         sources.push(Source::TireForce(t));
     }
     for s in 0..system.route().spans().len() {
-        for (what, acceleration, unit) in
-            [("deflection", false, "m"), ("acceleration", true, "m/s^2")]
-        {
+        let mut midspan = |what: &str, unit, source| {
             names.push(format!("span{}.midspan.{what}", s + 1));
             units.push(unit);
-            sources.push(Source::Midspan {
-                span: s,
-                acceleration,
-            });
-        }
-        names.push(format!("span{}.midspan.static_deflection", s + 1));
-        units.push("m");
-        sources.push(Source::MidspanStatic(s));
+            sources.push(source);
+        };
+        let motion = |quantity| Source::Midspan { span: s, quantity };
+        midspan("deflection", "m", motion(Midspan::Deflection));
+        midspan("acceleration", "m/s^2", motion(Midspan::Acceleration));
+        midspan("static_deflection", "m", Source::MidspanStatic(s));
+        midspan(
+            "lateral_deflection",
+            "m",
+            motion(Midspan::LateralDeflection),
+        );
+        midspan("torsion", "rad", motion(Midspan::Torsion));
     }
     (names, units, sources)
 }

@@ -261,6 +261,8 @@ fn a_scenario_runs_and_records_named_channels() {
         "MCF.bogie1.guide.front_left.force",
         "MCF.bogie2.running.rear_right.force",
         "span2.midspan.deflection",
+        "span2.midspan.lateral_deflection",
+        "span2.midspan.torsion",
     ] {
         assert!(rec.channel(name).is_some(), "{name}");
     }
