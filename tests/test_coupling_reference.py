@@ -45,6 +45,8 @@ test checks the model's lateral car-body acceleration stays at round-off to conf
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import tomllib
 from dataclasses import dataclass
@@ -232,10 +234,22 @@ class Reference:
     ``sum W_n k_n cos(k_n x)``, the convective rate of the gap is ``v gamma q``) and
     ``rho_x`` (longitudinal: ``-h_b theta_b - sum U_n sin(k_l x)``), with the beam entries
     zero on rigid ground.
+
+    Parameters
+    ----------
+    p : Parameters
+        The car, tires, suspension and span.
+    convective, geometric_stiffness : bool
+        Keep the convective gap rate and the static loads' geometric stiffness; ``False``
+        gives the deliberately incomplete variants the test uses to show it can fail.
     """
 
-    def __init__(self, p: Parameters) -> None:
+    def __init__(
+        self, p: Parameters, *, convective: bool = True, geometric_stiffness: bool = True
+    ) -> None:
         self.p = p
+        self.convective = convective
+        self.geometric_stiffness = geometric_stiffness
         n = p.n_modes
         self.nq = 6 + 2 * n
         self.iw = 6 + np.arange(n)
@@ -327,9 +341,10 @@ class Reference:
                 for y in (p.w, -p.w)
             )
         )
-        k0[1, 1] += kg_car
-        k0[3, 3] += kg_bogie
-        k0[5, 5] += kg_bogie
+        if self.geometric_stiffness:
+            k0[1, 1] += kg_car
+            k0[3, 3] += kg_bogie
+            k0[5, 5] += kg_bogie
         # Beam: Euler vertical and longitudinal modes, each at the section's damping ratio.
         mb = 0.5 * p.rho_a * p.span
         kw = 0.5 * p.ei * self.k**4 * p.span
@@ -351,13 +366,18 @@ class Reference:
         return np.unique(np.concatenate([[0.0], ts, [t_end]]))
 
     def rows(self, t: float, on: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Return the rows ``rho``, ``gamma``, ``rho_x`` of every contact at ``t``."""
+        """Return the rows ``rho``, ``gamma``, ``rho_x`` of every contact at ``t``.
+
+        With ``convective=False`` the slope row is zero: no convective gap rate (and no
+        slope in the aligning row), a deliberately wrong variant.
+        """
         x = (self.x0 + self.p.speed * t)[:, None]
         mask = on[:, None]
         rho, rho_x = self.rho0.copy(), self.rhox0.copy()
         gamma = np.zeros_like(rho)
         rho[:, self.iw] = -np.sin(self.k * x) * mask
-        gamma[:, self.iw] = self.k * np.cos(self.k * x) * mask
+        if self.convective:
+            gamma[:, self.iw] = self.k * np.cos(self.k * x) * mask
         rho_x[:, self.iu] = -np.sin(self.kl * x) * mask
         return rho, gamma, rho_x
 
@@ -442,3 +462,157 @@ class Reference:
                 acc[i] = self.force(ti, q, qd, self.on_span(ti))[0] / self.mass[0]
                 forces[i] = self.running_forces(ti, q, qd)
         return {"deflection": defl, "acceleration": acc, "running_force": forces}
+
+
+# ---------------------------------------------------------------------------------- runs
+
+RUNNING = [f"{CAR}.bogie{b}.running.{end}" for b in (1, 2) for end in ("front", "rear")]
+
+
+@functools.cache
+def model_run(speed_kmh: float, dt: float = DT) -> monorail.Result:
+    """Run the model once per (speed, dt) for the whole module."""
+    return monorail.simulate(scenario(speed_kmh, dt))
+
+
+@functools.cache
+def reference_run(speed_kmh: float, variant: str = "full") -> dict[str, FloatArray]:
+    """Solve the reference at the model's sample times.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Running speed (km/h).
+    variant : str
+        ``"full"``, or one coupling term removed: ``"no_side_wheel_creep"``,
+        ``"no_convective_rate"``, ``"no_longitudinal_creep"``,
+        ``"no_air_spring_longitudinal"``, ``"no_geometric_stiffness"``.
+    """
+    p = Parameters.of(scenario(speed_kmh))
+    options: dict[str, bool] = {}
+    if variant == "no_side_wheel_creep":
+        p = dataclasses.replace(p, ka_g=0.0, ka_s=0.0, km_g=0.0, km_s=0.0)
+    elif variant == "no_longitudinal_creep":
+        p = dataclasses.replace(p, kx_t=0.0)
+    elif variant == "no_air_spring_longitudinal":
+        p = dataclasses.replace(p, k_x=0.0, c_x=0.0)
+    elif variant == "no_convective_rate":
+        options["convective"] = False
+    elif variant == "no_geometric_stiffness":
+        options["geometric_stiffness"] = False
+    else:
+        assert variant == "full", variant
+    return Reference(p, **options).solve(np.asarray(model_run(speed_kmh).t))
+
+
+def peak_gaps(result: monorail.Result, ref: dict[str, FloatArray]) -> dict[str, float]:
+    """Largest model-minus-reference gap of each signal over the passage, over its peak.
+
+    The running-tire forces are compared by their dynamic part, over its largest value.
+    """
+    w = np.asarray(result.channel("span1.midspan.deflection"))
+    a = np.asarray(result.channel(f"{CAR}.car_body.acceleration.vertical"))
+    f0 = ref["running_force"][0, 0]
+    gaps = {
+        "deflection": np.abs(w - ref["deflection"]).max() / np.abs(ref["deflection"]).max(),
+        "acceleration": np.abs(a - ref["acceleration"]).max() / np.abs(ref["acceleration"]).max(),
+    }
+    dynamic = np.abs(ref["running_force"] - f0).max()
+    gaps["running_force"] = (
+        max(
+            np.abs(
+                np.asarray(result.channel(f"{name}_{side}.force")) - ref["running_force"][:, j]
+            ).max()
+            for j, name in enumerate(RUNNING)
+            for side in ("left", "right")
+        )
+        / dynamic
+    )
+    return {k: float(v) for k, v in gaps.items()}
+
+
+# --------------------------------------------------------------------------------- tests
+
+# The acceptance band: 1 % of each signal's peak over the whole passage.
+ACCEPT = 0.01
+
+
+@pytest.mark.parametrize("speed_kmh", [40.0, 70.0])
+def test_one_car_crossing_one_span_matches_the_vertical_plane_reference(speed_kmh: float) -> None:
+    result = model_run(speed_kmh)
+    ref = reference_run(speed_kmh)
+    assert {"span1.midspan.deflection", f"{CAR}.car_body.acceleration.vertical"} <= set(
+        result.channels
+    )
+    # The reference's layout is the model's: the train's front at station 0 at t = 0, the
+    # car body's centre half a car behind it.
+    assert result.front_station == 0.0
+    assert result.car_offsets[CAR] == pytest.approx(-0.5 * Parameters.of(scenario(40.0)).car_length)
+    # The reference reads the same parameters: its static running-tire load is the model's
+    # (the linear equilibrium solve differs only by its rounding).
+    f0 = ref["running_force"][0, 0]
+    for name in RUNNING:
+        for side in ("left", "right"):
+            assert result.static_tire_forces[f"{name}_{side}"] == pytest.approx(f0, rel=1e-12)
+    # The unilateral contact never opens: no event in the model, and every running tire of
+    # the reference keeps more than half its static load (it varies by less than 1 %).
+    assert result.events == []
+    assert ref["running_force"].min() > 0.5 * f0
+    # The vertical plane decouples: left and right forces are equal and the lateral
+    # acceleration stays at round-off (1e-12 m/s^2 against a vertical peak of 0.05).
+    for name in RUNNING:
+        left = np.asarray(result.channel(f"{name}_left.force"))
+        np.testing.assert_allclose(result.channel(f"{name}_right.force"), left, rtol=0, atol=1e-6)
+    assert np.abs(result.channel(f"{CAR}.car_body.acceleration.lateral")).max() < 1e-12
+    # The signals are not trivial: the span deflects by millimetres under the car.
+    assert np.abs(ref["deflection"]).max() > 1e-3
+    gaps = peak_gaps(result, ref)
+    # Measured: deflection 2.0e-7 / 3.7e-7, acceleration 1.8e-5 / 1.1e-5, running-tire
+    # dynamic force 8e-5 / 5e-5 at 40 / 70 km/h: the 1 % band is met with a margin of 100
+    # or more, and the reference's own integration error is below 1e-9 (Reference.solve).
+    for signal, gap in gaps.items():
+        assert gap < ACCEPT, (signal, gap)
+
+
+def test_newmark_has_converged_at_the_comparison_step() -> None:
+    # Halving dt changes the signals by far less than the 1 % band, so the comparison above
+    # measures the model against the reference, not its time-stepping error. Deflection is
+    # second order (Newmark's average acceleration); the car-body acceleration picks up a
+    # first-order error where a running tire crosses a bearing, since the convective
+    # damping force c v w' jumps there, so the step error is about twice the change below.
+    # Measured: 1.5e-7 and 8.7e-6 of the peaks; both bounds leave a margin of 20 or more.
+    fine = model_run(40.0, DT / 2)
+    coarse = model_run(40.0)
+    np.testing.assert_allclose(fine.t, coarse.t, rtol=0, atol=1e-9)
+    for name, bound in (
+        ("span1.midspan.deflection", 5e-6),
+        (f"{CAR}.car_body.acceleration.vertical", 2e-4),
+    ):
+        a, b = np.asarray(fine.channel(name)), np.asarray(coarse.channel(name))
+        assert np.abs(a - b).max() / np.abs(a).max() < bound, name
+    # And the model approaches the reference as dt falls: the deflection gap shrinks by
+    # about 4 (second order) per halving (measured 3.8).
+    ref = reference_run(40.0)
+    assert peak_gaps(fine, ref)["deflection"] < 0.5 * peak_gaps(coarse, ref)["deflection"]
+
+
+@pytest.mark.parametrize(
+    "variant",
+    [
+        "no_side_wheel_creep",
+        "no_convective_rate",
+        "no_longitudinal_creep",
+        "no_air_spring_longitudinal",
+        "no_geometric_stiffness",
+    ],
+)
+def test_a_reference_without_one_coupling_term_leaves_the_band(variant: str) -> None:
+    # The comparison can fail: against a reference lacking one term, the model leaves the
+    # 1 % band, so the model carries each term with the reference's coefficient. Measured
+    # at 40 km/h (deflection, acceleration, running-tire dynamic force, over their peaks):
+    # side-wheel creep 2.5e-3, 7.1e-2, 0.41; convective gap rate 4e-5, 1.2e-2, 7.9e-2;
+    # longitudinal creep 4e-5, 1.8e-3, 3.7e-2; air-spring longitudinal stiffness 3e-4,
+    # 4e-3, 0.23; geometric stiffness 1e-4, 2.1e-3, 9.7e-2. The deflection and the car-body
+    # acceleration alone resolve only the first two at 1 %; the tire force resolves all.
+    wrong = peak_gaps(model_run(40.0), reference_run(40.0, variant))
+    assert max(wrong.values()) > ACCEPT, wrong
