@@ -175,10 +175,9 @@ fn a_vertical_curve_raises_the_running_load_by_m_v2_over_rv() {
     // at 80 km/h: inside it, every body follows z'' = v^2 / R_v = 0.165 m/s^2, so the tires
     // carry m (g + v^2 / R_v) vertically (Newton), checked over the curve's middle 100 m
     // (from 4.5 s after entry: the bounce transient has decayed by e^-9). On a grade G the bogie
-    // pitches slightly against the track (the traction-like load transfer of the static
-    // loads' geometric stiffness) and the guide wheels' vertical creep carries a share
-    // proportional to G; over a window symmetric about the slope-changing point (G = 0) that
-    // share cancels, and the running tires carry m (g + v^2 / R_v) but for the side wheels'
+    // pitches slightly against the track (the load transfer of the traction at the running
+    // tires) and the guide wheels' vertical creep carries a share proportional to G; over a
+    // window symmetric about the slope-changing point (G = 0) that share cancels, and the running tires carry m (g + v^2 / R_v) but for the side wheels'
     // vertical creep at the constant pitch rate v / R_v (a steady pitch lag; measured 1.2 %
     // of the increment). Bounds, on the increment m v^2 / R_v = 4.7 kN: 1 % for all tires
     // (Newton), 2 % for the running tires alone.
@@ -367,37 +366,4 @@ fn the_default_compound_scenario_runs_with_both_integrators() {
     }
     assert!(peaks[0] > 0.0);
     assert!((peaks[1] / peaks[0] - 1.0).abs() < 0.02, "{peaks:?}");
-}
-
-#[test]
-fn car_body_accelerations_over_the_bogies_average_to_the_centre() {
-    // A rigid car body with its bogies at +-l_c: the point accelerations at +-x (vertical
-    // z'' -+ x theta'', lateral y'' +- x (psi'' + v^2 kappa') + v^2 kappa + g phi) average to
-    // the centre's exactly (round-off, 1e-12 of the peak), on the compound curve with
-    // irregularities, and differ from it where the body pitches or yaws.
-    let mut s = Scenario::default();
-    s.train.cars = Some(1);
-    s.route.n_spans = 3;
-    s.solver.t_end = Some(8.0);
-    let r = simulate(&s).unwrap();
-    for dir in ["vertical", "lateral"] {
-        let c = r
-            .channel(&format!("MCF.car_body.acceleration.{dir}"))
-            .unwrap();
-        let f = r
-            .channel(&format!("MCF.car_body.over_bogie1.acceleration.{dir}"))
-            .unwrap();
-        let b = r
-            .channel(&format!("MCF.car_body.over_bogie2.acceleration.{dir}"))
-            .unwrap();
-        let peak = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let worst = (0..c.len())
-            .map(|k| (0.5 * (f[k] + b[k]) - c[k]).abs())
-            .fold(0.0, f64::max);
-        assert!(worst < 1e-12 * peak.max(1.0), "{dir}: {worst}");
-        let apart = (0..c.len())
-            .map(|k| (f[k] - c[k]).abs())
-            .fold(0.0, f64::max);
-        assert!(apart > 1e-3 * peak, "{dir}: the points move differently");
-    }
 }

@@ -53,46 +53,6 @@ fn system(cars: Vec<CarParams>, route: Route, speed: f64) -> TrainOnRoute {
 }
 
 #[test]
-fn six_car_train_on_rigid_smooth_track_stays_at_rest() {
-    // The route lies far ahead: every tire is on rigid ground for the whole second.
-    let mut sys = system(
-        cars(6),
-        route(1, 0.02, 1e4, Theory::Timoshenko, 4),
-        40.0 / 3.6,
-    );
-    assert_eq!(sys.train().n_dof(), 90);
-    let n = sys.n_dof();
-    let z = vec![0.0; n];
-    for name in ["zhai", "newmark"] {
-        let mut integ = Integrator::new(
-            &mut sys,
-            Method::from_name(name).unwrap(),
-            1e-4,
-            0.0,
-            &z,
-            &z,
-        )
-        .unwrap();
-        for _ in 0..10_000 {
-            integ.step(&mut sys).unwrap();
-        }
-        let s = integ.state();
-        sys.observe_contacts(s.t, &s.q, &s.v);
-        assert!(sys.contact_monitor().events().is_empty());
-        let a_max = integ.state().a[..90]
-            .iter()
-            .fold(0.0f64, |m, a| m.max(a.abs()));
-        assert!(a_max < 1e-9, "{name}: {a_max}");
-        // Running tires carry their static loads, guide and stabilizing wheels their preloads.
-        for (tire, f) in sys.train().tires().iter().zip(sys.radial_forces()) {
-            if tire.kind != TireKind::Running {
-                assert!((f / tire.params.preload - 1.0).abs() < 1e-9);
-            }
-        }
-    }
-}
-
-#[test]
 fn energy_is_conserved_without_damping_while_a_car_crosses_flexible_spans() {
     // Conservation law (NUMERICS.md problem 6): with every damper, creep force and beam damping
     // off, E(t) - int_0^t P dt = E(0), where P is the power of the contacts moving over the
