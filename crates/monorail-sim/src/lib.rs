@@ -15,4 +15,4 @@ pub use moving_loads::{MovingLoad, MovingLoads};
 pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario};
 pub use sprung_mass::SprungMass;
-pub use train_system::{CouplingOptions, TrainOnRoute};
+pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};

@@ -212,8 +212,12 @@ pub struct CouplingOptions {
     pub shear_centre_depth: f64,
 }
 
-/// A train coupled to a route of spans along a track.
-pub struct TrainOnRoute {
+/// What never changes during a run of a train coupled to a route of spans along a track: the
+/// built train, route, track and every tire's and connection's precomputed data. Immutable,
+/// `Send + Sync`: many runs (threads) share one model by reference through an `Arc`, each
+/// with its own [`TrainOnRoute`] workspace.
+#[derive(Debug)]
+pub struct TrainModel {
     train: Train,
     route: Route,
     track: Arc<Track>,
@@ -224,6 +228,16 @@ pub struct TrainOnRoute {
     load_stiffness: Vec<(usize, usize, f64)>,
     connections: Vec<ConnectionData>,
     tires: Vec<TireData>,
+    /// Per body: its car body's station relative to the train's front at t = 0, and its own
+    /// offset from it along the car (0 for a car body; a bogie's `+-l_c`, measured along the
+    /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
+    body_stations: Vec<(f64, f64)>,
+}
+
+/// A train coupled to a route of spans along a track: a shared [`TrainModel`] and the per-run
+/// workspace (caches of the time-only geometry, the tire map scratch, the contact monitor).
+pub struct TrainOnRoute {
+    model: Arc<TrainModel>,
     shapes: ModeShapes,
     /// `(span, x)` the shapes were last evaluated at.
     shapes_at: Option<(usize, f64)>,
@@ -236,10 +250,6 @@ pub struct TrainOnRoute {
     body_frames: Vec<(f64, f64)>,
     /// Rest pose of each body on the track, valid at `geometry_time`.
     body_rest: Vec<BodyRest>,
-    /// Per body: its car body's station relative to the train's front at t = 0, and its own
-    /// offset from it along the car (0 for a car body; a bogie's `+-l_c`, measured along the
-    /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
-    body_stations: Vec<(f64, f64)>,
     monitor: ContactMonitor,
     radial_forces: Vec<f64>,
     local_q: Vec<f64>,
@@ -266,14 +276,16 @@ fn motion(g: &PointJacobian, q: &[f64], o: usize) -> [f64; 3] {
     u
 }
 
-impl TrainOnRoute {
+impl TrainModel {
+    /// Build the model of `train` coupled to `route` along `track`, with the static loads of
+    /// `equilibrium` (on level straight track).
     pub fn new(
         train: Train,
         route: Route,
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Arc<Self>, SimError> {
         crate::error::positive("speed", opts.speed)?;
         crate::error::positive("shear_centre_depth", opts.shear_centre_depth)?;
         if !opts.front_station.is_finite() {
@@ -349,11 +361,7 @@ impl TrainOnRoute {
                 (car_body, b.station_offset - car_body)
             })
             .collect();
-        let max_span = route.spans().iter().map(|s| s.n_dof()).max().unwrap_or(0);
-        let max_modes = route.spans().iter().map(|s| s.n_modes()).max().unwrap_or(1);
-        let len = BODY_DOF + max_span;
-        let n_tires = tires.len();
-        Ok(Self {
+        Ok(Arc::new(Self {
             train,
             route,
             track,
@@ -363,22 +371,8 @@ impl TrainOnRoute {
             load_stiffness,
             connections,
             tires,
-            shapes: ModeShapes::new(max_modes),
-            shapes_at: None,
-            map: TireMap::new(len.max(2 * BODY_DOF)),
-            geometry_time: f64::NAN,
-            tire_geometry: vec![(Rot::IDENTITY, TireGeometry::default()); n_tires],
-            connection_geometry: Vec::new(),
-            body_frames: Vec::new(),
-            body_rest: Vec::new(),
             body_stations,
-            monitor: ContactMonitor::new(n_tires),
-            radial_forces: vec![0.0; n_tires],
-            local_q: vec![0.0; len],
-            local_v: vec![0.0; len],
-            dense: vec![0.0; len.max(2 * BODY_DOF).pow(2)],
-            columns: std::array::from_fn(|_| vec![0.0; len.max(2 * BODY_DOF)]),
-        })
+        }))
     }
 
     pub fn train(&self) -> &Train {
@@ -393,9 +387,83 @@ impl TrainOnRoute {
     pub fn speed(&self) -> f64 {
         self.opts.speed
     }
+}
+
+impl TrainOnRoute {
+    /// Build the model ([`TrainModel::new`]) and a workspace for it.
+    pub fn new(
+        train: Train,
+        route: Route,
+        track: Arc<Track>,
+        equilibrium: &StaticEquilibrium,
+        opts: CouplingOptions,
+    ) -> Result<Self, SimError> {
+        Ok(Self::from_model(TrainModel::new(
+            train,
+            route,
+            track,
+            equilibrium,
+            opts,
+        )?))
+    }
+
+    /// A fresh workspace on a shared model: runs on different threads share the model.
+    pub fn from_model(model: Arc<TrainModel>) -> Self {
+        let max_span = model
+            .route
+            .spans()
+            .iter()
+            .map(|s| s.n_dof())
+            .max()
+            .unwrap_or(0);
+        let max_modes = model
+            .route
+            .spans()
+            .iter()
+            .map(|s| s.n_modes())
+            .max()
+            .unwrap_or(1);
+        let len = BODY_DOF + max_span;
+        let n_tires = model.tires.len();
+        Self {
+            model,
+            shapes: ModeShapes::new(max_modes),
+            shapes_at: None,
+            map: TireMap::new(len.max(2 * BODY_DOF)),
+            geometry_time: f64::NAN,
+            tire_geometry: vec![(Rot::IDENTITY, TireGeometry::default()); n_tires],
+            connection_geometry: Vec::new(),
+            body_frames: Vec::new(),
+            body_rest: Vec::new(),
+            monitor: ContactMonitor::new(n_tires),
+            radial_forces: vec![0.0; n_tires],
+            local_q: vec![0.0; len],
+            local_v: vec![0.0; len],
+            dense: vec![0.0; len.max(2 * BODY_DOF).pow(2)],
+            columns: std::array::from_fn(|_| vec![0.0; len.max(2 * BODY_DOF)]),
+        }
+    }
+
+    /// The shared model.
+    pub fn model(&self) -> &Arc<TrainModel> {
+        &self.model
+    }
+
+    pub fn train(&self) -> &Train {
+        &self.model.train
+    }
+    pub fn route(&self) -> &Route {
+        &self.model.route
+    }
+    pub fn track(&self) -> &Track {
+        &self.model.track
+    }
+    pub fn speed(&self) -> f64 {
+        self.model.opts.speed
+    }
     /// Index of the first beam coordinate.
     pub fn beam_offset(&self) -> usize {
-        self.n_vehicle
+        self.model.n_vehicle
     }
     /// Radial force of every tire at the last force evaluation or
     /// [`TrainOnRoute::observe_contacts`] (N).
@@ -405,20 +473,20 @@ impl TrainOnRoute {
 
     /// Static radial force of every tire (N), in [`Train::tires`] order.
     pub fn static_tire_forces(&self) -> Vec<f64> {
-        self.tires.iter().map(|t| t.law.preload).collect()
+        self.model.tires.iter().map(|t| t.law.preload).collect()
     }
 
     /// Quasi-static mid-span deflection of span `span` (m, downward) under the running tires'
     /// static loads at their stations at time `t`: the reference of dynamic amplification.
     pub fn static_midspan_deflection(&self, span: usize, t: f64) -> f64 {
-        let sp = &self.route.spans()[span];
+        let sp = &self.model.route.spans()[span];
         let mid = 0.5 * sp.length();
-        (0..self.tires.len())
-            .filter(|&i| self.tires[i].surface == Surface::Running)
+        (0..self.model.tires.len())
+            .filter(|&i| self.model.tires[i].surface == Surface::Running)
             .filter_map(|i| {
-                let (k, x) = self.route.locate(self.tire_station(i, t))?;
+                let (k, x) = self.model.route.locate(self.tire_station(i, t))?;
                 (k == span)
-                    .then(|| sp.static_vertical_deflection(x, self.tires[i].law.preload, mid))
+                    .then(|| sp.static_vertical_deflection(x, self.model.tires[i].law.preload, mid))
             })
             .sum()
     }
@@ -428,23 +496,23 @@ impl TrainOnRoute {
     /// body's (the stations are horizontal arc lengths).
     #[inline]
     pub fn body_station(&self, b: usize, t: f64) -> f64 {
-        let (car_body, along) = self.body_stations[b];
-        let s = self.opts.front_station + self.opts.speed * t + car_body;
+        let (car_body, along) = self.model.body_stations[b];
+        let s = self.model.opts.front_station + self.model.opts.speed * t + car_body;
         if along == 0.0 {
             s
         } else {
-            s + along * cos_grade(&self.track, s)
+            s + along * cos_grade(&self.model.track, s)
         }
     }
 
     /// The rest pose of body `b` at time `t` (time only).
     fn body_rest_at(&self, b: usize, t: f64) -> BodyRest {
         let s = self.body_station(b, t);
-        let vel = self.opts.speed;
-        let ps = self.track.plan.state(s);
-        let (pitch, pitch_rate) = grade_angle(&self.track, s);
+        let vel = self.model.opts.speed;
+        let ps = self.model.track.plan.state(s);
+        let (pitch, pitch_rate) = grade_angle(&self.model.track, s);
         let (gamma, phi) = (pitch, ps.cant);
-        let h = self.train.bodies()[b].cg_height;
+        let h = self.model.train.bodies()[b].cg_height;
         let rot = Rot::new(0.0, -gamma, phi);
         let (sg, cg) = gamma.sin_cos();
         let (sp, cp) = phi.sin_cos();
@@ -453,14 +521,14 @@ impl TrainOnRoute {
         // (-H sin g cos p, -H sin p, H cos g cos p), z above the elevation.
         let q = [
             -h * sp,
-            self.track.profile.elevation(s) + h * (cg * cp - 1.0),
+            self.model.track.profile.elevation(s) + h * (cg * cp - 1.0),
             phi,
             -gamma,
             0.0,
         ];
         let v = [
             -h * cp * dp,
-            vel * self.track.profile.grade(s) - h * (sg * cp * dg + cg * sp * dp),
+            vel * self.model.track.profile.grade(s) - h * (sg * cp * dg + cg * sp * dp),
             dp,
             -dg,
             0.0,
@@ -483,8 +551,8 @@ impl TrainOnRoute {
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
         let n = self.n_dof();
         let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
-        let plan = &self.track.plan;
-        let bodies = self.train.bodies();
+        let plan = &self.model.track.plan;
+        let bodies = self.model.train.bodies();
         for (b, body) in bodies.iter().enumerate() {
             let rest = self.body_rest_at(b, 0.0);
             let o = b * BODY_DOF;
@@ -513,7 +581,7 @@ impl TrainOnRoute {
     /// once per accepted step (not from inside an implicit iteration).
     pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.update_geometry(t);
-        for i in 0..self.tires.len() {
+        for i in 0..self.model.tires.len() {
             let radial = self.contact(i, t, q, v).0.0.max(0.0);
             self.radial_forces[i] = radial;
             self.monitor.observe(t, i, radial);
@@ -536,7 +604,7 @@ impl TrainOnRoute {
     /// the cant: x along, y lateral in the canted plane, z normal to it), without the static
     /// part: on a steady curve at balance speed the lateral component vanishes.
     pub fn connection_forces(&self, t: f64, q: &[f64], v: &[f64]) -> Vec<[f64; 3]> {
-        (0..self.connections.len())
+        (0..self.model.connections.len())
             .map(|c| {
                 let (fc, ..) = self.connection_force(c, t, q, v);
                 fc
@@ -550,22 +618,24 @@ impl TrainOnRoute {
     /// counterpart is in equilibrium). With every damper and creep force off, its rate equals
     /// [`TrainOnRoute::explicit_power`]: the work of the moving contacts.
     pub fn mechanical_energy(&mut self, t: f64, q: &[f64], v: &[f64]) -> f64 {
-        let nv = self.n_vehicle;
-        let mut e: f64 = (0..nv).map(|i| 0.5 * self.mass[i] * v[i] * v[i]).sum();
-        for &(i, j, k) in &self.load_stiffness {
+        let nv = self.model.n_vehicle;
+        let mut e: f64 = (0..nv)
+            .map(|i| 0.5 * self.model.mass[i] * v[i] * v[i])
+            .sum();
+        for &(i, j, k) in &self.model.load_stiffness {
             e += 0.5 * q[i] * k * q[j];
         }
-        for c in 0..self.connections.len() {
+        for c in 0..self.model.connections.len() {
             let (d, _, frame) = self.connection_state(c, t, q, v);
             let d = frame.axes.apply_transpose(d);
-            let k = self.connections[c].law.stiffness;
+            let k = self.model.connections[c].law.stiffness;
             e += 0.5 * (0..3).map(|x| k[x] * d[x] * d[x]).sum::<f64>();
         }
-        e += self.route.energy(&q[nv..], &v[nv..]);
-        for i in 0..self.tires.len() {
+        e += self.model.route.energy(&q[nv..], &v[nv..]);
+        for i in 0..self.model.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
-            let tire = self.tires[i];
+            let tire = self.model.tires[i];
             let n = self.map.geometry.n;
             let rq = self.map_times(&self.map.r, &self.local_q);
             let gq = [0, 1, 2].map(|dd| Self::dot(&self.map.r[dd], &self.local_q, BODY_DOF));
@@ -581,14 +651,14 @@ impl TrainOnRoute {
     /// beam, `sum (F0 + k d) v n . (C q)` (W), for [`TrainOnRoute::mechanical_energy`].
     pub fn explicit_power(&mut self, t: f64, q: &[f64]) -> f64 {
         let mut p = 0.0;
-        for i in 0..self.tires.len() {
+        for i in 0..self.model.tires.len() {
             self.build_map(i, t);
             self.gather(q, q);
-            let tire = self.tires[i];
+            let tire = self.model.tires[i];
             let n = self.map.geometry.n;
             let d = -dot3(n, self.map_times(&self.map.r, &self.local_q));
             let nc = dot3(n, self.map_times(&self.map.cv, &self.local_q));
-            p += (tire.law.preload + tire.law.radial_stiffness * d) * self.opts.speed * nc;
+            p += (tire.law.preload + tire.law.radial_stiffness * d) * self.model.opts.speed * nc;
         }
         p
     }
@@ -597,9 +667,9 @@ impl TrainOnRoute {
     /// along the track, projected by the grade at the bogie's station.
     #[inline]
     fn tire_station(&self, i: usize, t: f64) -> f64 {
-        let tire = &self.tires[i];
+        let tire = &self.model.tires[i];
         let sb = self.body_station(tire.body, t);
-        sb + tire.rest[0] * cos_grade(&self.track, sb)
+        sb + tire.rest[0] * cos_grade(&self.model.track, sb)
     }
 
     /// The rest poses of every body at `t`: those of `update_geometry` when they are current.
@@ -615,14 +685,14 @@ impl TrainOnRoute {
     /// bogie's, the spring axes (the bogie's rest orientation), the roll of the static force
     /// by the cant, and each end's rest point and Jacobian about its body's rest pose.
     fn connection_frame(&self, c: usize, t: f64) -> ConnectionFrame {
-        let cn = &self.connections[c].law;
-        let plan = &self.track.plan;
+        let cn = &self.model.connections[c].law;
+        let plan = &self.model.track.plan;
         let (sa, sb) = (
             self.body_station(cn.body_a, t),
             self.body_station(cn.body_b, t),
         );
         let rel = plan.relative_motion(sb, sa);
-        let vel = self.opts.speed;
+        let vel = self.model.opts.speed;
         let (ra, rb) = (self.rest_of(cn.body_a, t), self.rest_of(cn.body_b, t));
         let (rest_a, ga) = ra.point(cn.offset_a);
         let (rest_b, gb) = rb.point(cn.offset_b);
@@ -659,7 +729,7 @@ impl TrainOnRoute {
         q: &[f64],
         v: &[f64],
     ) -> ([f64; 3], [f64; 3], ConnectionFrame) {
-        let cn = &self.connections[c].law;
+        let cn = &self.model.connections[c].law;
         let frame = self.frame_of(c, t);
         let (a, b) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
         let (d, dr) = cn.deflection(
@@ -680,14 +750,14 @@ impl TrainOnRoute {
         v: &[f64],
     ) -> ([f64; 3], [f64; 3], ConnectionFrame) {
         let (d, dr, frame) = self.connection_state(c, t, q, v);
-        let cn = &self.connections[c];
+        let cn = &self.model.connections[c];
         let (fc, total) = cn.law.force(&frame, d, dr, cn.static_force);
         (fc, total, frame)
     }
 
     /// The alignment at station `s` seen from a body's station `s_body`.
     fn station_geometry(&self, s_body: f64, s: f64) -> StationGeometry {
-        let track = &self.track;
+        let track = &self.model.track;
         let ps = track.plan.state(s);
         let (pitch, pitch_rate) = grade_angle(track, s);
         StationGeometry {
@@ -711,8 +781,8 @@ impl TrainOnRoute {
         g: &StationGeometry,
         bogie: &BodyRest,
     ) -> (Rot, TireGeometry) {
-        let tire = &self.tires[i];
-        let vel = self.opts.speed;
+        let tire = &self.model.tires[i];
+        let vel = self.model.opts.speed;
         let rel = &g.rel;
         let rot = Rot::new(rel.heading, -g.pitch, g.cant);
         let n = rot.apply(tire.n0);
@@ -745,7 +815,8 @@ impl TrainOnRoute {
             -vel * (g.grade + dtp[2]),
         ];
         let (irr, slope) =
-            self.track
+            self.model
+                .track
                 .irregularity
                 .at(tire.surface, tire.left, self.tire_station(i, t));
         let traction = if tire.surface == Surface::Running {
@@ -781,9 +852,9 @@ impl TrainOnRoute {
         rests.clear();
         let mut frames = std::mem::take(&mut self.body_frames);
         frames.clear();
-        for b in 0..self.train.bodies().len() {
+        for b in 0..self.model.train.bodies().len() {
             rests.push(self.body_rest_at(b, t));
-            let ps = self.track.plan.state(self.body_station(b, t));
+            let ps = self.model.track.plan.state(self.body_station(b, t));
             frames.push((ps.curvature, ps.curvature_rate));
         }
         self.body_rest = rests;
@@ -791,7 +862,7 @@ impl TrainOnRoute {
         let mut tires = std::mem::take(&mut self.tire_geometry);
         let mut last: Option<(usize, f64, StationGeometry)> = None;
         for (i, slot) in tires.iter_mut().enumerate() {
-            let tire = self.tires[i];
+            let tire = self.model.tires[i];
             let g = match last {
                 Some((b, x, g)) if b == tire.body && x == tire.rest[0] => g,
                 _ => {
@@ -806,7 +877,7 @@ impl TrainOnRoute {
         self.geometry_time = t;
         let mut conns = std::mem::take(&mut self.connection_geometry);
         conns.clear();
-        for c in 0..self.connections.len() {
+        for c in 0..self.model.connections.len() {
             conns.push(self.connection_frame(c, t));
         }
         self.connection_geometry = conns;
@@ -816,7 +887,7 @@ impl TrainOnRoute {
     /// it (if any), and the alignment at its station.
     fn build_map(&mut self, i: usize, t: f64) {
         self.update_geometry(t);
-        let tire = self.tires[i];
+        let tire = self.model.tires[i];
         let s = self.tire_station(i, t);
         let (rot, geometry) = self.tire_geometry[i];
         let m = &mut self.map;
@@ -836,11 +907,11 @@ impl TrainOnRoute {
         m.a[3] = geometry.n[1];
         m.a[4] = geometry.n[2];
         m.len = BODY_DOF;
-        let Some((span_index, x)) = self.route.locate(s) else {
+        let Some((span_index, x)) = self.model.route.locate(s) else {
             return;
         };
-        let span = &self.route.spans()[span_index];
-        let o = self.n_vehicle + self.route.dof_offset(span_index);
+        let span = &self.model.route.spans()[span_index];
+        let o = self.model.n_vehicle + self.model.route.dof_offset(span_index);
         let nd = span.n_dof();
         m.len = BODY_DOF + nd;
         for k in 0..nd {
@@ -857,7 +928,7 @@ impl TrainOnRoute {
             self.shapes_at = Some((span_index, x));
         }
         let (r, cv, a) = (&mut m.r, &mut m.cv, &mut m.a);
-        Self::for_each_beam_entry(&self.tires[i], span, &self.shapes, |k, e| match e {
+        Self::for_each_beam_entry(&self.model.tires[i], span, &self.shapes, |k, e| match e {
             Entry::R(d, v) => r[d][BODY_DOF + k] += v,
             Entry::C(d, v) => cv[d][BODY_DOF + k] += v,
             Entry::A(v) => a[BODY_DOF + k] += v,
@@ -874,11 +945,11 @@ impl TrainOnRoute {
     /// The force vector and aligning moment of tire `i` from its response (`tire_response`).
     fn tire_force_from(&mut self, i: usize, response: TireResponse) -> ([f64; 3], f64) {
         let (raw, side_slip, heading, rv) = response;
-        let tire = self.tires[i];
+        let tire = self.model.tires[i];
         let radial = raw.max(0.0);
         self.radial_forces[i] = radial;
         let g = self.tire_geometry[i].1;
-        let vel = self.opts.speed;
+        let vel = self.model.opts.speed;
         // Radial along n; creep and traction only while in contact. The longitudinal slip is
         // the contact point's velocity along the surface tangent relative to the surface point
         // at its moving station (`R q' + delta'`: on a grade the bogie's climb at `v G` is the
@@ -898,7 +969,7 @@ impl TrainOnRoute {
     /// Force of every tire on its bogie (N, in the bogie's frame: x along the tangent at the
     /// bogie's station, y left, z up), total (static load included).
     pub fn tire_force_vectors(&mut self, t: f64, q: &[f64], v: &[f64]) -> Vec<[f64; 3]> {
-        (0..self.tires.len())
+        (0..self.model.tires.len())
             .map(|i| {
                 self.build_map(i, t);
                 self.gather(q, v);
@@ -960,8 +1031,8 @@ impl TrainOnRoute {
         theta: f64,
         psi: f64,
     ) -> TireResponse {
-        let tire = &self.tires[i];
-        let vel = self.opts.speed;
+        let tire = &self.model.tires[i];
+        let vel = self.model.opts.speed;
         let u = [0, 1, 2].map(|d| rq[d] + g.delta[d]);
         let ud = [0, 1, 2].map(|d| rv[d] - vel * cq[d] + g.delta_rate[d]);
         let d = -dot3(g.n, u) + g.irregularity;
@@ -983,19 +1054,20 @@ impl TrainOnRoute {
         q: &[f64],
         v: &[f64],
     ) -> (TireResponse, Option<(usize, f64)>) {
-        let tire = self.tires[i];
+        let tire = self.model.tires[i];
         let (rot, g) = self.tire_geometry[i];
         let ob = tire.body * BODY_DOF;
         let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
-        let located = self.route.locate(self.tire_station(i, t));
+        let located = self.model.route.locate(self.tire_station(i, t));
         if let Some((span, x)) = located {
             if self.shapes_at != Some((span, x)) {
-                self.shapes.evaluate(self.route.spans()[span].length(), x);
+                self.shapes
+                    .evaluate(self.model.route.spans()[span].length(), x);
                 self.shapes_at = Some((span, x));
             }
-            let o = self.n_vehicle + self.route.dof_offset(span);
-            let nd = self.route.spans()[span].n_dof();
+            let o = self.model.n_vehicle + self.model.route.dof_offset(span);
+            let nd = self.model.route.spans()[span].n_dof();
             let (bq, bc) = self.beam_motion(i, span, &q[o..o + nd]);
             let (bv, _) = self.beam_motion(i, span, &v[o..o + nd]);
             let (bq, bv) = (rot.apply(bq), rot.apply(bv));
@@ -1040,8 +1112,8 @@ impl TrainOnRoute {
     /// coordinates `x` (`q` or `q'`): `-B x` (the beam part of `R x`) and `B_x x`.
     fn beam_motion(&self, i: usize, span: usize, x: &[f64]) -> ([f64; 3], [f64; 3]) {
         let (mut u, mut c) = ([0.0; 3], [0.0; 3]);
-        let sp = &self.route.spans()[span];
-        Self::for_each_beam_entry(&self.tires[i], sp, &self.shapes, |k, e| match e {
+        let sp = &self.model.route.spans()[span];
+        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
             Entry::R(d, v) => u[d] += v * x[k],
             Entry::C(d, v) => c[d] += v * x[k],
             Entry::A(_) => {}
@@ -1052,8 +1124,8 @@ impl TrainOnRoute {
     /// Generalized forces on span `span`'s coordinates (`f` its slice) of a force `fsec`
     /// (section axes) and an aligning moment `moment` at tire `i`: the transpose of the map.
     fn beam_load(&self, i: usize, span: usize, fsec: [f64; 3], moment: f64, f: &mut [f64]) {
-        let sp = &self.route.spans()[span];
-        Self::for_each_beam_entry(&self.tires[i], sp, &self.shapes, |k, e| match e {
+        let sp = &self.model.route.spans()[span];
+        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
             Entry::R(d, v) => f[k] += v * fsec[d],
             Entry::A(v) => f[k] += v * moment,
             Entry::C(..) => {}
@@ -1063,31 +1135,31 @@ impl TrainOnRoute {
 
 impl SecondOrderSystem for TrainOnRoute {
     fn n_dof(&self) -> usize {
-        self.n_vehicle + self.route.n_dof()
+        self.model.n_vehicle + self.model.route.n_dof()
     }
 
     fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
-        let nv = self.n_vehicle;
+        let nv = self.model.n_vehicle;
         f[..nv].fill(0.0);
         self.update_geometry(t);
         // The static loads' geometric stiffness acts on the rotations away from the rest pose
         // (the lever arms are rotated into it exactly).
-        for &(i, j, k) in &self.load_stiffness {
+        for &(i, j, k) in &self.model.load_stiffness {
             f[i] -= k * (q[j] - self.body_rest[j / BODY_DOF].q[j % BODY_DOF]);
         }
         // Frame loads of the yawing frames: centrifugal and yaw at each body's own station.
-        let v2 = self.opts.speed * self.opts.speed;
-        for (b, body) in self.train.bodies().iter().enumerate() {
+        let v2 = self.model.opts.speed * self.model.opts.speed;
+        for (b, body) in self.model.train.bodies().iter().enumerate() {
             let (kappa, kappa_rate) = self.body_frames[b];
             f[b * BODY_DOF] -= body.inertia.mass * v2 * kappa;
             f[b * BODY_DOF + 4] -= body.inertia.yaw_inertia * v2 * kappa_rate;
         }
-        for c in 0..self.connections.len() {
+        for c in 0..self.model.connections.len() {
             // Bogie: Gb' F - Gb0' F0; car body: -(Rz Ga)' F + Ga0' F0 (`G` about the rest
             // pose, `G0` level: the static parts on level track are in equilibrium with
             // gravity).
             let (_, total, frame) = self.connection_force(c, t, q, v);
-            let cn = &self.connections[c];
+            let cn = &self.model.connections[c];
             let (mut fa, mut fb) = ([0.0; BODY_DOF], [0.0; BODY_DOF]);
             cn.law
                 .add_generalized_forces(&frame, total, cn.static_force, &mut fa, &mut fb);
@@ -1097,11 +1169,13 @@ impl SecondOrderSystem for TrainOnRoute {
                 f[ob + k] += fb[k];
             }
         }
-        self.route.internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
+        self.model
+            .route
+            .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
         // Tires, mode by mode (the dense map of `build_map` serves the tangent; the two are
         // the same sums, checked against each other by the finite-difference tangent test).
-        for i in 0..self.tires.len() {
-            let tire = self.tires[i];
+        for i in 0..self.model.tires.len() {
+            let tire = self.model.tires[i];
             let (rot, g) = self.tire_geometry[i];
             let ob = tire.body * BODY_DOF;
             let (response, located) = self.contact(i, t, q, v);
@@ -1121,8 +1195,8 @@ impl SecondOrderSystem for TrainOnRoute {
             f[ob + 3] += moment * g.n[1];
             f[ob + 4] += moment * g.n[2];
             if let Some((span, _)) = located {
-                let o = nv + self.route.dof_offset(span);
-                let nd = self.route.spans()[span].n_dof();
+                let o = nv + self.model.route.dof_offset(span);
+                let nd = self.model.route.spans()[span].n_dof();
                 let fsec = rot.apply_transpose(fvec);
                 self.beam_load(i, span, fsec, moment, &mut f[o..o + nd]);
             }
@@ -1130,17 +1204,19 @@ impl SecondOrderSystem for TrainOnRoute {
     }
 
     fn solve_mass(&self, rhs: &mut [f64]) {
-        for (r, m) in rhs[..self.n_vehicle].iter_mut().zip(&self.mass) {
+        for (r, m) in rhs[..self.model.n_vehicle].iter_mut().zip(&self.model.mass) {
             *r /= m;
         }
-        self.route.solve_mass(&mut rhs[self.n_vehicle..]);
+        self.model
+            .route
+            .solve_mass(&mut rhs[self.model.n_vehicle..]);
     }
 
     fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
         let mut out = Vec::new();
         // Each bogie on all its tires at once (rigid ground): omega^2 <= sum k |G' n|^2 / m,
         // the trace bound over its translational and rotational inertias.
-        for (b, body) in self.train.bodies().iter().enumerate() {
+        for (b, body) in self.model.train.bodies().iter().enumerate() {
             let mut w2 = 0.0;
             let mut c_sum = 0.0;
             let mut creep = 0.0;
@@ -1151,7 +1227,7 @@ impl SecondOrderSystem for TrainOnRoute {
                 body.inertia.pitch_inertia,
                 body.inertia.yaw_inertia,
             ];
-            for t in self.tires.iter().filter(|t| t.body == b) {
+            for t in self.model.tires.iter().filter(|t| t.body == b) {
                 for (k, m) in inertia.iter().enumerate() {
                     let gn: f64 = (0..3).map(|d| t.g[d][k] * t.n0[d]).sum();
                     w2 += t.law.radial_stiffness * gn * gn / m;
@@ -1159,7 +1235,7 @@ impl SecondOrderSystem for TrainOnRoute {
                     let gs: f64 = (0..3).map(|d| t.g[d][k] * t.s0[d]).sum();
                     creep += (t.law.cornering_stiffness * gs * gs
                         + t.law.longitudinal_stiffness * t.g[0][k].powi(2))
-                        / (m * self.opts.speed);
+                        / (m * self.model.opts.speed);
                 }
             }
             if w2 > 0.0 {
@@ -1167,7 +1243,7 @@ impl SecondOrderSystem for TrainOnRoute {
                 out.push((
                     w,
                     (c_sum / (2.0 * w)).min(0.99),
-                    format!("the tires of {}", self.train.body_name(b)),
+                    format!("the tires of {}", self.model.train.body_name(b)),
                 ));
             }
             if creep > 0.0 {
@@ -1176,14 +1252,19 @@ impl SecondOrderSystem for TrainOnRoute {
                 out.push((
                     creep,
                     0.5,
-                    format!("the tire creep of {}", self.train.body_name(b)),
+                    format!("the tire creep of {}", self.model.train.body_name(b)),
                 ));
             }
         }
         // Beam modes, stiffened by every tire of the train at once (an over-estimate that
         // keeps the bound safe), against the deflection modes' modal mass rho A L / 2.
-        let k_total: f64 = self.tires.iter().map(|t| t.law.radial_stiffness).sum();
-        for (i, span) in self.route.spans().iter().enumerate() {
+        let k_total: f64 = self
+            .model
+            .tires
+            .iter()
+            .map(|t| t.law.radial_stiffness)
+            .sum();
+        for (i, span) in self.model.route.spans().iter().enumerate() {
             let (w, xi) = span.highest_mode();
             let modal_mass = 0.5 * span.section().mass_per_length() * span.length();
             out.push((
@@ -1196,29 +1277,30 @@ impl SecondOrderSystem for TrainOnRoute {
     }
 
     fn dof_name(&self, dof: usize) -> String {
-        if dof < self.n_vehicle {
-            self.train.dof_name(dof)
+        if dof < self.model.n_vehicle {
+            self.model.train.dof_name(dof)
         } else {
-            self.route.dof_label(dof - self.n_vehicle)
+            self.model.route.dof_label(dof - self.model.n_vehicle)
         }
     }
 }
 
 impl TangentSystem for TrainOnRoute {
     fn mass_times(&self, x: &[f64], out: &mut [f64]) {
-        let nv = self.n_vehicle;
+        let nv = self.model.n_vehicle;
         for i in 0..nv {
-            out[i] = self.mass[i] * x[i];
+            out[i] = self.model.mass[i] * x[i];
         }
-        self.route.mass_times(&x[nv..], &mut out[nv..]);
+        self.model.route.mass_times(&x[nv..], &mut out[nv..]);
     }
 
     fn pattern_key(&self, t: f64) -> u64 {
         // FNV-1a over the span under every tire: changes exactly when a tire crosses a joint
         // or enters / leaves the route.
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for i in 0..self.tires.len() {
+        for i in 0..self.model.tires.len() {
             let span = self
+                .model
                 .route
                 .locate(self.tire_station(i, t))
                 .map_or(u64::MAX, |(s, _)| s as u64);
@@ -1228,8 +1310,8 @@ impl TangentSystem for TrainOnRoute {
     }
 
     fn pattern(&self, t: f64, entries: &mut Vec<(usize, usize)>) {
-        entries.extend(self.load_stiffness.iter().map(|&(i, j, _)| (i, j)));
-        for c in &self.connections {
+        entries.extend(self.model.load_stiffness.iter().map(|&(i, j, _)| (i, j)));
+        for c in &self.model.connections {
             let (oa, ob) = (c.law.body_a * BODY_DOF, c.law.body_b * BODY_DOF);
             for r in (oa..oa + BODY_DOF).chain(ob..ob + BODY_DOF) {
                 for k in (oa..oa + BODY_DOF).chain(ob..ob + BODY_DOF) {
@@ -1237,15 +1319,16 @@ impl TangentSystem for TrainOnRoute {
                 }
             }
         }
-        let nv = self.n_vehicle;
-        self.route
+        let nv = self.model.n_vehicle;
+        self.model
+            .route
             .for_each_matrix_entry(nv, 1.0, 1.0, 1.0, |i, j, _| entries.push((i, j)));
-        for (i, tire) in self.tires.iter().enumerate() {
+        for (i, tire) in self.model.tires.iter().enumerate() {
             let b0 = tire.body * BODY_DOF;
             let mut cols: Vec<usize> = (b0..b0 + BODY_DOF).collect();
-            if let Some((s, _)) = self.route.locate(self.tire_station(i, t)) {
-                let o = nv + self.route.dof_offset(s);
-                cols.extend(o..o + self.route.spans()[s].n_dof());
+            if let Some((s, _)) = self.model.route.locate(self.tire_station(i, t)) {
+                let o = nv + self.model.route.dof_offset(s);
+                cols.extend(o..o + self.model.route.spans()[s].n_dof());
             }
             for &r in &cols {
                 for &c in &cols {
@@ -1265,18 +1348,18 @@ impl TangentSystem for TrainOnRoute {
         ck: f64,
         out: &mut TangentAssembler<'_>,
     ) {
-        let nv = self.n_vehicle;
+        let nv = self.model.n_vehicle;
         for i in 0..nv {
-            out.add(i, i, cm * self.mass[i]);
+            out.add(i, i, cm * self.model.mass[i]);
         }
-        for &(i, j, k) in &self.load_stiffness {
+        for &(i, j, k) in &self.model.load_stiffness {
             out.add(i, j, ck * k);
         }
         self.update_geometry(t);
         // Connections: the suspension law's tangent in each connection's frame.
-        for c in 0..self.connections.len() {
+        for c in 0..self.model.connections.len() {
             let frame = self.frame_of(c, t);
-            let cn = &self.connections[c].law;
+            let cn = &self.model.connections[c].law;
             let (oa, ob) = (cn.body_a * BODY_DOF, cn.body_b * BODY_DOF);
             let idx = |k: usize| {
                 if k < BODY_DOF {
@@ -1287,17 +1370,18 @@ impl TangentSystem for TrainOnRoute {
             };
             cn.for_each_tangent_entry(&frame, cc, ck, |r, k, x| out.add(idx(r), idx(k), x));
         }
-        self.route
+        self.model
+            .route
             .for_each_matrix_entry(nv, cm, cc, ck, |i, j, x| out.add(i, j, x));
-        let vel = self.opts.speed;
-        for i in 0..self.tires.len() {
+        let vel = self.model.opts.speed;
+        for i in 0..self.model.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
             let (raw, ..) = self.tire_state(i);
             if raw <= 0.0 {
                 continue; // separated: no force, no tangent
             }
-            let tire = self.tires[i];
+            let tire = self.model.tires[i];
             let len = self.map.len;
             let m = &self.map;
             let g = m.geometry;

@@ -1,10 +1,9 @@
-//! The train on flexible spans (straight track): rest on rigid track, energy conservation
+//! The train on flexible spans (straight track): energy conservation
 //! without damping, contact loss, integrator agreement and dt convergence.
 
 use std::sync::Arc;
 
 use monorail_beam::{Route, Section, Span, Theory};
-use monorail_contact::TireKind;
 use monorail_integrate::{Integrator, Method, SecondOrderSystem};
 use monorail_sim::{CouplingOptions, TrainOnRoute};
 use monorail_track::Track;
@@ -440,4 +439,43 @@ fn check_tangent(track: Track, front_station: f64, route_start: f64) {
             "cc={cc} ck={ck}: {worst:.3e} of the column maximum"
         );
     }
+}
+
+#[test]
+fn runs_on_one_shared_model_on_several_threads_are_bitwise_identical() {
+    // The model is immutable and shared by reference; each run has its own workspace. Two
+    // threads running the same crossing from one `Arc<TrainModel>` must give exactly the
+    // states of a run on this thread (same arithmetic in the same order: bitwise).
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<monorail_sim::TrainModel>();
+    let sys = system(
+        cars(1),
+        route(1, 0.02, 5.0, Theory::Timoshenko, 4),
+        40.0 / 3.6,
+    );
+    let model = sys.model().clone();
+    let run = |model: Arc<monorail_sim::TrainModel>| -> Vec<f64> {
+        let mut sys = TrainOnRoute::from_model(model);
+        let (q0, v0) = sys.initial_state();
+        let m = Method::from_name("newmark").unwrap();
+        let mut integ = Integrator::new(&mut sys, m, 1e-3, 0.0, &q0, &v0).unwrap();
+        for _ in 0..2000 {
+            integ.step(&mut sys).unwrap();
+        }
+        integ.state().q.clone()
+    };
+    let here = run(model.clone());
+    let threads: Vec<_> = (0..2)
+        .map(|_| {
+            let m = model.clone();
+            std::thread::spawn(move || run(m))
+        })
+        .collect();
+    for t in threads {
+        let q = t.join().unwrap();
+        assert!(q.iter().zip(&here).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+    // The crossing moved the span: the comparison is not of zeros.
+    let beam = sys.beam_offset();
+    assert!(here[beam..].iter().any(|x| x.abs() > 1e-6));
 }
