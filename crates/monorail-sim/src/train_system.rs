@@ -130,6 +130,8 @@ struct TireGeometry {
     s: [f64; 3],
     /// Surface tangent.
     t: [f64; 3],
+    /// Station of the contact (m).
+    station: f64,
     /// The bogie's point Jacobian at the contact, `G(R0 r)` (about the rest pose).
     g: PointJacobian,
     /// Rest geometry `delta` of `u_rel` and its time rate.
@@ -582,7 +584,7 @@ impl TrainOnRoute {
     pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.update_geometry(t);
         for i in 0..self.model.tires.len() {
-            let radial = self.contact(i, t, q, v).0.0.max(0.0);
+            let radial = self.contact(i, q, v).0.0.max(0.0);
             self.radial_forces[i] = radial;
             self.monitor.observe(t, i, radial);
         }
@@ -814,11 +816,12 @@ impl TrainOnRoute {
             -vel * (rel.offset_rate + dtp[1]),
             -vel * (g.grade + dtp[2]),
         ];
-        let (irr, slope) =
-            self.model
-                .track
-                .irregularity
-                .at(tire.surface, tire.left, self.tire_station(i, t));
+        let station = self.tire_station(i, t);
+        let (irr, slope) = self
+            .model
+            .track
+            .irregularity
+            .at(tire.surface, tire.left, station);
         let traction = if tire.surface == Surface::Running {
             tire.law.preload * g.pitch.sin()
         } else {
@@ -830,6 +833,7 @@ impl TrainOnRoute {
                 n,
                 s: side,
                 t: tangent,
+                station,
                 g: jacobian,
                 delta,
                 delta_rate,
@@ -888,8 +892,8 @@ impl TrainOnRoute {
     fn build_map(&mut self, i: usize, t: f64) {
         self.update_geometry(t);
         let tire = self.model.tires[i];
-        let s = self.tire_station(i, t);
         let (rot, geometry) = self.tire_geometry[i];
+        let s = geometry.station;
         let m = &mut self.map;
         m.geometry = geometry;
         m.rot = rot;
@@ -1045,21 +1049,16 @@ impl TrainOnRoute {
         (raw, dot3(s, rv), heading, rv)
     }
 
-    /// Tire `i`'s response at `(t, q, v)` (`tire_response`) and the span under it, mode by
-    /// mode: the fast path of the force evaluation. Needs `update_geometry(t)`.
-    fn contact(
-        &mut self,
-        i: usize,
-        t: f64,
-        q: &[f64],
-        v: &[f64],
-    ) -> (TireResponse, Option<(usize, f64)>) {
+    /// Tire `i`'s response at `(q, v)` (`tire_response`) and the span under it, mode by
+    /// mode: the fast path of the force evaluation, at the time of the last
+    /// `update_geometry`.
+    fn contact(&mut self, i: usize, q: &[f64], v: &[f64]) -> (TireResponse, Option<(usize, f64)>) {
         let tire = self.model.tires[i];
         let (rot, g) = self.tire_geometry[i];
         let ob = tire.body * BODY_DOF;
         let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
-        let located = self.model.route.locate(self.tire_station(i, t));
+        let located = self.model.route.locate(g.station);
         if let Some((span, x)) = located {
             if self.shapes_at != Some((span, x)) {
                 self.shapes
@@ -1178,7 +1177,7 @@ impl SecondOrderSystem for TrainOnRoute {
             let tire = self.model.tires[i];
             let (rot, g) = self.tire_geometry[i];
             let ob = tire.body * BODY_DOF;
-            let (response, located) = self.contact(i, t, q, v);
+            let (response, located) = self.contact(i, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the

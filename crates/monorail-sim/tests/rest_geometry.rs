@@ -211,7 +211,9 @@ fn on_a_constant_up_grade_the_running_tires_carry_the_hand_statics_of_the_car() 
 
 #[test]
 fn on_a_constant_down_grade_the_running_tires_carry_the_hand_statics_of_the_car() {
-    check_grade(-0.06, "zhai");
+    for method in ["zhai", "newmark"] {
+        check_grade(-0.06, method);
+    }
 }
 
 #[test]
@@ -292,7 +294,11 @@ fn on_a_constant_cant_the_side_wheel_pairs_keep_twice_their_preload() {
     // point map linearised about zero roll would lose `eta (1 - cos phi)` per wheel: 1.7 % of
     // a guide pair at 3 %, 30 % at 12 %. 0.5 %: the chord geometry's second-order terms
     // (measured 5e-4 at R = 300 m).
-    for (tan, radius) in [(0.03f64, 1e5), (0.12, 300.0)] {
+    let cases = [(0.03f64, 1e5), (0.12, 300.0)];
+    for ((tan, radius), method) in cases
+        .into_iter()
+        .flat_map(|c| [(c, "zhai"), (c, "newmark")])
+    {
         let cant = -tan.atan();
         let speed = if radius > 1e4 {
             2.0
@@ -307,16 +313,16 @@ fn on_a_constant_cant_the_side_wheel_pairs_keep_twice_their_preload() {
             speed,
             t_arc + 16.0,
             t_arc + 15.0,
-            "newmark",
+            method,
         );
         assert!(
             f.iter().all(|&x| x > 0.0),
-            "R = {radius}: a wheel lifted, pair sums do not apply: {f:?}"
+            "R = {radius} {method}: a wheel lifted, pair sums do not apply: {f:?}"
         );
         for s in pair_sums(&train, &f) {
             assert!(
                 (s - 1.0).abs() < 5e-3,
-                "R = {radius}: pair sum / 2 P0 = {s}"
+                "R = {radius} {method}: pair sum / 2 P0 = {s}"
             );
         }
     }
@@ -345,27 +351,29 @@ fn at_balance_speed_on_a_canted_arc_the_car_body_feels_no_lateral_acceleration()
     car.geometry.guide_wheel_x = 0.2;
     car.running_tire.cornering_stiffness = 0.0;
     car.running_tire.aligning_stiffness = 0.0;
-    let train = Train::new(vec![car]).unwrap();
-    let car_body = 0;
-    let (mut sum, mut n) = (0.0f64, 0);
-    let track = canted_arc(radius, -tan.atan());
-    settle(
-        train,
-        track,
-        v,
-        (t_end, t_end - 10.0),
-        "zhai",
-        |sys, t, q, _, a| {
-            let kappa = sys.track().plan.curvature(sys.body_station(car_body, t));
-            let o = car_body * monorail_contact::BODY_DOF;
-            let (sp, cp) = q[o + 2].sin_cos();
-            sum += cp * (a[o] + v * v * kappa) + sp * (G + a[o + 1]);
-            n += 1;
-        },
-    );
-    let mean = sum / n as f64;
-    assert!(
-        mean.abs() < 1e-3,
-        "lateral acceleration at balance: {mean} m/s^2"
-    );
+    for method in ["zhai", "newmark"] {
+        let train = Train::new(vec![car.clone()]).unwrap();
+        let car_body = 0;
+        let (mut sum, mut n) = (0.0f64, 0);
+        let track = canted_arc(radius, -tan.atan());
+        settle(
+            train,
+            track,
+            v,
+            (t_end, t_end - 10.0),
+            method,
+            |sys, t, q, _, a| {
+                let kappa = sys.track().plan.curvature(sys.body_station(car_body, t));
+                let o = car_body * monorail_contact::BODY_DOF;
+                let (sp, cp) = q[o + 2].sin_cos();
+                sum += cp * (a[o] + v * v * kappa) + sp * (G + a[o + 1]);
+                n += 1;
+            },
+        );
+        let mean = sum / n as f64;
+        assert!(
+            mean.abs() < 1e-3,
+            "{method}: lateral acceleration at balance: {mean} m/s^2"
+        );
+    }
 }
