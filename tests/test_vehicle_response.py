@@ -343,7 +343,7 @@ def _vertical_plane(load_case: str, gravity: float) -> VerticalPlane:
     return VerticalPlane(mass, stiffness, circulatory, damping, axles, f_tire)
 
 
-def _scenario(frequency: float, t_end: float) -> monorail.Scenario:
+def _scenario(frequency: float, t_end: float, integrator: str = "zhai") -> monorail.Scenario:
     """Return the one-car run over one harmonic near ``frequency`` (Hz) until ``t_end`` (s)."""
     lo, hi, g = _band(frequency)
     return monorail.Scenario.from_dict(
@@ -363,7 +363,7 @@ def _scenario(frequency: float, t_end: float) -> monorail.Scenario:
                 "stabilizing": {"enabled": False},
             },
             "solver": {
-                "integrator": "zhai",
+                "integrator": integrator,
                 "dt": DT,
                 "output_rate": OUTPUT_RATE,
                 "t_end": t_end,
@@ -428,8 +428,11 @@ def test_the_vertical_plane_matrices_give_the_vehicles_rigid_track_modes() -> No
     np.testing.assert_allclose(ours, core, rtol=1e-9)
 
 
+@pytest.mark.parametrize("integrator", ["zhai", "newmark"])
 @pytest.mark.parametrize("frequency", [1.0, 1.14, 1.3])
-def test_car_body_bounce_acceleration_is_the_frequency_response(frequency: float) -> None:
+def test_car_body_bounce_acceleration_is_the_frequency_response(
+    frequency: float, integrator: str
+) -> None:
     """Steady-state CG vertical acceleration of the car body vs the reference, within 2 %."""
     plane = _vertical_plane("AW0", GRAVITY)
     # The last axle (offset x_min <= 0) meets the full profile once the front has run
@@ -443,7 +446,7 @@ def test_car_body_bounce_acceleration_is_the_frequency_response(frequency: float
 
     h = _read_back(frequency, SPEED * t_end + 10.0)
     assert h.max_residual < 1e-9 * AMPLITUDE, h
-    result = monorail.simulate(_scenario(frequency, t_end))
+    result = monorail.simulate(_scenario(frequency, t_end, integrator))
     assert result.front_station == 0.0 and result.speed == pytest.approx(SPEED, rel=1e-12)
     # Linear run: no tire ever leaves its face.
     assert result.events == []
@@ -461,7 +464,8 @@ def test_car_body_bounce_acceleration_is_the_frequency_response(frequency: float
 
     # Tolerance 2 %. Error budget, all far below it: the fit at the exact (read-back)
     # frequency over 12 whole periods of about 5000 noise-free samples (its residual is
-    # asserted below); the decayed transient (3e-4); Zhai's discretisation, omega dt = 4e-3
+    # asserted below); the decayed transient (3e-4); Zhai's or Newmark's discretisation
+    # (Newmark's period error is (omega dt)^2 / 12), omega dt = 4e-3
     # at the excitation and 0.02 at the bogie modes (errors of order (omega dt)^2, 1e-4 at
     # most); the profile's grid interpolation, included in the reference (sinc^2, 1e-4).
     # Measured: about 2e-5.
