@@ -391,6 +391,14 @@ impl TrainModel {
     }
 }
 
+/// A run reads its model's train, route, track and speed directly.
+impl std::ops::Deref for TrainOnRoute {
+    type Target = TrainModel;
+    fn deref(&self) -> &TrainModel {
+        &self.model
+    }
+}
+
 impl TrainOnRoute {
     /// Build the model ([`TrainModel::new`]) and a workspace for it.
     pub fn new(
@@ -451,18 +459,6 @@ impl TrainOnRoute {
         &self.model
     }
 
-    pub fn train(&self) -> &Train {
-        &self.model.train
-    }
-    pub fn route(&self) -> &Route {
-        &self.model.route
-    }
-    pub fn track(&self) -> &Track {
-        &self.model.track
-    }
-    pub fn speed(&self) -> f64 {
-        self.model.opts.speed
-    }
     /// Index of the first beam coordinate.
     pub fn beam_offset(&self) -> usize {
         self.model.n_vehicle

@@ -2,93 +2,26 @@
 //! curve, the unbalanced centrifugal force above it, the vertical curve's load `m v^2 / R_v`,
 //! and dt independence where a sharp slope change or a linear cant ramp begins.
 
-use std::sync::Arc;
-
-use monorail_beam::{Route, Section, Span, Theory};
 use monorail_contact::{BODY_DOF, TireKind};
-use monorail_integrate::{Integrator, Method};
-use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute, simulate};
-use monorail_track::{
-    CantRamp, Element, HorizontalAlignment, SlopeChange, Track, TrackIrregularity, VerticalProfile,
-};
-use monorail_vehicle::{BodyKind, LoadCase, Train, TrainPreset};
+use monorail_integrate::Method;
+use monorail_sim::{Scenario, TrainOnRoute, simulate};
+use monorail_track::{CantRamp, Element, HorizontalAlignment, SlopeChange, Track, VerticalProfile};
+use monorail_vehicle::BodyKind;
 
-const G: f64 = 9.81;
+mod common;
+use common::{G, arc, car_mass, one_car, run_car};
 
-fn one_car() -> Train {
-    let p = TrainPreset::embedded("chongqing-line2").unwrap();
-    Train::new(p.cars(LoadCase::AW0).unwrap().into_iter().take(1).collect()).unwrap()
-}
-
-/// A route far beyond the run: the car stays on rigid ground, so the steady states are
-/// those of the vehicle alone.
-fn far_route() -> Route {
-    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
-    Route::new(
-        vec![Span::new(22.0, s, Theory::Timoshenko, 2).unwrap()],
-        1e5,
-    )
-    .unwrap()
-}
-
-fn car_mass(train: &Train) -> f64 {
-    train.bodies().iter().map(|b| b.inertia.mass).sum()
-}
-
-/// Run the car over `track` at `speed` with Zhai's method and step `dt` until `t_end`,
-/// calling `visit(system, t, q, v, a)` at every accepted step.
+/// Run the car over `track` at `speed` with `method` and step `dt` until `t_end`, calling
+/// `visit(system, t, q, v, a)` at every accepted step.
 fn run(
     track: Track,
     speed: f64,
     dt: f64,
     t_end: f64,
     method: Method,
-    mut visit: impl FnMut(&mut TrainOnRoute, f64, &[f64], &[f64], &[f64]),
+    visit: impl FnMut(&mut TrainOnRoute, f64, &[f64], &[f64], &[f64]),
 ) {
-    let train = one_car();
-    let eq = train.static_equilibrium(G).unwrap();
-    let opts = CouplingOptions {
-        speed,
-        front_station: 0.0,
-        shear_centre_depth: 0.75,
-    };
-    let mut sys = TrainOnRoute::new(train, far_route(), Arc::new(track), &eq, opts).unwrap();
-    let (q0, v0) = sys.initial_state();
-    let mut integ = Integrator::new(&mut sys, method, dt, 0.0, &q0, &v0).unwrap();
-    let n = (t_end / dt).round() as usize;
-    for _ in 0..n {
-        integ.step(&mut sys).unwrap();
-        let s = integ.state();
-        let (t, q, v, a) = (s.t, s.q.clone(), s.v.clone(), s.a.clone());
-        visit(&mut sys, t, &q, &v, &a);
-    }
-}
-
-/// A left-hand arc of `radius` with `cant` after a 20 m tangent and a 30 m transition,
-/// long enough to settle.
-fn arc(radius: f64, cant: f64) -> Track {
-    let plan = HorizontalAlignment::new(
-        0.0,
-        &[
-            Element::Tangent { length: 20.0 },
-            Element::Clothoid { length: 30.0 },
-            Element::Arc {
-                length: 2000.0,
-                radius,
-                cant,
-            },
-            Element::Clothoid { length: 30.0 },
-            Element::Tangent { length: 20.0 },
-        ],
-        CantRamp::Linear,
-        false,
-    )
-    .unwrap();
-    Track {
-        plan,
-        profile: VerticalProfile::new(0.0, 0.0, 0.0, &[], false).unwrap(),
-        irregularity: TrackIrregularity::none(),
-    }
+    run_car(one_car(), track, speed, (dt, t_end), method, visit);
 }
 
 /// Steady forces on the arc, averaged over the last second of a 25 s run: the in-plane

@@ -3,36 +3,18 @@
 //! traction at the running tires and transfers load to the rear; on a constant cant every
 //! side-wheel pair keeps twice its preload.
 
-use std::sync::Arc;
-
-use monorail_beam::{Route, Section, Span, Theory};
 use monorail_contact::TireKind;
-use monorail_integrate::{Integrator, Method};
-use monorail_sim::{CouplingOptions, TrainOnRoute};
-use monorail_track::{
-    CantRamp, Element, HorizontalAlignment, Track, TrackIrregularity, VerticalProfile,
-};
+use monorail_integrate::Method;
+use monorail_sim::TrainOnRoute;
+use monorail_track::{Track, VerticalProfile};
 use monorail_vehicle::{BodyKind, LoadCase, Train, TrainPreset};
 
-const G: f64 = 9.81;
-
-fn one_car() -> Train {
-    let p = TrainPreset::embedded("chongqing-line2").unwrap();
-    Train::new(p.cars(LoadCase::AW0).unwrap().into_iter().take(1).collect()).unwrap()
-}
-
-/// A route far beyond the run: the car stays on rigid ground.
-fn far_route() -> Route {
-    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
-    Route::new(
-        vec![Span::new(22.0, s, Theory::Timoshenko, 2).unwrap()],
-        1e6,
-    )
-    .unwrap()
-}
+mod common;
+use common::{G, arc, car_mass, one_car, run_car};
 
 /// Run `train` on `track` from its initial state and call `visit(system, t, q, v, a)` at
-/// every accepted step from `t_avg` to `t_end`.
+/// every accepted step from `t_avg` to `t_end`: Zhai at the beam's limit (1e-4 s), Newmark
+/// (unconditionally stable) at 1 ms.
 fn settle(
     train: Train,
     track: Track,
@@ -41,26 +23,13 @@ fn settle(
     method: &str,
     mut visit: impl FnMut(&mut TrainOnRoute, f64, &[f64], &[f64], &[f64]),
 ) {
-    let eq = train.static_equilibrium(G).unwrap();
-    let opts = CouplingOptions {
-        speed,
-        front_station: 0.0,
-        shear_centre_depth: 0.75,
-    };
-    let mut sys = TrainOnRoute::new(train, far_route(), Arc::new(track), &eq, opts).unwrap();
-    let (q0, v0) = sys.initial_state();
-    // Zhai at the beam's limit; Newmark (unconditionally stable) at 1 ms.
     let dt = if method == "zhai" { 1e-4 } else { 1e-3 };
     let m = Method::from_name(method).unwrap();
-    let mut integ = Integrator::new(&mut sys, m, dt, 0.0, &q0, &v0).unwrap();
-    for _ in 0..(t_end / dt).round() as usize {
-        integ.step(&mut sys).unwrap();
-        let s = integ.state();
-        if s.t >= t_avg {
-            let (t, q, v, a) = (s.t, s.q.clone(), s.v.clone(), s.a.clone());
-            visit(&mut sys, t, &q, &v, &a);
+    run_car(train, track, speed, (dt, t_end), m, |sys, t, q, v, a| {
+        if t >= t_avg {
+            visit(sys, t, q, v, a);
         }
-    }
+    });
 }
 
 /// Average, over `[t_avg, t_end]`, of every tire's radial force for one car on `track`.
@@ -169,7 +138,7 @@ fn check_grade(grade: f64, method: &str) {
     let (expected, side_share) = hand_statics(&train, grade);
     // 12 s settles the pitch and bounce modes (above 1 Hz, damped 15-20 %: e^-10 and less).
     let f = steady_radial_forces(graded(grade), 40.0 / 3.6, 13.0, 12.0, method);
-    let m: f64 = train.bodies().iter().map(|b| b.inertia.mass).sum();
+    let m = car_mass(&train);
     let mut running_sum = 0.0;
     for (tire, force) in train.tires().iter().zip(&f) {
         if tire.kind != TireKind::Running {
@@ -223,7 +192,7 @@ fn hand_statics_transfer_load_to_the_rear_on_an_up_grade() {
     let train = one_car();
     let (level, none) = hand_statics(&train, 0.0);
     assert_eq!(none, 0.0);
-    let m: f64 = train.bodies().iter().map(|b| b.inertia.mass).sum();
+    let m = car_mass(&train);
     for b in level {
         for x in b {
             assert!((x / (m * G / 8.0) - 1.0).abs() < 1e-12);
@@ -232,33 +201,6 @@ fn hand_statics_transfer_load_to_the_rear_on_an_up_grade() {
     let (up, _) = hand_statics(&train, 0.06);
     assert!(up[0][0] < up[0][1] && up[1][0] < up[1][1]);
     assert!(up[0][0] + up[0][1] < up[1][0] + up[1][1]);
-}
-
-/// A left-hand arc of `radius` with superelevation `cant` (rad, < 0 raises the right side),
-/// entered from a short tangent and transition so the car starts on level track.
-fn canted_arc(radius: f64, cant: f64) -> Track {
-    let plan = HorizontalAlignment::new(
-        0.0,
-        &[
-            Element::Tangent { length: 20.0 },
-            Element::Clothoid { length: 30.0 },
-            Element::Arc {
-                length: 1500.0,
-                radius,
-                cant,
-            },
-            Element::Clothoid { length: 30.0 },
-            Element::Tangent { length: 20.0 },
-        ],
-        CantRamp::Linear,
-        false,
-    )
-    .unwrap();
-    Track {
-        plan,
-        profile: VerticalProfile::new(0.0, 0.0, 0.0, &[], false).unwrap(),
-        irregularity: TrackIrregularity::none(),
-    }
 }
 
 /// Sums of the left and right side wheels at each guide axle and stabilizing pair, each
@@ -308,13 +250,7 @@ fn on_a_constant_cant_the_side_wheel_pairs_keep_twice_their_preload() {
         let train = one_car();
         // Reach the arc (front at 50 m, the car 14.8 m long) and settle for 15 s.
         let t_arc = 70.0 / speed;
-        let f = steady_radial_forces(
-            canted_arc(radius, cant),
-            speed,
-            t_arc + 16.0,
-            t_arc + 15.0,
-            method,
-        );
+        let f = steady_radial_forces(arc(radius, cant), speed, t_arc + 16.0, t_arc + 15.0, method);
         assert!(
             f.iter().all(|&x| x > 0.0),
             "R = {radius} {method}: a wheel lifted, pair sums do not apply: {f:?}"
@@ -355,7 +291,7 @@ fn at_balance_speed_on_a_canted_arc_the_car_body_feels_no_lateral_acceleration()
         let train = Train::new(vec![car.clone()]).unwrap();
         let car_body = 0;
         let (mut sum, mut n) = (0.0f64, 0);
-        let track = canted_arc(radius, -tan.atan());
+        let track = arc(radius, -tan.atan());
         settle(
             train,
             track,
