@@ -2,20 +2,25 @@
 //! alignment with beam-surface irregularities.
 //!
 //! Coordinates: the train's body coordinates (5 per body, measured from static equilibrium
-//! on rigid straight track; lateral and yaw relative to the alignment's tangent at the body's
-//! own station, vertical, roll and pitch absolute), then the route's modal coordinates. Every
+//! on rigid level straight track; lateral and yaw relative to the alignment's tangent at the
+//! body's own station, vertical, roll and pitch absolute), then the route's modal
+//! coordinates. Every body is linearised about its rest pose on the track at its own station
+//! (pitched by the grade, rolled by the cant, its centre of gravity on the tilted normal of the
+//! running surface): its points move by `G(R0 r) q` about where that pose puts them. Every
 //! tire couples its bogie with the span under its contact point through one relative-motion
-//! map `u_rel = R q + delta(t)`, `R = [G, -T B]` (tire point minus beam surface point, in the
-//! bogie's frame): `T` rotates the beam section at the contact station (heading difference
-//! and cant) into that frame and `delta` is the exact rest geometry of the contact (chord,
-//! versine, elevation, cant). Radial force `F = max(0, F0 + k d + c d')` with
-//! `d = -n . u_rel + r` (`r`: irregularity), side force `-K_alpha alpha` along the surface's
-//! lateral `s`, aligning moment `K_m alpha` about `n`, longitudinal creep along the tangent
-//! `t`. The force on the system is `R' F_vec + a' M` (action = reaction, one map both ways)
-//! and the tangent is its exact derivative, so the explicit and implicit paths integrate the
-//! same equations. Suspension connections act in the bogie frame rolled by the cant, from the
-//! exact rest geometry between the car body's and the bogie's stations. Derivations:
-//! `docs/coupled-model.md`.
+//! map `u_rel = R q + delta(t)`, `R = [G(R0 r), -T B]` (tire point minus beam surface point,
+//! in the bogie's frame): `T` rotates the beam section at the contact station (heading
+//! difference, grade and cant) into that frame and `delta` is the exact rest geometry of the
+//! contact (chord, versine, elevation, cant). The tire laws are `monorail_contact::tire`'s:
+//! radial force `F = max(0, F0 + k d + c d')` with `d = -n . u_rel + r` (`r`: irregularity),
+//! side force `-K_alpha alpha` along the surface's lateral `s`, aligning moment `K_m alpha`
+//! about `n`, longitudinal creep along the tangent `t`, plus the traction that holds the
+//! along-track weight on a grade. The force on the system is `R' F_vec + a' M` (action =
+//! reaction, one map both ways) and the tangent is its exact derivative, so the explicit and
+//! implicit paths integrate the same equations. Suspension connections follow
+//! `monorail_vehicle::suspension` in the frames of the alignment. The model ([`TrainModel`])
+//! is immutable and shared; a run ([`TrainOnRoute`]) holds only its workspace. Derivations:
+//! `docs/coupled-model.md`, `docs/alignment-coupling.md`.
 
 // Loops over the three track axes index several arrays at once, as the equations do.
 #![allow(clippy::needless_range_loop)]
