@@ -85,6 +85,9 @@ struct BodyRest {
     x_rate: f64,
     /// Height of the centre of gravity above the running surface (m).
     height: f64,
+    /// Curvature of the plan at the body's station (1/m) and its rate along it (1/m^2).
+    curvature: f64,
+    curvature_rate: f64,
 }
 
 impl BodyRest {
@@ -543,6 +546,8 @@ impl TrainOnRoute {
             x: -h * sg * cp,
             x_rate: -h * (cg * cp * dg - sg * sp * dp),
             height: h,
+            curvature: ps.curvature,
+            curvature_rate: ps.curvature_rate,
         }
     }
 
@@ -690,11 +695,21 @@ impl TrainOnRoute {
     fn connection_frame(&self, c: usize, t: f64) -> ConnectionFrame {
         let cn = &self.model.connections[c].law;
         let plan = &self.model.track.plan;
-        let (sa, sb) = (
-            self.body_station(cn.body_a, t),
-            self.body_station(cn.body_b, t),
-        );
-        let rel = plan.relative_motion(sb, sa);
+        let sb = self.body_station(cn.body_b, t);
+        let rel = plan.relative_motion(sb, self.body_station(cn.body_a, t));
+        self.connection_frame_with(c, t, rel, plan.cant(sb))
+    }
+
+    /// [`TrainOnRoute::connection_frame`] from the relative geometry of its two bodies'
+    /// stations and the cant at the bogie's (shared by the connections of one pair).
+    fn connection_frame_with(
+        &self,
+        c: usize,
+        t: f64,
+        rel: monorail_track::Relative,
+        cant: f64,
+    ) -> ConnectionFrame {
+        let cn = &self.model.connections[c].law;
         let vel = self.model.opts.speed;
         let (ra, rb) = (self.rest_of(cn.body_a, t), self.rest_of(cn.body_b, t));
         let (rest_a, ga) = ra.point(cn.offset_a);
@@ -705,7 +720,7 @@ impl TrainOnRoute {
             yaw: Rot::new(rel.heading, 0.0, 0.0),
             yaw_rate: vel * rel.heading_rate,
             axes: rb.rot,
-            preload: Rot::new(0.0, 0.0, plan.cant(sb)),
+            preload: Rot::new(0.0, 0.0, cant),
             rest_a,
             ga,
             x_rate_a: ra.x_rate,
@@ -858,9 +873,9 @@ impl TrainOnRoute {
         let mut frames = std::mem::take(&mut self.body_frames);
         frames.clear();
         for b in 0..self.model.train.bodies().len() {
-            rests.push(self.body_rest_at(b, t));
-            let ps = self.model.track.plan.state(self.body_station(b, t));
-            frames.push((ps.curvature, ps.curvature_rate));
+            let rest = self.body_rest_at(b, t);
+            frames.push((rest.curvature, rest.curvature_rate));
+            rests.push(rest);
         }
         self.body_rest = rests;
         self.body_frames = frames;
@@ -882,8 +897,20 @@ impl TrainOnRoute {
         self.geometry_time = t;
         let mut conns = std::mem::take(&mut self.connection_geometry);
         conns.clear();
+        let mut pair: Option<(usize, usize, monorail_track::Relative, f64)> = None;
         for c in 0..self.model.connections.len() {
-            conns.push(self.connection_frame(c, t));
+            let cn = &self.model.connections[c].law;
+            let (rel, cant) = match pair {
+                Some((a, b, rel, cant)) if a == cn.body_a && b == cn.body_b => (rel, cant),
+                _ => {
+                    let sb = self.body_station(cn.body_b, t);
+                    let sa = self.body_station(cn.body_a, t);
+                    let plan = &self.model.track.plan;
+                    (plan.relative_motion(sb, sa), plan.cant(sb))
+                }
+            };
+            pair = Some((cn.body_a, cn.body_b, rel, cant));
+            conns.push(self.connection_frame_with(c, t, rel, cant));
         }
         self.connection_geometry = conns;
     }
