@@ -18,7 +18,7 @@ def tone(parts: list[tuple[float, float]], seconds: float) -> np.ndarray:
 
 
 def w_single(a: float, f: float, direction: str) -> float:
-    """Closed form 3.57 (A^3 F(f) / f)^0.1, F of NUMERICS.md section 5."""
+    """Closed form 3.57 (A^3 F(f) / f)^0.1, F as in docs/evaluation.md."""
     big_f = {
         "vertical": 0.325 * f**2 if f < 5.9 else (400 / f**2 if f < 20 else 1.0),
         "lateral": 0.8 * f**2 if f < 5.4 else (650 / f**2 if f < 26 else 1.0),

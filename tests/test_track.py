@@ -29,7 +29,7 @@ def test_psd_presets_are_si_and_know_their_band() -> None:
 def test_welch_estimate_matches_the_psd_in_band_averages(name: str) -> None:
     # Average over 8 seeds of a 2 km profile: Welch (Hann, 50 % overlap, 200 m segments) in
     # cycles/m is converted to rad/m (G_rad = G_cyc / (2 pi)) and averaged over octave bands;
-    # NUMERICS.md expects +-10 %: 8 x ~19 segments give ~3 % scatter per band, the Hann
+    # the bands must match within +-10 %: 8 x ~19 segments give ~3 % scatter per band, the Hann
     # window's leakage stays below 5 % away from the band edges.
     p = track.psd(name)
     dx = 0.05

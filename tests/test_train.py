@@ -111,7 +111,7 @@ def test_vehicle_modes_are_labelled_and_include_body_bounce() -> None:
     f = m["frequency"]
     assert len(f) == 15 and np.all(np.diff(f) >= 0)
     bounce = f[m["label"].index("MCF car body bounce")]
-    assert abs(bounce / 1.15 - 1) < 0.08  # PARAMETERS.md check figure
+    assert abs(bounce / 1.15 - 1) < 0.08  # bounce check range, docs/parameters.md
 
 
 @pytest.mark.parametrize(

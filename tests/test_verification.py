@@ -1,4 +1,4 @@
-"""Beam verification problems (NUMERICS.md section 3, problems 2-4) from Python.
+"""Beam verification problems (moving force, sprung mass, frequencies) from Python.
 
 Each reference is computed here, independently of the Rust core: Fryba's closed-form modal
 series (monorail.verification, NumPy), a tight-tolerance adaptive solution of the sprung-mass

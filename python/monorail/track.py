@@ -67,8 +67,8 @@ def psd(
     wavelength_min, wavelength_max : float
         The band as wavelengths (m), ``0 < min < max``.
     unit : str
-        The unit the preset's numbers are read in: ``"cm2"`` (cm^2/(rad/m), PARAMETERS.md's
-        reading of Table 1) or ``"m2"`` (m^2/(rad/m)).
+        The unit the preset's numbers are read in: ``"cm2"`` (cm^2/(rad/m), the reading of
+        Table 1 that docs/parameters.md explains) or ``"m2"`` (m^2/(rad/m)).
     two_sided : bool
         Read the numbers as a two-sided PSD (the one-sided one returned is twice as large).
     """

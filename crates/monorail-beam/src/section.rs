@@ -172,7 +172,7 @@ mod tests {
 
     #[test]
     fn rectangle_matches_hand_computed_chongqing_section() {
-        // PARAMETERS.md: 0.85 x 1.5 m solid section; A, I_v, I_l, J and I_p computed by hand
+        // docs/parameters.md (Track beams): 0.85 x 1.5 m solid section; A, I_v, I_l, J and I_p computed by hand
         // from b h, b h^3/12, h b^3/12, Roark's series and I_v + I_l (4 significant digits).
         let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
         assert!((s.area - 1.275).abs() < 1e-12);

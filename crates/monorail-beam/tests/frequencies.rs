@@ -1,5 +1,5 @@
 //! Natural frequencies of the modal blocks against the closed-form frequency equations
-//! (NUMERICS.md section 3, problem 4). Each reference is solved here from the PDE's frequency
+//! (docs/beam-model.md sections 2-5). Each reference is solved here from the PDE's frequency
 //! equation, independently of the block matrices.
 
 use monorail_beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};

@@ -3,9 +3,10 @@
 //! slip angle, longitudinal slip of the running tires, and the contact kinematics (rigid-body
 //! point Jacobians) that map a tire force onto vehicle degrees of freedom.
 //!
-//! Frames (MODEL.md section 1): x forward, y left, z up; a rigid body's five coordinates are
-//! `(y, z, phi, theta, psi)` (lateral, vertical, roll, pitch, yaw), small motions. The
-//! derivation of every sign is in `docs/contact-model.md`.
+//! Frames (docs/vehicle-model.md section 1): x forward, y left, z up; a rigid body's five
+//! coordinates are `(y, z, phi, theta, psi)` (lateral, vertical, roll, pitch, yaw), small
+//! motions. The derivation of every sign is in `docs/vehicle-model.md` sections 1 and 3 and
+//! `docs/coupled-model.md` sections 3-6.
 
 pub mod events;
 pub mod kinematics;

@@ -1,4 +1,4 @@
-//! The Sperling ride index (NUMERICS.md section 5, GB/T 5599).
+//! The Sperling ride index (GB/T 5599; definitions and defaults in docs/evaluation.md).
 //!
 //! One harmonic of peak amplitude `A` (m/s^2) at `f` (Hz): `W = 3.57 (A^3 F(f) / f)^(1/10)`
 //! (`0.896 (a^3 F / f)^(1/10)` with `a` in cm/s^2), `F` the direction's frequency weighting.
@@ -37,7 +37,8 @@ pub enum SperlingMethod {
     Filter,
 }
 
-/// Settings of the index: defaults as NUMERICS.md says (5 s segments, 0.5-40 Hz, no window).
+/// Settings of the index: defaults as docs/evaluation.md says (5 s segments, 0.5-40 Hz, no
+/// window).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SperlingSettings {
     /// Segment length (s), > 0.
@@ -69,7 +70,7 @@ pub struct SperlingResult {
     pub segment_length: f64,
 }
 
-/// The frequency weighting `F(f)` (NUMERICS.md section 5).
+/// The frequency weighting `F(f)` (docs/evaluation.md, Sperling index).
 pub fn sperling_weighting(direction: Direction, f: f64) -> f64 {
     let (k, corner, top, high) = match direction {
         Direction::Vertical => (0.325, 5.9, 400.0, 20.0),

@@ -54,7 +54,7 @@ fn a_pure_sine_gives_the_closed_form_with_both_methods() {
             }
         }
     }
-    // The cm/s^2 form of NUMERICS.md: 0.896 (a^3 F / f)^0.1 with a = 30 cm/s^2.
+    // The cm/s^2 form (docs/evaluation.md): 0.896 (a^3 F / f)^0.1 with a = 30 cm/s^2.
     let f = 3.0;
     let cm = 0.896 * (30f64.powi(3) * sperling_weighting(Direction::Vertical, f) / f).powf(0.1);
     // Both constants are printed to three digits (3.57 +- 0.005 is 1.4e-3 relative).

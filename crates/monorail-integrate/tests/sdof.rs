@@ -1,4 +1,4 @@
-//! Integrators on a single degree of freedom (NUMERICS.md section 3, problem 1):
+//! Integrators on a single degree of freedom (docs/integrators.md section 6):
 //! convergence order, Zhai's stability limit, Newmark's period elongation.
 
 use monorail_integrate::zhai::{Zhai, ZhaiParams, critical_omega_h};
@@ -251,7 +251,7 @@ fn newmark_period_elongation_matches_theory() {
             (ratio / exact - 1.0).abs() < 1e-4,
             "wh={wh}: {ratio} vs {exact}"
         );
-        // Leading-order form quoted in NUMERICS.md: within 2 % of the elongation for w h <= 0.6.
+        // Leading-order form (docs/integrators.md section 3.4): within 2 % of the elongation for w h <= 0.6.
         let leading = wh * wh / 12.0;
         assert!(((ratio - 1.0) / leading - 1.0).abs() < 0.03, "wh={wh}");
         // Energy of the undamped oscillator is conserved by average acceleration.

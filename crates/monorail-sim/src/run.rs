@@ -224,7 +224,7 @@ fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<S
     let mut units = Vec::new();
     let mut sources = Vec::new();
     let train = system.train();
-    // Each car body at its centre and over its bogie centres (MODEL.md section 8).
+    // Each car body at its centre and over its bogie centres (docs/evaluation.md, Car body).
     for (i, body) in train.bodies().iter().enumerate() {
         if body.kind == BodyKind::CarBody {
             let car = &train.cars()[body.car].name;

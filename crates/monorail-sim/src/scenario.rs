@@ -289,8 +289,8 @@ pub struct SurfaceSection {
     /// Wavelength band of a preset (m), 0 < min < max.
     pub wavelength_min: f64,
     pub wavelength_max: f64,
-    /// Unit a preset's numbers are read in: `"cm2"` (cm^2/(rad/m), PARAMETERS.md's reading
-    /// of Table 1) or `"m2"`.
+    /// Unit a preset's numbers are read in: `"cm2"` (cm^2/(rad/m), the reading of Table 1
+    /// that docs/parameters.md explains) or `"m2"`.
     pub unit: String,
     /// The preset's numbers are a two-sided PSD (the one-sided one is twice as large).
     pub two_sided: bool,

@@ -1,5 +1,6 @@
 //! Moving constant force on a simply supported beam against Fryba's closed form
-//! (NUMERICS.md section 3, problem 2), for every integrator.
+//! (Fryba, *Vibration of Solids and Structures under Moving Loads*, ch. 1), for every
+//! integrator.
 
 use monorail_beam::{Direction, Section, Span, Spectrum, Theory};
 use monorail_integrate::Method;
@@ -179,7 +180,7 @@ fn timoshenko_quasi_static_deflection_is_bending_plus_shear_flexibility() {
 
 #[test]
 fn undamped_span_energy_equals_the_work_of_the_moving_force() {
-    // Conservation law (NUMERICS.md problem 6, beam part): with damping off, the beam's
+    // Conservation law (the beam part of docs/coupled-model.md section 11): with damping off, the beam's
     // kinetic + elastic energy equals the work done by the load. For Newmark average
     // acceleration on a linear system the discrete balance
     //   E_{n+1} - E_n = (q_{n+1} - q_n) . (F_n + F_{n+1}) / 2

@@ -53,8 +53,8 @@ fn system(cars: Vec<CarParams>, route: Route, speed: f64) -> TrainOnRoute {
 
 #[test]
 fn energy_is_conserved_without_damping_while_a_car_crosses_flexible_spans() {
-    // Conservation law (NUMERICS.md problem 6): with every damper, creep force and beam damping
-    // off, E(t) - int_0^t P dt = E(0), where P is the power of the contacts moving over the
+    // Conservation law (docs/coupled-model.md section 11): with every damper, creep force and
+    // beam damping off, E(t) - int_0^t P dt = E(0), where P is the power of the contacts moving over the
     // deflected beam. Newmark (average acceleration) conserves a linear system's energy; the
     // residual comes from the trapezoidal work integral of the time-varying contact terms,
     // O(h^2) (5e-8 of the energy swing measured at dt = 2e-4 s). The bound 1e-6 leaves a

@@ -6,7 +6,8 @@ use crate::error::{TrackError, positive};
 use crate::horizontal::{CantRamp, Element, HorizontalAlignment};
 use crate::vertical::{SlopeChange, VerticalProfile};
 
-/// Largest superelevation of the balance-cant default: tan(cant) <= 12 % (PARAMETERS.md).
+/// Largest superelevation of the balance-cant default: tan(cant) <= 12 % (docs/parameters.md,
+/// Alignment defaults).
 pub const MAX_SUPERELEVATION: f64 = 0.12;
 
 /// A compound curve-and-grade alignment.

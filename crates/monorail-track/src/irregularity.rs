@@ -3,10 +3,10 @@
 //!
 //! Convention (stated once, used everywhere): `Omega` in rad/m, one-sided PSD `G(Omega)` in
 //! m^2/(rad/m), so that `Var r = int G dOmega` over the band. The paper's Table 1 spectra
-//! `gamma / (Omega^n + beta^n)` are read in cm^2/(rad/m) (PARAMETERS.md) and converted by
-//! 1e-4 m^2/cm^2.
+//! `gamma / (Omega^n + beta^n)` are read in cm^2/(rad/m) (docs/parameters.md says why) and
+//! converted by 1e-4 m^2/cm^2.
 //!
-//! Synthesis (NUMERICS.md section 4): `N` harmonics at `Omega_k = Omega_l + (k - 1/2) dOmega`
+//! Synthesis (docs/alignment.md, Irregularities): `N` harmonics at `Omega_k = Omega_l + (k - 1/2) dOmega`
 //! (optionally jittered within their bin so the profile does not repeat), phases uniform in
 //! `[0, 2 pi)` from a ChaCha8 generator seeded by the user, amplitudes `sqrt(2 G(Omega_k) dOmega)`:
 //! `r(x) = sum_k A_k cos(Omega_k x + phi_k)`, `Var r = sum_k A_k^2 / 2` exactly over a period.
@@ -79,7 +79,7 @@ impl Psd {
         })
     }
 
-    /// A preset with its settings (PARAMETERS.md: all four are settings): the wavelength
+    /// A preset with its settings (docs/parameters.md: all four are settings): the wavelength
     /// band (m), the unit the preset's numbers are read in (`"cm2"`: cm^2/(rad/m), the
     /// default reading of Table 1; `"m2"`: m^2/(rad/m)), and whether they are two-sided (the
     /// one-sided PSD is then twice the value). Only for the analytic presets.
@@ -360,7 +360,7 @@ mod tests {
 
     #[test]
     fn table1_presets_give_the_rms_stated_in_parameters_md() {
-        // PARAMETERS.md: running-surface RMS about 0.65 mm, guide/stabilizing about 0.47 mm
+        // docs/parameters.md: running-surface RMS about 0.65 mm, guide/stabilizing about 0.47 mm
         // over 0.5-100 m (cm^2 reading), quoted to two digits: within 5 % (computed 0.648,
         // 0.483, 0.460 mm). Integral by the midpoint rule on 2e5 bins (1e-6 relative).
         for (name, rms) in [

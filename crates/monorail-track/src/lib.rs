@@ -3,7 +3,7 @@
 //! vertical curves), named stations (ZH, HY, YH, HZ, slope-changing points) and the compound
 //! placement the paper studies.
 //!
-//! Frames (MODEL.md section 1): arc length `s` along the design centreline of the running
+//! Frames (docs/alignment.md, Frames and signs): arc length `s` along the design centreline of the running
 //! surface; plan coordinates `(X, Y)` with heading `theta` measured anticlockwise from X;
 //! curvature `kappa > 0` for a left-hand curve; cant `phi_t < 0` on a left-hand curve (outer,
 //! right side raised); elevation `z` up; grade `dz/ds` (small). Derivations:
