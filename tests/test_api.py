@@ -713,3 +713,16 @@ def test_cli_without_a_command_prints_its_help():
     assert proc.returncode == 0, proc.stderr
     for command in ("run", "init", "presets", "modes", "verify"):
         assert command in proc.stdout
+
+
+def test_package_namespace_holds_only_the_public_api():
+    # Helper imports of the package and of the submodules it re-exports stay private.
+    helpers = {"np", "npt", "Callable", "annotations"}
+    for module in (monorail, beam, monorail.evaluation, monorail.track, monorail.verification):
+        public = {n for n in dir(module) if not n.startswith("_")}
+        assert not public & helpers, (module.__name__, public & helpers)
+    # Everything else public at the top level is in __all__ or one of the package's modules.
+    public = {n for n in dir(monorail) if not n.startswith("_")}
+    modules = {n for n in public if getattr(monorail, n).__name__ == f"monorail.{n}"}
+    assert public - modules <= set(monorail.__all__), public - modules - set(monorail.__all__)
+    assert all(hasattr(monorail, name) for name in monorail.__all__)

@@ -13,12 +13,10 @@
 SI units everywhere; km/h and % only in scenario fields that say so (``speed_kmh``, ``_percent``).
 """
 
-from __future__ import annotations
+from collections.abc import Callable as _Callable
 
-from collections.abc import Callable
-
-import numpy as np
-import numpy.typing as npt
+import numpy as _np
+import numpy.typing as _npt
 
 from monorail import _native, beam, evaluation, track, verification
 from monorail._native import SimulationError, __version__
@@ -45,7 +43,7 @@ __all__ = [
 ]
 
 
-def simulate(scenario: Scenario, progress: Callable[[float], object] | None = None) -> Result:
+def simulate(scenario: Scenario, progress: _Callable[[float], object] | None = None) -> Result:
     """Run a scenario (the GIL is released while the core runs).
 
     Parameters
@@ -77,7 +75,7 @@ def preset_text(kind: str, name: str) -> str:
     return _native.preset_text(kind, name)
 
 
-def vehicle_modes(scenario: Scenario) -> dict[str, npt.NDArray[np.float64] | list[str]]:
+def vehicle_modes(scenario: Scenario) -> dict[str, _npt.NDArray[_np.float64] | list[str]]:
     """Return the natural modes of the scenario's train on rigid track.
 
     Returns

@@ -16,13 +16,11 @@ Every bad input raises :class:`ValueError` naming the argument and its allowed r
 that diverges raises :class:`monorail.SimulationError` saying when and in which coordinate.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass
 from typing import Literal
 
-import numpy as np
-import numpy.typing as npt
+import numpy as _np
+import numpy.typing as _npt
 
 from monorail import _native
 from monorail._native import Section, Span
@@ -39,7 +37,7 @@ __all__ = [
 ]
 
 Integrator = Literal["zhai", "newmark", "generalized_alpha"]
-FloatArray = npt.NDArray[np.float64]
+FloatArray = _npt.NDArray[_np.float64]
 
 
 @dataclass(frozen=True)

@@ -4,12 +4,10 @@ The kernels run in the Rust core (``monorail-eval``); this module gives them Num
 and floats out. Definitions, defaults and their sources: ``docs/evaluation.md``.
 """
 
-from __future__ import annotations
-
 from typing import Literal
 
-import numpy as np
-import numpy.typing as npt
+import numpy as _np
+import numpy.typing as _npt
 
 from monorail import _native
 
@@ -27,16 +25,16 @@ __all__ = [
     "tire_indices",
 ]
 
-FloatArray = npt.NDArray[np.float64]
+FloatArray = _npt.NDArray[_np.float64]
 Direction = Literal["vertical", "lateral"]
 
 
-def _array(x: npt.ArrayLike) -> FloatArray:
-    return np.ascontiguousarray(np.asarray(x, dtype=float).ravel())
+def _array(x: _npt.ArrayLike) -> FloatArray:
+    return _np.ascontiguousarray(_np.asarray(x, dtype=float).ravel())
 
 
 def sperling_segments(
-    acceleration: npt.ArrayLike,
+    acceleration: _npt.ArrayLike,
     sample_rate: float,
     direction: Direction,
     method: Literal["fft", "filter"] = "fft",
@@ -73,11 +71,11 @@ def sperling_segments(
     """
     args = (sample_rate, direction, method, segment, band[0], band[1], window)
     _, segments, _ = _native.sperling(_array(acceleration), *args)
-    return np.asarray(segments)
+    return _np.asarray(segments)
 
 
 def sperling(
-    acceleration: npt.ArrayLike,
+    acceleration: _npt.ArrayLike,
     sample_rate: float,
     direction: Direction,
     method: Literal["fft", "filter"] = "fft",
@@ -98,14 +96,14 @@ def sperling_grade(index: float) -> str:
     return _native.sperling_grade(float(index))
 
 
-def sperling_weighting(direction: Direction, frequency: npt.ArrayLike) -> FloatArray:
+def sperling_weighting(direction: Direction, frequency: _npt.ArrayLike) -> FloatArray:
     """Return the Sperling frequency weighting ``F(f)`` at ``frequency`` (Hz)."""
-    f = np.asarray(frequency, dtype=float)
+    f = _np.asarray(frequency, dtype=float)
     return _native.sperling_weighting(direction, f.ravel().tolist()).reshape(f.shape)
 
 
 def iso2631_weighted_rms(
-    acceleration: npt.ArrayLike, sample_rate: float, weighting: Literal["Wk", "Wd"]
+    acceleration: _npt.ArrayLike, sample_rate: float, weighting: Literal["Wk", "Wd"]
 ) -> float:
     """Return the ISO 2631-1 frequency-weighted RMS acceleration (m/s^2).
 
@@ -114,13 +112,13 @@ def iso2631_weighted_rms(
     return float(_native.iso2631_weighted_rms(_array(acceleration), sample_rate, weighting))
 
 
-def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: npt.ArrayLike) -> FloatArray:
+def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray:
     """Return ``|W(f)|`` of an ISO 2631-1 weighting at ``frequency`` (Hz)."""
-    f = np.asarray(frequency, dtype=float)
+    f = _np.asarray(frequency, dtype=float)
     return _native.iso2631_gain(weighting, f.ravel().tolist()).reshape(f.shape)
 
 
-def lowpass(signal: npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatArray:
+def lowpass(signal: _npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatArray:
     """Return ``signal`` low-passed without phase shift at ``cutoff`` (Hz).
 
     The magnitude of an 8th-order Butterworth (a 4th-order one run forwards and backwards),
@@ -131,7 +129,7 @@ def lowpass(signal: npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatAr
 
 
 def amplitude_spectrum(
-    signal: npt.ArrayLike,
+    signal: _npt.ArrayLike,
     sample_rate: float,
     window: Literal["rectangular", "hann"] = "rectangular",
 ) -> tuple[FloatArray, FloatArray]:
@@ -139,7 +137,7 @@ def amplitude_spectrum(
     return _native.amplitude_spectrum(_array(signal), sample_rate, window)
 
 
-def tire_indices(force: npt.ArrayLike, static_force: float) -> dict[str, float]:
+def tire_indices(force: _npt.ArrayLike, static_force: float) -> dict[str, float]:
     """Return the indices of a tire's radial force record.
 
     ``max`` and ``min`` (N), ``dynamic_load_factor`` (max / static) and ``unloading``
@@ -150,12 +148,12 @@ def tire_indices(force: npt.ArrayLike, static_force: float) -> dict[str, float]:
 
 
 def acceleration_indices(
-    acceleration: npt.ArrayLike, sample_rate: float, cutoff: float | None = None
+    acceleration: _npt.ArrayLike, sample_rate: float, cutoff: float | None = None
 ) -> tuple[float, float]:
     """Return the peak magnitude and RMS of an acceleration, optionally low-passed first."""
     return _native.acceleration_indices(_array(acceleration), sample_rate, cutoff)
 
 
-def dynamic_amplification(response: npt.ArrayLike, reference: npt.ArrayLike) -> float | None:
+def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -> float | None:
     """Return ``max(response) / max(reference)``; None when the reference never exceeds 0."""
     return _native.dynamic_amplification(_array(response), _array(reference))

@@ -11,16 +11,14 @@
   the paper's curve-plus-grade case.
 """
 
-from __future__ import annotations
-
-import numpy as np
-import numpy.typing as npt
+import numpy as _np
+import numpy.typing as _npt
 
 from monorail import _native
 
 __all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
 
-FloatArray = npt.NDArray[np.float64]
+FloatArray = _npt.NDArray[_np.float64]
 
 
 class Psd:
@@ -41,9 +39,9 @@ class Psd:
         """The preset name, or ``"table"``."""
         return self._native.name
 
-    def __call__(self, omega: npt.ArrayLike) -> FloatArray:
+    def __call__(self, omega: _npt.ArrayLike) -> FloatArray:
         """Evaluate G at ``omega`` (rad/m), array in, array out."""
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        w = _np.atleast_1d(_np.asarray(omega, dtype=float))
         return self._native.evaluate(w.ravel().tolist()).reshape(w.shape)
 
     def __repr__(self) -> str:
@@ -75,10 +73,10 @@ def psd(
     return Psd(_native.Psd.preset(name, wavelength_min, wavelength_max, unit, two_sided))
 
 
-def psd_table(omega: npt.ArrayLike, values: npt.ArrayLike) -> Psd:
+def psd_table(omega: _npt.ArrayLike, values: _npt.ArrayLike) -> Psd:
     """Return a user PSD from a table (Omega in rad/m, G in m^2/(rad/m)), log-log interpolated."""
-    w = np.asarray(omega, dtype=float).tolist()
-    g = np.asarray(values, dtype=float).tolist()
+    w = _np.asarray(omega, dtype=float).tolist()
+    g = _np.asarray(values, dtype=float).tolist()
     return Psd(_native.Psd.table(w, g))
 
 
@@ -116,7 +114,7 @@ def irregularity(
         Stations and profile values, metres.
     """
     p = spectrum if isinstance(spectrum, Psd) else psd(spectrum)
-    if not isinstance(seed, int | np.integer) or seed < 0:
+    if not isinstance(seed, int | _np.integer) or seed < 0:
         raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
     return _native.irregularity(p._native, length, dx, int(seed), harmonics, jitter, scale)
 
@@ -150,7 +148,7 @@ class Alignment:
         design_speed_kmh: float = 40.0,
         smooth_cant_ramp: bool = False,
         gravity: float = 9.81,
-    ) -> Alignment:
+    ) -> "Alignment":
         """Build the paper's compound case (Section 3.4).
 
         A curve of signed ``radius`` (m, > 0 left) with clothoid transitions, and a
@@ -178,31 +176,31 @@ class Alignment:
         )
 
     @staticmethod
-    def _stations(s: npt.ArrayLike) -> tuple[list[float], tuple[int, ...]]:
-        a = np.asarray(s, dtype=float)
-        return np.atleast_1d(a).ravel().tolist(), a.shape
+    def _stations(s: _npt.ArrayLike) -> tuple[list[float], tuple[int, ...]]:
+        a = _np.asarray(s, dtype=float)
+        return _np.atleast_1d(a).ravel().tolist(), a.shape
 
-    def curvature(self, s: npt.ArrayLike) -> FloatArray:
+    def curvature(self, s: _npt.ArrayLike) -> FloatArray:
         """Horizontal curvature (1/m) at stations ``s``."""
         v, shape = self._stations(s)
         return self._native.curvature(v).reshape(shape)
 
-    def cant(self, s: npt.ArrayLike) -> FloatArray:
+    def cant(self, s: _npt.ArrayLike) -> FloatArray:
         """Cant (rad) at stations ``s``."""
         v, shape = self._stations(s)
         return self._native.cant(v).reshape(shape)
 
-    def elevation(self, s: npt.ArrayLike) -> FloatArray:
+    def elevation(self, s: _npt.ArrayLike) -> FloatArray:
         """Elevation (m) of the running surface at stations ``s``."""
         v, shape = self._stations(s)
         return self._native.elevation(v).reshape(shape)
 
-    def grade(self, s: npt.ArrayLike) -> FloatArray:
+    def grade(self, s: _npt.ArrayLike) -> FloatArray:
         """Grade (rise over run) at stations ``s``."""
         v, shape = self._stations(s)
         return self._native.grade(v).reshape(shape)
 
-    def plan(self, s: npt.ArrayLike) -> FloatArray:
+    def plan(self, s: _npt.ArrayLike) -> FloatArray:
         """Plan coordinates, shape ``(..., 3)``: x (m), y (m), heading (rad)."""
         v, shape = self._stations(s)
         return self._native.plan(v).reshape((*shape, 3))

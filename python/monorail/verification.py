@@ -10,12 +10,10 @@ core, so that comparing the two is a real check:
 - :func:`beam_report` -- runs both against the core and returns one row per check.
 """
 
-from __future__ import annotations
-
 from dataclasses import asdict, dataclass
 
-import numpy as np
-import numpy.typing as npt
+import numpy as _np
+import numpy.typing as _npt
 
 from monorail.beam import Section, Span, moving_force
 
@@ -35,7 +33,7 @@ def chongqing_section() -> Section:
 
 def timoshenko_frequencies(
     section: Section, length: float, n_modes: int, plane: str = "vertical"
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+) -> tuple[_npt.NDArray[_np.float64], _npt.NDArray[_np.float64]]:
     """Return the bending and shear spectra (Hz) of a simply supported Timoshenko beam.
 
     Solves ``(rho I)(rho A) w^4 - [rho A (EI k^2 + kGA) + rho I kGA k^2] w^2 + kGA EI k^4 = 0``
@@ -44,39 +42,39 @@ def timoshenko_frequencies(
     inertia = section.inertia_vertical if plane == "vertical" else section.inertia_lateral
     rho, area, e = section.density, section.area, section.youngs_modulus
     kga = section.shear_coefficient * section.shear_modulus * area
-    k = np.arange(1, n_modes + 1) * np.pi / length
+    k = _np.arange(1, n_modes + 1) * _np.pi / length
     qa = rho * inertia * rho * area
     qb = -(rho * area * (e * inertia * k**2 + kga) + rho * inertia * kga * k**2)
     qc = kga * e * inertia * k**4
-    upper = (-qb + np.sqrt(qb**2 - 4 * qa * qc)) / (2 * qa)
+    upper = (-qb + _np.sqrt(qb**2 - 4 * qa * qc)) / (2 * qa)
     lower = qc / (qa * upper)
-    return np.sqrt(lower) / (2 * np.pi), np.sqrt(upper) / (2 * np.pi)
+    return _np.sqrt(lower) / (2 * _np.pi), _np.sqrt(upper) / (2 * _np.pi)
 
 
 def fryba_midspan_deflection(
-    t: npt.ArrayLike,
+    t: _npt.ArrayLike,
     section: Section,
     length: float,
     force: float,
     speed: float,
     n_modes: int,
-) -> npt.NDArray[np.float64]:
+) -> _npt.NDArray[_np.float64]:
     """Mid-span deflection (m, downward) of an Euler beam under a moving constant force.
 
     Each mode ``q_j'' + 2 xi w_j q_j' + w_j^2 q_j = (2 P / (mu L)) sin(j pi v t / L)`` is solved
     in closed form from rest; after the force leaves (``t > L / v``) the mode vibrates freely.
     """
-    t = np.asarray(t, dtype=float)
+    t = _np.asarray(t, dtype=float)
     mu = section.density * section.area
     ei = section.youngs_modulus * section.inertia_vertical
     xi = section.damping_ratio
     t_leave = length / speed
-    total = np.zeros_like(t)
+    total = _np.zeros_like(t)
     for j in range(1, n_modes + 1):
-        w = (j * np.pi / length) ** 2 * np.sqrt(ei / mu)
-        big_w = j * np.pi * speed / length
+        w = (j * _np.pi / length) ** 2 * _np.sqrt(ei / mu)
+        big_w = j * _np.pi * speed / length
         p = 2 * force / (mu * length)
-        wd = w * np.sqrt(1 - xi**2)
+        wd = w * _np.sqrt(1 - xi**2)
         den = (w**2 - big_w**2) ** 2 + (2 * xi * w * big_w) ** 2
         xs = p * (w**2 - big_w**2) / den
         yc = -p * 2 * xi * w * big_w / den
@@ -84,17 +82,17 @@ def fryba_midspan_deflection(
         b = (-xs * big_w + xi * w * a) / wd
 
         coeffs = (w, wd, xi, a, b, xs, yc, big_w)
-        x_in, _ = _forced_response(np.minimum(t, t_leave), *coeffs)
-        x0, v0 = _forced_response(np.array(t_leave), *coeffs)
-        tau = np.maximum(t - t_leave, 0.0)
-        env = np.exp(-xi * w * tau)
-        x_out = env * (x0 * np.cos(wd * tau) + (v0 + xi * w * x0) / wd * np.sin(wd * tau))
-        total += np.where(t <= t_leave, x_in, x_out) * np.sin(j * np.pi / 2)
+        x_in, _ = _forced_response(_np.minimum(t, t_leave), *coeffs)
+        x0, v0 = _forced_response(_np.array(t_leave), *coeffs)
+        tau = _np.maximum(t - t_leave, 0.0)
+        env = _np.exp(-xi * w * tau)
+        x_out = env * (x0 * _np.cos(wd * tau) + (v0 + xi * w * x0) / wd * _np.sin(wd * tau))
+        total += _np.where(t <= t_leave, x_in, x_out) * _np.sin(j * _np.pi / 2)
     return total
 
 
 def _forced_response(
-    tt: npt.NDArray[np.float64],
+    tt: _npt.NDArray[_np.float64],
     w: float,
     wd: float,
     xi: float,
@@ -103,18 +101,18 @@ def _forced_response(
     xs: float,
     yc: float,
     big_w: float,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[_np.ndarray, _np.ndarray]:
     """Displacement and velocity of ``q'' + 2 xi w q' + w^2 q = p sin(big_w t)`` from rest.
 
     ``a, b`` are the homogeneous amplitudes and ``xs, yc`` the particular ones.
     """
-    env = np.exp(-xi * w * tt)
-    s, c = np.sin(wd * tt), np.cos(wd * tt)
-    x = env * (a * c + b * s) + xs * np.sin(big_w * tt) + yc * np.cos(big_w * tt)
+    env = _np.exp(-xi * w * tt)
+    s, c = _np.sin(wd * tt), _np.cos(wd * tt)
+    x = env * (a * c + b * s) + xs * _np.sin(big_w * tt) + yc * _np.cos(big_w * tt)
     v = (
         env * (-xi * w * (a * c + b * s) + wd * (-a * s + b * c))
-        + xs * big_w * np.cos(big_w * tt)
-        - yc * big_w * np.sin(big_w * tt)
+        + xs * big_w * _np.cos(big_w * tt)
+        - yc * big_w * _np.sin(big_w * tt)
     )
     return x, v
 
@@ -171,15 +169,15 @@ def beam_report(integrators: tuple[str, ...] = ("zhai", "newmark")) -> list[Chec
                 )
     euler = Span(22.0, section, "euler", 3)
     f1 = float(euler.frequencies("vertical")[0])
-    w_max = 2 * np.pi * float(euler.frequencies("vertical")[-1])
+    w_max = 2 * _np.pi * float(euler.frequencies("vertical")[-1])
     force = 100e3
     for alpha in (0.1, 0.25, 0.5, 0.9):
         speed = alpha * 2 * f1 * 22.0
         for integrator in integrators:
             res = moving_force(euler, force, speed, 0.02 / w_max, integrator)
             ref = fryba_midspan_deflection(res.t, section, 22.0, force, speed, 3)
-            peak_ref = float(np.max(ref))
-            peak = float(np.max(res.midspan_deflection))
+            peak_ref = float(_np.max(ref))
+            peak = float(_np.max(res.midspan_deflection))
             rows.append(
                 CheckRow(
                     f"moving force alpha={alpha} peak deflection (m), {integrator}",
