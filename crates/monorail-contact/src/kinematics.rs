@@ -56,6 +56,12 @@ pub struct Rotation {
     pub m: [[f64; 3]; 3],
 }
 
+impl Default for Rotation {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
 impl Rotation {
     pub const IDENTITY: Self = Self {
         m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],

@@ -85,6 +85,8 @@ struct BodyRest {
     x_rate: f64,
     /// Height of the centre of gravity above the running surface (m).
     height: f64,
+    /// The body's station (m).
+    station: f64,
     /// Curvature of the plan at the body's station (1/m) and its rate along it (1/m^2).
     curvature: f64,
     curvature_rate: f64,
@@ -160,15 +162,17 @@ struct TireGeometry {
 #[derive(Debug, Clone, Copy, Default)]
 struct StationGeometry {
     rel: monorail_track::Relative,
-    cant: f64,
     cant_rate: f64,
     elevation: f64,
     grade: f64,
-    /// Grade angle `atan G` and its rate along the station (rad/m).
-    pitch: f64,
+    /// Rate of the grade angle `atan G` along the station (rad/m).
     pitch_rate: f64,
     /// Curvature at the body's own station.
     body_curvature: f64,
+    /// The section axes `T = Rz(heading) Ry(-pitch) Rx(cant)` and the sines and cosines of
+    /// its three factors' angles (heading, -pitch, cant).
+    rot: Rot,
+    trig: [(f64, f64); 3],
 }
 
 /// A suspension connection (car body `a` to bogie `b`): its law and its static force.
@@ -546,6 +550,7 @@ impl TrainOnRoute {
             x: -h * sg * cp,
             x_rate: -h * (cg * cp * dg - sg * sp * dp),
             height: h,
+            station: s,
             curvature: ps.curvature,
             curvature_rate: ps.curvature_rate,
         }
@@ -675,6 +680,9 @@ impl TrainOnRoute {
     /// along the track, projected by the grade at the bogie's station.
     #[inline]
     fn tire_station(&self, i: usize, t: f64) -> f64 {
+        if self.geometry_time == t {
+            return self.tire_geometry[i].1.station;
+        }
         let tire = &self.model.tires[i];
         let sb = self.body_station(tire.body, t);
         sb + tire.rest[0] * cos_grade(&self.model.track, sb)
@@ -773,20 +781,22 @@ impl TrainOnRoute {
         (fc, total, frame)
     }
 
-    /// The alignment at station `s` seen from a body's station `s_body`.
-    fn station_geometry(&self, s_body: f64, s: f64) -> StationGeometry {
+    /// The alignment at station `s` seen from a body in its rest pose.
+    fn station_geometry(&self, body: &BodyRest, s: f64) -> StationGeometry {
         let track = &self.model.track;
         let ps = track.plan.state(s);
-        let (pitch, pitch_rate) = grade_angle(track, s);
+        let grade = track.profile.grade(s);
+        let pitch = grade.atan();
+        let rel = track.plan.relative_motion(body.station, s);
         StationGeometry {
-            rel: track.plan.relative_motion(s_body, s),
-            cant: ps.cant,
+            rot: Rot::new(rel.heading, -pitch, ps.cant),
+            trig: [rel.heading.sin_cos(), (-pitch).sin_cos(), ps.cant.sin_cos()],
+            rel,
             cant_rate: ps.cant_rate,
             elevation: track.profile.elevation(s),
-            grade: track.profile.grade(s),
-            pitch,
-            pitch_rate,
-            body_curvature: track.plan.curvature(s_body),
+            grade,
+            pitch_rate: track.profile.vertical_curvature(s) / (1.0 + grade * grade),
+            body_curvature: body.curvature,
         }
     }
 
@@ -795,14 +805,14 @@ impl TrainOnRoute {
     fn tire_frame(
         &self,
         i: usize,
-        t: f64,
+        station: f64,
         g: &StationGeometry,
         bogie: &BodyRest,
     ) -> (Rot, TireGeometry) {
         let tire = &self.model.tires[i];
         let vel = self.model.opts.speed;
         let rel = &g.rel;
-        let rot = Rot::new(rel.heading, -g.pitch, g.cant);
+        let rot = g.rot;
         let n = rot.apply(tire.n0);
         let side = rot.apply(tire.s0);
         let tangent = rot.apply([1.0, 0.0, 0.0]);
@@ -819,12 +829,14 @@ impl TrainOnRoute {
         ];
         // d(T p)/ds for T = Rz(h) Ry(-g) Rx(c): each factor's rate as a rotation about its
         // axis, carried through the factors after it.
-        let rx_p = Rot::new(0.0, 0.0, g.cant).apply(p);
-        let ry_rx_p = Rot::new(0.0, -g.pitch, 0.0).apply(rx_p);
-        let rz = Rot::new(rel.heading, 0.0, 0.0);
-        let roll_part =
-            rz.apply(Rot::new(0.0, -g.pitch, 0.0).apply(cross([g.cant_rate, 0.0, 0.0], rx_p)));
-        let pitch_part = rz.apply(cross([0.0, -g.pitch_rate, 0.0], ry_rx_p));
+        let [(sh, ch), (sp, cp), (sr, cr)] = g.trig;
+        let rx = |v: [f64; 3]| [v[0], cr * v[1] - sr * v[2], sr * v[1] + cr * v[2]];
+        let ry = |v: [f64; 3]| [cp * v[0] + sp * v[2], v[1], -sp * v[0] + cp * v[2]];
+        let rz = |v: [f64; 3]| [ch * v[0] - sh * v[1], sh * v[0] + ch * v[1], v[2]];
+        let rx_p = rx(p);
+        let ry_rx_p = ry(rx_p);
+        let roll_part = rz(ry(cross([g.cant_rate, 0.0, 0.0], rx_p)));
+        let pitch_part = rz(cross([0.0, -g.pitch_rate, 0.0], ry_rx_p));
         let heading_part = cross([0.0, 0.0, rel.heading_rate], tp);
         let dtp = [0, 1, 2].map(|d| roll_part[d] + pitch_part[d] + heading_part[d]);
         let delta_rate = [
@@ -832,14 +844,14 @@ impl TrainOnRoute {
             -vel * (rel.offset_rate + dtp[1]),
             -vel * (g.grade + dtp[2]),
         ];
-        let station = self.tire_station(i, t);
         let (irr, slope) = self
             .model
             .track
             .irregularity
             .at(tire.surface, tire.left, station);
         let traction = if tire.surface == Surface::Running {
-            tire.law.preload * g.pitch.sin()
+            // sin(atan G) = -sin(-pitch)
+            -tire.law.preload * sp
         } else {
             0.0
         };
@@ -880,17 +892,20 @@ impl TrainOnRoute {
         self.body_rest = rests;
         self.body_frames = frames;
         let mut tires = std::mem::take(&mut self.tire_geometry);
-        let mut last: Option<(usize, f64, StationGeometry)> = None;
+        let mut last: Option<(usize, f64, StationGeometry, f64)> = None;
         for (i, slot) in tires.iter_mut().enumerate() {
             let tire = self.model.tires[i];
-            let g = match last {
-                Some((b, x, g)) if b == tire.body && x == tire.rest[0] => g,
+            let bogie = &self.body_rest[tire.body];
+            let (g, station) = match last {
+                Some((b, x, g, st)) if b == tire.body && x == tire.rest[0] => (g, st),
                 _ => {
-                    self.station_geometry(self.body_station(tire.body, t), self.tire_station(i, t))
+                    let sb = bogie.station;
+                    let st = sb + tire.rest[0] * cos_grade(&self.model.track, sb);
+                    (self.station_geometry(bogie, st), st)
                 }
             };
-            last = Some((tire.body, tire.rest[0], g));
-            *slot = self.tire_frame(i, t, &g, &self.body_rest[tire.body]);
+            last = Some((tire.body, tire.rest[0], g, station));
+            *slot = self.tire_frame(i, station, &g, bogie);
         }
         self.tire_geometry = tires;
         // Connections read the rest poses through `rest_of`, which needs `geometry_time`.
