@@ -72,8 +72,9 @@ fn grade_angle(track: &Track, s: f64) -> (f64, f64) {
 /// at its height above it. Bodies, springs and contacts are linearised about it.
 #[derive(Debug, Clone, Copy)]
 struct BodyRest {
-    /// `R0 = Ry(-atan G) Rx(cant)` in the body's frame.
+    /// `R0 = Ry(-atan G) Rx(cant)` in the body's frame, and the roll alone `Rx(cant)`.
     rot: Rot,
+    roll: Rot,
     /// Rest coordinates `(y, z, phi, theta, psi)` of the body (from level static
     /// equilibrium; the yaw of a car body on its chord is not included).
     q: [f64; BODY_DOF],
@@ -545,6 +546,9 @@ impl TrainOnRoute {
         ];
         BodyRest {
             rot,
+            roll: Rot {
+                m: [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]],
+            },
             q,
             v,
             x: -h * sg * cp,
@@ -705,17 +709,18 @@ impl TrainOnRoute {
         let plan = &self.model.track.plan;
         let sb = self.body_station(cn.body_b, t);
         let rel = plan.relative_motion(sb, self.body_station(cn.body_a, t));
-        self.connection_frame_with(c, t, rel, plan.cant(sb))
+        self.connection_frame_with(c, t, rel, Rot::new(rel.heading, 0.0, 0.0))
     }
 
     /// [`TrainOnRoute::connection_frame`] from the relative geometry of its two bodies'
-    /// stations and the cant at the bogie's (shared by the connections of one pair).
+    /// stations and the car body's yaw against the bogie (shared by the connections of one
+    /// pair).
     fn connection_frame_with(
         &self,
         c: usize,
         t: f64,
         rel: monorail_track::Relative,
-        cant: f64,
+        yaw: Rot,
     ) -> ConnectionFrame {
         let cn = &self.model.connections[c].law;
         let vel = self.model.opts.speed;
@@ -725,10 +730,10 @@ impl TrainOnRoute {
         ConnectionFrame {
             origin: [rel.chord, rel.offset],
             origin_rate: [vel * rel.chord_rate, vel * rel.offset_rate],
-            yaw: Rot::new(rel.heading, 0.0, 0.0),
+            yaw,
             yaw_rate: vel * rel.heading_rate,
             axes: rb.rot,
-            preload: Rot::new(0.0, 0.0, cant),
+            preload: rb.roll,
             rest_a,
             ga,
             x_rate_a: ra.x_rate,
@@ -912,20 +917,22 @@ impl TrainOnRoute {
         self.geometry_time = t;
         let mut conns = std::mem::take(&mut self.connection_geometry);
         conns.clear();
-        let mut pair: Option<(usize, usize, monorail_track::Relative, f64)> = None;
+        let mut pair: Option<(usize, usize, monorail_track::Relative, Rot)> = None;
         for c in 0..self.model.connections.len() {
             let cn = &self.model.connections[c].law;
-            let (rel, cant) = match pair {
-                Some((a, b, rel, cant)) if a == cn.body_a && b == cn.body_b => (rel, cant),
+            let (rel, yaw) = match pair {
+                Some((a, b, rel, yaw)) if a == cn.body_a && b == cn.body_b => (rel, yaw),
                 _ => {
-                    let sb = self.body_station(cn.body_b, t);
-                    let sa = self.body_station(cn.body_a, t);
-                    let plan = &self.model.track.plan;
-                    (plan.relative_motion(sb, sa), plan.cant(sb))
+                    let (sa, sb) = (
+                        self.body_rest[cn.body_a].station,
+                        self.body_rest[cn.body_b].station,
+                    );
+                    let rel = self.model.track.plan.relative_motion(sb, sa);
+                    (rel, Rot::new(rel.heading, 0.0, 0.0))
                 }
             };
-            pair = Some((cn.body_a, cn.body_b, rel, cant));
-            conns.push(self.connection_frame_with(c, t, rel, cant));
+            pair = Some((cn.body_a, cn.body_b, rel, yaw));
+            conns.push(self.connection_frame_with(c, t, rel, yaw));
         }
         self.connection_geometry = conns;
     }
@@ -992,10 +999,10 @@ impl TrainOnRoute {
     /// The force vector and aligning moment of tire `i` from its response (`tire_response`).
     fn tire_force_from(&mut self, i: usize, response: TireResponse) -> ([f64; 3], f64) {
         let (raw, side_slip, heading, rv) = response;
-        let tire = self.model.tires[i];
+        let tire = &self.model.tires[i];
         let radial = raw.max(0.0);
         self.radial_forces[i] = radial;
-        let g = self.tire_geometry[i].1;
+        let g = &self.tire_geometry[i].1;
         let vel = self.model.opts.speed;
         // Radial along n; creep and traction only while in contact. The longitudinal slip is
         // the contact point's velocity along the surface tangent relative to the surface point
@@ -1096,9 +1103,8 @@ impl TrainOnRoute {
     /// mode: the fast path of the force evaluation, at the time of the last
     /// `update_geometry`.
     fn contact(&mut self, i: usize, q: &[f64], v: &[f64]) -> (TireResponse, Option<(usize, f64)>) {
-        let tire = self.model.tires[i];
-        let (rot, g) = self.tire_geometry[i];
-        let ob = tire.body * BODY_DOF;
+        let ob = self.model.tires[i].body * BODY_DOF;
+        let (rot, g) = &self.tire_geometry[i];
         let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
         let located = self.model.route.locate(g.station);
@@ -1120,7 +1126,7 @@ impl TrainOnRoute {
             cq = rot.apply(bc);
         }
         (
-            self.tire_response(i, &g, rq, rv, cq, q[ob + 3], q[ob + 4]),
+            self.tire_response(i, g, rq, rv, cq, q[ob + 3], q[ob + 4]),
             located,
         )
     }
@@ -1200,12 +1206,18 @@ impl SecondOrderSystem for TrainOnRoute {
             // Bogie: Gb' F - Gb0' F0; car body: -(Rz Ga)' F + Ga0' F0 (`G` about the rest
             // pose, `G0` level: the static parts on level track are in equilibrium with
             // gravity).
-            let (_, total, frame) = self.connection_force(c, t, q, v);
+            let frame = &self.connection_geometry[c];
             let cn = &self.model.connections[c];
+            let (oa, ob) = (cn.law.body_a * BODY_DOF, cn.law.body_b * BODY_DOF);
+            let (d, dr) = cn.law.deflection(
+                frame,
+                (&q[oa..oa + BODY_DOF], &v[oa..oa + BODY_DOF]),
+                (&q[ob..ob + BODY_DOF], &v[ob..ob + BODY_DOF]),
+            );
+            let (_, total) = cn.law.force(frame, d, dr, cn.static_force);
             let (mut fa, mut fb) = ([0.0; BODY_DOF], [0.0; BODY_DOF]);
             cn.law
-                .add_generalized_forces(&frame, total, cn.static_force, &mut fa, &mut fb);
-            let (oa, ob) = (cn.law.body_a * BODY_DOF, cn.law.body_b * BODY_DOF);
+                .add_generalized_forces(frame, total, cn.static_force, &mut fa, &mut fb);
             for k in 0..BODY_DOF {
                 f[oa + k] += fa[k];
                 f[ob + k] += fb[k];
@@ -1217,11 +1229,11 @@ impl SecondOrderSystem for TrainOnRoute {
         // Tires, mode by mode (the dense map of `build_map` serves the tangent; the two are
         // the same sums, checked against each other by the finite-difference tangent test).
         for i in 0..self.model.tires.len() {
-            let tire = self.model.tires[i];
-            let (rot, g) = self.tire_geometry[i];
-            let ob = tire.body * BODY_DOF;
             let (response, located) = self.contact(i, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
+            let tire = &self.model.tires[i];
+            let (rot, g) = &self.tire_geometry[i];
+            let ob = tire.body * BODY_DOF;
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the
             // suspension preloads) and the moment about n.
