@@ -25,9 +25,10 @@ def test_time_plots_draw_on_the_given_axes_and_mark_the_named_points(result) -> 
     fig, axes = plt.subplots(4)
     assert plot.car_body_accelerations(result, "MCF", ax=axes[0]) is axes[0]
     assert len(axes[0].lines) >= 2
-    # The car's centre passes ZH (= SCP, station 60 m) at (60 + 7.4) / v = 6.07 s < 8 s.
+    # The car's centre passes ZH (= SCP, station 60 m) at (60 + 7.4) / v = 6.07 s < 8 s: one
+    # label for both, not two labels printed over each other.
     labels = [t.get_text().strip() for t in axes[0].texts]
-    assert "ZH" in labels and "SCP" in labels
+    assert "ZH = SCP" in labels and "ZH" not in labels and "SCP" not in labels
     plot.tire_forces(result, "MCF", "guide", ax=axes[1])
     assert len(axes[1].lines) >= 8  # eight guide wheels, plus point markers
     plot.beam_deflection(result, ax=axes[2])
@@ -43,4 +44,26 @@ def test_alignment_plots(result) -> None:
     plot.alignment_plan(a, ax=axes[0])
     plot.alignment_profile(a, ax=axes[1])
     assert axes[0].get_title() == "Plan" and len(axes[1].lines) >= 1
+    plt.close(fig)
+
+
+@pytest.mark.parametrize("draw", [plot.alignment_plan, plot.alignment_profile])
+def test_coinciding_points_share_one_label_and_distinct_ones_keep_theirs(draw) -> None:
+    # D = 0: the SCP at ZH (60 m).
+    fig, ax = plt.subplots()
+    draw(monorail.Scenario.default().alignment(), ax=ax)
+    labels = sorted(t.get_text().strip() for t in ax.texts)
+    assert labels == ["HY", "HZ", "YH", "ZH = SCP"]
+    plt.close(fig)
+    # D = -1 m: the SCP 1 m after ZH, well within a few percent of the span.
+    fig, ax = plt.subplots()
+    draw(monorail.track.Alignment.compound(offset_d=-1.0), ax=ax)
+    labels = sorted(t.get_text().strip() for t in ax.texts)
+    assert labels == ["HY", "HZ", "YH", "ZH, SCP"]
+    plt.close(fig)
+    # D = -20 m: far enough apart for two labels.
+    fig, ax = plt.subplots()
+    draw(monorail.track.Alignment.compound(offset_d=-20.0), ax=ax)
+    labels = sorted(t.get_text().strip() for t in ax.texts)
+    assert labels == ["HY", "HZ", "SCP", "YH", "ZH"]
     plt.close(fig)

@@ -1,7 +1,9 @@
 """Figures of a run and of an alignment (matplotlib; every function takes ``ax=``).
 
 Time plots mark the moments the chosen car's centre passes the alignment's named points
-(ZH, HY, YH, HZ, SCP), so a response can be read against the geometry that caused it.
+(ZH, HY, YH, HZ, SCP), so a response can be read against the geometry that caused it. Points
+closer together than ``LABEL_GAP`` of the axis span share one label: names at the same station
+are joined by " = " ("ZH = SCP" for D = 0), nearly coinciding ones by ", " in station order.
 """
 
 from __future__ import annotations
@@ -17,6 +19,9 @@ if TYPE_CHECKING:
 
     from monorail.results import Result
     from monorail.track import Alignment
+
+LABEL_GAP = 0.03
+"""Points closer than this fraction of the axis span share one label."""
 
 __all__ = [
     "alignment_plan",
@@ -36,17 +41,59 @@ def _axes(ax: Axes | None) -> Axes:
     return plt.figure().add_subplot()
 
 
+_POINT_ORDER = ("ZH", "HY", "YH", "HZ", "SCP")
+
+
+def _along(marks: dict[str, float]) -> dict[str, float]:
+    """Sort the marks by position, ties in the order ZH, HY, YH, HZ, SCP."""
+    rank = {n: i for i, n in enumerate(_POINT_ORDER)}
+    return dict(sorted(marks.items(), key=lambda kv: (kv[1], rank.get(kv[0], len(rank)), kv[0])))
+
+
+def _label_groups(positions: dict[str, Any], gap: float) -> list[tuple[str, Any]]:
+    """Group named positions (scalars, or plan points) closer than `gap` to their neighbour.
+
+    Returns one ``(label, position)`` per group, at the group's first position in the given
+    order: names at the same position joined by " = ", the others by ", ".
+    """
+    groups: list[list[tuple[str, np.ndarray]]] = []
+    for name, pos in positions.items():
+        p = np.atleast_1d(np.asarray(pos, dtype=float))
+        if groups and np.linalg.norm(p - groups[-1][-1][1]) < gap:
+            groups[-1].append((name, p))
+        else:
+            groups.append([(name, p)])
+    out = []
+    for g in groups:
+        label = g[0][0]
+        for (_, prev), (name, p) in zip(g, g[1:], strict=False):
+            same = np.linalg.norm(p - prev) <= 1e-9 * max(1.0, float(np.abs(p).max()))
+            label += (" = " if same else ", ") + name
+        out.append((label, positions[g[0][0]]))
+    return out
+
+
+def _mark_stations(ax: Axes, marks: dict[str, float], span: float) -> None:
+    """Dashed vertical lines at each mark, one label per group of close marks."""
+    marks = _along(marks)
+    for x in marks.values():
+        ax.axvline(x, color="0.6", lw=0.8, ls="--")
+    for label, x in _label_groups(marks, LABEL_GAP * span):
+        ax.text(x, 1.0, f" {label}", transform=ax.get_xaxis_transform(), va="top", fontsize=8)
+
+
 def _mark_points(ax: Axes, result: Result, car: str) -> None:
     """Vertical lines where `car`'s centre passes each named point of the alignment."""
     if result.scenario is None or result.speed <= 0.0:
         return
     pts = result.scenario.alignment().points()
     t0, t1 = float(result.t[0]), float(result.t[-1])
-    for name, station in sorted(pts.items(), key=lambda kv: kv[1]):
+    marks = {}
+    for name, station in pts.items():
         t = (station - result.front_station - result.car_offsets[car]) / result.speed
         if t0 <= t <= t1:
-            ax.axvline(t, color="0.6", lw=0.8, ls="--")
-            ax.text(t, 1.0, f" {name}", transform=ax.get_xaxis_transform(), va="top", fontsize=8)
+            marks[name] = t
+    _mark_stations(ax, marks, t1 - t0)
 
 
 def _stations(points: dict[str, float], s: Any) -> np.ndarray:
@@ -146,10 +193,12 @@ def alignment_plan(alignment: Alignment, s: Any = None, ax: Axes | None = None) 
     stations = _stations(pts, s)
     xyh = alignment.plan(stations)
     ax.plot(xyh[:, 0], xyh[:, 1], "k-", lw=1.0)
-    for name, st in pts.items():
-        p = alignment.plan([st])[0]
+    xy = {name: alignment.plan([st])[0][:2] for name, st in _along(pts).items()}
+    for p in xy.values():
         ax.plot(p[0], p[1], "o", ms=4)
-        ax.annotate(name, (p[0], p[1]), textcoords="offset points", xytext=(5, -10), fontsize=8)
+    extent = float(np.ptp(xyh[:, :2], axis=0).max())
+    for label, p in _label_groups(xy, LABEL_GAP * extent):
+        ax.annotate(label, (p[0], p[1]), textcoords="offset points", xytext=(5, -10), fontsize=8)
     ax.set(xlabel="X (m)", ylabel="Y (m)", title="Plan", aspect="equal")
     return ax
 
@@ -168,8 +217,6 @@ def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = Non
         stations, 100 * np.tan(alignment.cant(stations)), color="C3", lw=0.8, label="tan(cant) (%)"
     )
     ax2.legend(fontsize=7, loc="center right")
-    for name, st in pts.items():
-        ax.axvline(st, color="0.6", lw=0.8, ls="--")
-        ax.text(st, 1.0, f" {name}", transform=ax.get_xaxis_transform(), va="top", fontsize=8)
+    _mark_stations(ax, pts, float(stations.max() - stations.min()))
     ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and cant")
     return ax
