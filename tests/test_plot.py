@@ -67,3 +67,16 @@ def test_coinciding_points_share_one_label_and_distinct_ones_keep_theirs(draw) -
     labels = sorted(t.get_text().strip() for t in ax.texts)
     assert labels == ["HY", "HZ", "SCP", "YH", "ZH"]
     plt.close(fig)
+
+
+def test_the_spectrum_has_a_legend_naming_both_curves_and_labelled_axes(result) -> None:
+    fig, ax = plt.subplots()
+    assert plot.spectrum(result, "MCF", "vertical", ax=ax) is ax
+    legend = ax.get_legend()
+    assert legend is not None
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert len(texts) == 2 and "amplitude" in texts[0] and "Sperling" in texts[1]
+    (twin,) = [a for a in fig.axes if a is not ax]
+    assert "(m/s^2)" in ax.get_ylabel() and "(Hz)" in ax.get_xlabel()
+    assert "Sperling" in twin.get_ylabel() and "(-)" in twin.get_ylabel()
+    plt.close(fig)

@@ -167,22 +167,34 @@ def spectrum(
     band: tuple[float, float] = (0.5, 40.0),
     ax: Axes | None = None,
 ) -> Axes:
-    """Plot a car body's acceleration spectrum and its Sperling-weighted line contributions."""
+    """Plot a car body's acceleration spectrum and its Sperling-weighted line contributions.
+
+    Left axis, log scale: the single-sided amplitude spectrum of the whole record (m/s^2).
+    Right axis: the Sperling index each spectral line alone would give (dimensionless),
+    ``W_i = 3.57 (a_i^3 F(f_i) / f_i)^0.1`` with ``F`` the Sperling weighting. The legend names
+    both curves and their axes.
+    """
     ax = _axes(ax)
     a = result.channel(f"{car}.car_body.acceleration.{direction}")
     f, amp = evaluation.amplitude_spectrum(a, result.sample_rate)
     keep = (f >= band[0]) & (f <= band[1])
     f, amp = f[keep], amp[keep]
-    ax.semilogy(f, amp, lw=0.7, label="amplitude (m/s^2)")
+    (amp_line,) = ax.semilogy(f, amp, lw=0.7, color="C0", label="amplitude (left axis, m/s^2)")
     w_line = 3.57 * (amp**3 * evaluation.sperling_weighting(direction, f) / f) ** 0.1
     ax2 = ax.twinx()
-    ax2.plot(f, w_line, lw=0.7, color="C1", label="Sperling W_i of each line")
-    ax2.set_ylabel("W_i")
+    (w_i_line,) = ax2.plot(
+        f, w_line, lw=0.7, color="C1", label="Sperling W_i of each line (right axis, -)"
+    )
+    ax2.set_ylabel("Sperling W_i of each line (-)")
     ax.set(
         xlabel="f (Hz)",
-        ylabel="amplitude (m/s^2)",
+        ylabel="acceleration amplitude (m/s^2)",
         title=f"{car} {direction}: spectrum of the whole record",
     )
+    # The legend lives on the returned axes, drawn above the twin's curve.
+    ax.set_zorder(ax2.get_zorder() + 1)
+    ax.patch.set_visible(False)
+    ax.legend(handles=[amp_line, w_i_line], fontsize=7, loc="upper right")
     return ax
 
 
