@@ -80,3 +80,42 @@ def test_the_spectrum_has_a_legend_naming_both_curves_and_labelled_axes(result) 
     assert "(m/s^2)" in ax.get_ylabel() and "(Hz)" in ax.get_xlabel()
     assert "Sperling" in twin.get_ylabel() and "(-)" in twin.get_ylabel()
     plt.close(fig)
+
+
+def _profile_line(ax, word: str):
+    (twin,) = [a for a in ax.figure.axes if a is not ax]
+    (line,) = [ln for ln in twin.lines if word in ln.get_label()]
+    return line
+
+
+def test_the_profile_plots_the_superelevation_in_the_scenario_convention() -> None:
+    # The default compound case: a left-hand arc (HY 90 m to YH 150 m) at the 12 % cap,
+    # outer side raised, which the scenario's cant_percent writes as +12.
+    fig, ax = plt.subplots()
+    plot.alignment_profile(monorail.Scenario.default().alignment(), ax=ax)
+    line = _profile_line(ax, "superelevation")
+    s, e = line.get_data()
+    arc = (s > 95.0) & (s < 145.0)
+    assert e[arc] == pytest.approx(12.0)
+    assert e.min() >= -1e-9
+    (twin,) = [a for a in fig.axes if a is not ax]
+    assert "superelevation (%)" in twin.get_ylabel()
+    plt.close(fig)
+    # A right-hand arc with cant_percent = 5 plots +5, and -5 (inner side raised) plots -5.
+    for cant in (5.0, -5.0):
+        sc = monorail.Scenario.default().replace(
+            alignment={
+                "kind": "custom",
+                "elements": [
+                    {"type": "tangent", "length": 40.0},
+                    {"type": "clothoid", "length": 20.0},
+                    {"type": "arc", "length": 50.0, "radius": -300.0, "cant_percent": cant},
+                    {"type": "clothoid", "length": 20.0},
+                    {"type": "tangent", "length": 40.0},
+                ],
+            }
+        )
+        fig, ax = plt.subplots()
+        plot.alignment_profile(sc.alignment(), s=[20.0, 85.0, 150.0], ax=ax)
+        assert _profile_line(ax, "superelevation").get_ydata() == pytest.approx([0.0, cant, 0.0])
+        plt.close(fig)

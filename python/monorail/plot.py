@@ -215,20 +215,59 @@ def alignment_plan(alignment: Alignment, s: Any = None, ax: Axes | None = None) 
     return ax
 
 
+def _superelevation_percent(alignment: Alignment, stations: np.ndarray) -> np.ndarray:
+    """Superelevation (%) in the scenario's ``cant_percent`` convention: > 0 raises the outer side.
+
+    The alignment's cant ``phi_t`` is a roll about the forward tangent (``phi_t < 0`` raises the
+    right side, the outer side of a left-hand curve), so the superelevation is
+    ``-sign(kappa) 100 tan(phi_t)``. Where the curvature is zero (tangents, and the point where
+    a reverse transition changes hand) the sign of the nearest curved station is used.
+    """
+    kappa = alignment.curvature(stations)
+    hand = np.sign(kappa)
+    curved = np.flatnonzero(hand)
+    if curved.size == 0:
+        hand = np.ones_like(kappa)
+    elif curved.size < hand.size:
+        i = np.arange(hand.size)
+        j = np.clip(np.searchsorted(curved, i), 1, curved.size - 1) if curved.size > 1 else 0
+        before, after = np.atleast_1d(curved[j - 1]), np.atleast_1d(curved[j])
+        nearest = np.where(np.abs(i - before) <= np.abs(after - i), before, after)
+        hand = hand[nearest]
+    return -hand * 100.0 * np.tan(alignment.cant(stations)) + 0.0  # + 0.0: no -0 on tangents
+
+
 def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = None) -> Axes:
-    """Plot the elevation, with curvature and cant on a second axis, along s."""
+    """Plot the elevation, with curvature and superelevation on a second axis, along s.
+
+    Curvature in 1/km, > 0 for a left-hand curve. Superelevation in percent in the scenario's
+    ``cant_percent`` convention: > 0 raises the outer side of the curve (the default compound
+    case shows +12 % on its arc). It is ``-sign(kappa) 100 tan(phi_t)`` of the alignment's cant
+    angle ``phi_t`` (< 0 raises the right side, see :class:`monorail.track.Alignment`).
+    """
     ax = _axes(ax)
     pts = alignment.points()
     stations = _stations(pts, s)
-    ax.plot(stations, alignment.elevation(stations), "k-", lw=1.0, label="elevation (m)")
+    (z_line,) = ax.plot(
+        stations, alignment.elevation(stations), "k-", lw=1.0, label="elevation (left axis, m)"
+    )
     ax2 = ax.twinx()
-    ax2.plot(
-        stations, 1e3 * alignment.curvature(stations), color="C0", lw=0.8, label="curvature (1/km)"
+    (k_line,) = ax2.plot(
+        stations,
+        1e3 * alignment.curvature(stations),
+        color="C0",
+        lw=0.8,
+        label="curvature (1/km, > 0: left-hand)",
     )
-    ax2.plot(
-        stations, 100 * np.tan(alignment.cant(stations)), color="C3", lw=0.8, label="tan(cant) (%)"
+    (e_line,) = ax2.plot(
+        stations,
+        _superelevation_percent(alignment, stations),
+        color="C3",
+        lw=0.8,
+        label="superelevation (%, > 0: outer side raised)",
     )
-    ax2.legend(fontsize=7, loc="center right")
+    ax2.set_ylabel("curvature (1/km), superelevation (%)")
+    ax2.legend(handles=[z_line, k_line, e_line], fontsize=7, loc="center left")
     _mark_stations(ax, pts, float(stations.max() - stations.min()))
-    ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and cant")
+    ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and superelevation")
     return ax
