@@ -29,6 +29,7 @@ __all__ = [
     "beam_deflection",
     "car_body_accelerations",
     "spectrum",
+    "superelevation",
     "tire_forces",
 ]
 
@@ -215,14 +216,16 @@ def alignment_plan(alignment: Alignment, s: Any = None, ax: Axes | None = None) 
     return ax
 
 
-def _superelevation_percent(alignment: Alignment, stations: np.ndarray) -> np.ndarray:
-    """Superelevation (%) in the scenario's ``cant_percent`` convention: > 0 raises the outer side.
+def superelevation(alignment: Alignment, s: Any) -> np.ndarray:
+    """Return the superelevation (%) at stations `s`, > 0 raising the outer side of the curve.
 
-    The alignment's cant ``phi_t`` is a roll about the forward tangent (``phi_t < 0`` raises the
-    right side, the outer side of a left-hand curve), so the superelevation is
-    ``-sign(kappa) 100 tan(phi_t)``. Where the curvature is zero (tangents, and the point where
-    a reverse transition changes hand) the sign of the nearest curved station is used.
+    This is the scenario's ``cant_percent`` convention, the one the plots use. The alignment's
+    cant ``phi_t`` is a roll about the forward tangent (``phi_t < 0`` raises the right side, the
+    outer side of a left-hand curve), so the superelevation is ``-sign(kappa) 100 tan(phi_t)``.
+    Where the curvature is zero (tangents, and the point where a reverse transition changes
+    hand) the sign at the nearest curved station of `s` (in increasing order) is used.
     """
+    stations = np.atleast_1d(np.asarray(s, dtype=float))
     kappa = alignment.curvature(stations)
     hand = np.sign(kappa)
     curved = np.flatnonzero(hand)
@@ -261,7 +264,7 @@ def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = Non
     )
     (e_line,) = ax2.plot(
         stations,
-        _superelevation_percent(alignment, stations),
+        superelevation(alignment, stations),
         color="C3",
         lw=0.8,
         label="superelevation (%, > 0: outer side raised)",
