@@ -57,11 +57,13 @@ fn cos_grade(track: &Track, s: f64) -> f64 {
     1.0 / (1.0 + g * g).sqrt()
 }
 
-/// Grade angle `atan(G)` and its rate along the station `d(atan G)/ds` at station `s`.
+/// Grade `G`, grade angle `atan(G)` and its rate along the station `d(atan G)/ds` at
+/// station `s`.
 #[inline]
-fn grade_angle(track: &Track, s: f64) -> (f64, f64) {
+fn grade_angle(track: &Track, s: f64) -> (f64, f64, f64) {
     let g = track.profile.grade(s);
     (
+        g,
         g.atan(),
         track.profile.vertical_curvature(s) / (1.0 + g * g),
     )
@@ -521,7 +523,7 @@ impl TrainOnRoute {
         let s = self.body_station(b, t);
         let vel = self.model.opts.speed;
         let ps = self.model.track.plan.state(s);
-        let (pitch, pitch_rate) = grade_angle(&self.model.track, s);
+        let (grade, pitch, pitch_rate) = grade_angle(&self.model.track, s);
         let (gamma, phi) = (pitch, ps.cant);
         let h = self.model.train.bodies()[b].cg_height;
         let rot = Rot::new(0.0, -gamma, phi);
@@ -539,7 +541,7 @@ impl TrainOnRoute {
         ];
         let v = [
             -h * cp * dp,
-            vel * self.model.track.profile.grade(s) - h * (sg * cp * dg + cg * sp * dp),
+            vel * grade - h * (sg * cp * dg + cg * sp * dp),
             dp,
             -dg,
             0.0,
@@ -790,8 +792,7 @@ impl TrainOnRoute {
     fn station_geometry(&self, body: &BodyRest, s: f64) -> StationGeometry {
         let track = &self.model.track;
         let ps = track.plan.state(s);
-        let grade = track.profile.grade(s);
-        let pitch = grade.atan();
+        let (grade, pitch, pitch_rate) = grade_angle(track, s);
         let rel = track.plan.relative_motion(body.station, s);
         StationGeometry {
             rot: Rot::new(rel.heading, -pitch, ps.cant),
@@ -800,7 +801,7 @@ impl TrainOnRoute {
             cant_rate: ps.cant_rate,
             elevation: track.profile.elevation(s),
             grade,
-            pitch_rate: track.profile.vertical_curvature(s) / (1.0 + grade * grade),
+            pitch_rate,
             body_curvature: body.curvature,
         }
     }
