@@ -147,6 +147,18 @@ impl Route {
         }
     }
 
+    /// Visit every block of every span ([`Span::for_each_block`]) with its offset shifted by
+    /// `offset` plus the span's place in the route, in ascending order.
+    pub fn for_each_block(
+        &self,
+        offset: usize,
+        mut visit: impl FnMut(usize, usize, &[f64], &[f64], &[f64]),
+    ) {
+        for (span, &o) in self.spans.iter().zip(&self.offsets) {
+            span.for_each_block(|b, d, m, c, k| visit(offset + o + b, d, m, c, k));
+        }
+    }
+
     /// `(omega, xi)` of every span's highest mode, for explicit stability checks.
     pub fn highest_modes(&self) -> Vec<(f64, f64)> {
         self.spans.iter().map(Span::highest_mode).collect()

@@ -556,6 +556,25 @@ impl Span {
             .unwrap_or((0.0, 0.0))
     }
 
+    /// Visit every block of the span's modal matrices as `(offset, dim, mass, damping,
+    /// stiffness)`, each matrix `dim x dim` row-major, in ascending order of offset. The
+    /// blocks are independent and their damping is modal: an integrator may advance each
+    /// exactly.
+    pub fn for_each_block(&self, mut visit: impl FnMut(usize, usize, &[f64], &[f64], &[f64])) {
+        let mut blocks: Vec<&Block> = self.blocks.iter().collect();
+        blocks.sort_by_key(|b| b.offset);
+        for b in blocks {
+            let n = b.dim * b.dim;
+            visit(
+                b.offset,
+                b.dim,
+                &b.mass[..n],
+                &b.damping[..n],
+                &b.stiffness[..n],
+            );
+        }
+    }
+
     /// `f = -K q - C q_dot` for this span's coordinates (overwrites `f`).
     #[inline]
     pub fn internal_force(&self, q: &[f64], q_dot: &[f64], f: &mut [f64]) {

@@ -5,6 +5,7 @@
 //! The formulas, their stability and accuracy are in `docs/integrators.md`.
 
 pub mod error;
+pub mod exact_blocks;
 pub mod implicit;
 pub mod sparse;
 pub mod state;
@@ -15,8 +16,8 @@ pub use error::IntegrateError;
 pub use implicit::{Implicit, ImplicitParams, NewtonSettings};
 pub use sparse::TangentAssembler;
 pub use state::State;
-pub use system::{SecondOrderSystem, TangentSystem};
-pub use zhai::{Zhai, ZhaiParams};
+pub use system::{LinearBlock, SecondOrderSystem, StiffMode, TangentSystem};
+pub use zhai::{BlockTreatment, Zhai, ZhaiParams};
 
 /// An integration method, chosen at run time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,7 +69,7 @@ impl Integrator {
     ) -> Result<Self, IntegrateError> {
         Ok(match method {
             Method::Zhai(p) => {
-                let p = ZhaiParams::new(p.psi, p.phi)?;
+                let p = ZhaiParams::new(p.psi, p.phi)?.with_blocks(p.blocks);
                 Self::Explicit(Zhai::new(system, p, dt, t0, q0, v0, true)?)
             }
             Method::Newmark { beta, gamma } => Self::Implicit(Box::new(Implicit::new(

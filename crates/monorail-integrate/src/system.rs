@@ -1,5 +1,52 @@
 //! The second-order systems the integrators advance.
 
+/// One bound of the explicit stability check: a circular frequency (rad/s) that bounds part of
+/// the system's spectrum, the damping ratio that goes with it and what it comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffMode {
+    pub omega: f64,
+    pub damping_ratio: f64,
+    pub source: String,
+    /// The bound is a mode of the system's linear blocks (stiffened by what couples to them):
+    /// an integrator that advances those blocks exactly need not resolve it.
+    pub in_linear_blocks: bool,
+}
+
+impl StiffMode {
+    /// A bound of the explicitly integrated part.
+    pub fn new(omega: f64, damping_ratio: f64, source: impl Into<String>) -> Self {
+        Self {
+            omega,
+            damping_ratio,
+            source: source.into(),
+            in_linear_blocks: false,
+        }
+    }
+
+    /// A bound that comes from the linear blocks' own modes.
+    pub fn of_linear_blocks(omega: f64, damping_ratio: f64, source: impl Into<String>) -> Self {
+        Self {
+            in_linear_blocks: true,
+            ..Self::new(omega, damping_ratio, source)
+        }
+    }
+}
+
+/// Coordinates `offset..offset + dim` whose equations are linear with constant matrices,
+/// `M_b q_b'' + C_b q_b' + K_b q_b = g_b(t, q, q')`, where `g_b` is everything else `f` puts
+/// on them (the coupling to the rest of the system). `M_b`, `C_b`, `K_b` are `dim x dim`,
+/// row-major, symmetric, `M_b` and `K_b` positive definite, and the damping is modal
+/// (`C_b` diagonal in the undamped eigenvectors), so the block splits into independent damped
+/// oscillators.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearBlock {
+    pub offset: usize,
+    pub dim: usize,
+    pub mass: Vec<f64>,
+    pub damping: Vec<f64>,
+    pub stiffness: Vec<f64>,
+}
+
 /// A mechanical system `M q'' = f(t, q, q')`, where `f` holds every force but inertia
 /// (`f = F(t, q, q') - C q' - K q` for a linear system).
 pub trait SecondOrderSystem {
@@ -13,10 +60,18 @@ pub trait SecondOrderSystem {
     /// Overwrite `rhs` with `M^{-1} rhs`. The mass matrix is constant.
     fn solve_mass(&self, rhs: &mut [f64]);
 
-    /// `(omega, damping_ratio, source)` of the stiffest parts of the system, for the explicit
-    /// stability check: every natural circular frequency of the system must be bounded by one
-    /// of these. Called once, before the first step.
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)>;
+    /// Bounds of the stiffest parts of the system, for the explicit stability check: every
+    /// natural circular frequency of the system must be bounded by one of these. Called once,
+    /// before the first step.
+    fn stiffest_modes(&self) -> Vec<StiffMode>;
+
+    /// The system's linear, time-invariant blocks ([`LinearBlock`]), disjoint and in
+    /// ascending order of offset: the explicit integrator advances them exactly over each step
+    /// ([`crate::zhai::BlockTreatment::Exact`]), so their own modes do not limit the step.
+    /// Default: none.
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        Vec::new()
+    }
 
     /// A human-readable name of coordinate `dof` for error messages.
     fn dof_name(&self, dof: usize) -> String {

@@ -7,35 +7,66 @@
 //! ```
 //! The first step uses `psi = phi = 0` (self-start). Forces are evaluated once per step from
 //! the predicted state; there is no linear solve and no iteration.
+//!
+//! The system's linear blocks ([`SecondOrderSystem::linear_blocks`], the beam's modal
+//! coordinates) are by default advanced exactly over the step under the extrapolated coupling
+//! force ([`crate::exact_blocks`]) instead of by the formulas above, so that their own modes,
+//! however high, do not limit the step ([`BlockTreatment`]).
 
 use nalgebra::Matrix3;
 
 use crate::error::IntegrateError;
+use crate::exact_blocks::ExactBlocks;
 use crate::state::{State, check_finite};
 use crate::system::SecondOrderSystem;
+
+/// How the explicit method advances the system's linear blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BlockTreatment {
+    /// Exactly over each step under the linearly extrapolated coupling force: the blocks' own
+    /// modes do not limit the step.
+    #[default]
+    Exact,
+    /// By Zhai's formulas like every other coordinate: the step must resolve every mode.
+    Explicit,
+}
 
 /// Parameters of Zhai's method.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZhaiParams {
     pub psi: f64,
     pub phi: f64,
+    pub blocks: BlockTreatment,
 }
 
 impl Default for ZhaiParams {
     fn default() -> Self {
-        Self { psi: 0.5, phi: 0.5 }
+        Self {
+            psi: 0.5,
+            phi: 0.5,
+            blocks: BlockTreatment::Exact,
+        }
     }
 }
 
 impl ZhaiParams {
-    /// Validated parameters, each in (0, 1].
+    /// Validated parameters, each in (0, 1], with the linear blocks advanced exactly.
     pub fn new(psi: f64, phi: f64) -> Result<Self, IntegrateError> {
         for (name, v) in [("psi", psi), ("phi", phi)] {
             if !(v.is_finite() && v > 0.0 && v <= 1.0) {
                 return Err(IntegrateError::invalid(name, "in (0, 1]", v));
             }
         }
-        Ok(Self { psi, phi })
+        Ok(Self {
+            psi,
+            phi,
+            blocks: BlockTreatment::Exact,
+        })
+    }
+
+    /// These parameters with the linear blocks treated as `blocks`.
+    pub fn with_blocks(self, blocks: BlockTreatment) -> Self {
+        Self { blocks, ..self }
     }
 }
 
@@ -84,16 +115,21 @@ pub fn critical_omega_h(params: ZhaiParams, xi: f64) -> f64 {
 }
 
 /// The explicit stability limit of `system`: `min over its stiffest modes of
-/// critical_omega_h(xi) / omega`, with the mode that sets it.
+/// critical_omega_h(xi) / omega`, with the mode that sets it. With the linear blocks advanced
+/// exactly, their own modes are left out.
 pub fn stability_limit<S: SecondOrderSystem + ?Sized>(
     system: &S,
     params: ZhaiParams,
 ) -> Option<(f64, f64, f64, String)> {
+    let exact = params.blocks == BlockTreatment::Exact && !system.linear_blocks().is_empty();
     system
         .stiffest_modes()
         .into_iter()
-        .filter(|(omega, _, _)| *omega > 0.0)
-        .map(|(omega, xi, name)| (critical_omega_h(params, xi) / omega, omega, xi, name))
+        .filter(|m| m.omega > 0.0 && !(exact && m.in_linear_blocks))
+        .map(|m| {
+            let (omega, xi) = (m.omega, m.damping_ratio);
+            (critical_omega_h(params, xi) / omega, omega, xi, m.source)
+        })
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
@@ -106,6 +142,10 @@ pub struct Zhai {
     a_prev: Vec<f64>,
     started: bool,
     step_limit: Option<f64>,
+    /// The linear blocks' exact propagators, and the coordinate ranges outside them that
+    /// Zhai's formulas advance.
+    exact: Option<ExactBlocks>,
+    explicit_ranges: Vec<(usize, usize)>,
 }
 
 impl Zhai {
@@ -135,6 +175,28 @@ impl Zhai {
             });
         }
         let a_prev = state.a.clone();
+        let n = state.q.len();
+        let blocks = match params.blocks {
+            BlockTreatment::Exact => system.linear_blocks(),
+            BlockTreatment::Explicit => Vec::new(),
+        };
+        let (exact, explicit_ranges) = if blocks.is_empty() {
+            (None, vec![(0, n)])
+        } else {
+            let exact = ExactBlocks::new(&blocks, dt, n)?;
+            let mut ranges = Vec::new();
+            let mut start = 0;
+            for (a, b) in exact.ranges() {
+                if a > start {
+                    ranges.push((start, a));
+                }
+                start = b;
+            }
+            if start < n {
+                ranges.push((start, n));
+            }
+            (Some(exact), ranges)
+        };
         Ok(Self {
             params,
             dt,
@@ -142,6 +204,8 @@ impl Zhai {
             a_prev,
             started: false,
             step_limit: limit.map(|l| l.0),
+            exact,
+            explicit_ranges,
         })
     }
 
@@ -166,10 +230,17 @@ impl Zhai {
         };
         let h = self.dt;
         let s = &mut self.state;
-        for i in 0..s.q.len() {
-            let (a, ap) = (s.a[i], self.a_prev[i]);
-            s.q[i] += h * s.v[i] + h * h * ((0.5 + psi) * a - psi * ap);
-            s.v[i] += h * ((1.0 + phi) * a - phi * ap);
+        let (cq, cq_prev) = (h * h * (0.5 + psi), h * h * psi);
+        let (cv, cv_prev) = (h * (1.0 + phi), h * phi);
+        for &(start, end) in &self.explicit_ranges {
+            for i in start..end {
+                let (a, ap) = (s.a[i], self.a_prev[i]);
+                s.q[i] += h * s.v[i] + cq * a - cq_prev * ap;
+                s.v[i] += cv * a - cv_prev * ap;
+            }
+        }
+        if let Some(exact) = &mut self.exact {
+            exact.step(&mut s.q, &mut s.v, &s.a, self.started);
         }
         std::mem::swap(&mut self.a_prev, &mut s.a);
         s.step += 1;

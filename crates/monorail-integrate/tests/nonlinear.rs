@@ -3,7 +3,8 @@
 
 use monorail_integrate::zhai::{Zhai, ZhaiParams};
 use monorail_integrate::{
-    IntegrateError, Integrator, Method, SecondOrderSystem, TangentAssembler, TangentSystem,
+    IntegrateError, Integrator, Method, SecondOrderSystem, StiffMode, TangentAssembler,
+    TangentSystem,
 };
 
 /// Classical RK4 on `x'' = acc(t, x, v)` with a small fixed step: the independent reference.
@@ -69,12 +70,12 @@ impl SecondOrderSystem for Duffing {
         self.acc(t, q, v, f);
     }
     fn solve_mass(&self, _rhs: &mut [f64]) {}
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         // Tangent stiffness k + 3 k3 x^2 for |x| <= 2.
-        vec![(
+        vec![StiffMode::new(
             (self.k + 12.0 * self.k3).sqrt(),
             0.0,
-            "the Duffing spring".into(),
+            "the Duffing spring",
         )]
     }
 }
@@ -174,11 +175,11 @@ impl SecondOrderSystem for Switching {
         self.acc(t, q, v, f);
     }
     fn solve_mass(&self, _rhs: &mut [f64]) {}
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
-        vec![(
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
+        vec![StiffMode::new(
             (self.k[0].max(self.k[1]) + 2.0 * self.kc).sqrt(),
             0.0,
-            "springs".into(),
+            "springs",
         )]
     }
 }

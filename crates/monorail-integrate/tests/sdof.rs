@@ -3,7 +3,8 @@
 
 use monorail_integrate::zhai::{Zhai, ZhaiParams, critical_omega_h};
 use monorail_integrate::{
-    IntegrateError, Integrator, Method, SecondOrderSystem, TangentAssembler, TangentSystem,
+    IntegrateError, Integrator, Method, SecondOrderSystem, StiffMode, TangentAssembler,
+    TangentSystem,
 };
 
 /// `m x'' + c x' + k x = p0 sin(wf t)`.
@@ -49,8 +50,8 @@ impl SecondOrderSystem for Oscillator {
     fn solve_mass(&self, rhs: &mut [f64]) {
         rhs[0] /= self.m;
     }
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
-        vec![(self.omega(), self.xi(), "the oscillator".into())]
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
+        vec![StiffMode::new(self.omega(), self.xi(), "the oscillator")]
     }
 }
 

@@ -16,3 +16,22 @@ pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario};
 pub use sprung_mass::SprungMass;
 pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};
+
+/// The route's modal blocks as the integrators' linear blocks, shifted by `offset` (the
+/// route's first coordinate in the system).
+pub(crate) fn route_linear_blocks(
+    route: &monorail_beam::Route,
+    offset: usize,
+) -> Vec<monorail_integrate::LinearBlock> {
+    let mut out = Vec::new();
+    route.for_each_block(offset, |o, dim, mass, damping, stiffness| {
+        out.push(monorail_integrate::LinearBlock {
+            offset: o,
+            dim,
+            mass: mass.to_vec(),
+            damping: damping.to_vec(),
+            stiffness: stiffness.to_vec(),
+        });
+    });
+    out
+}

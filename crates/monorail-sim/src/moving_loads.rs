@@ -2,7 +2,9 @@
 //! moving-force benchmark (Fryba) and the beam kernel the train model builds on.
 
 use monorail_beam::{ModeShapes, PointLoad, Route};
-use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
+use monorail_integrate::{
+    LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
+};
 
 /// A load at station `s0 + speed t`, with components in the span axes.
 #[derive(Debug, Clone, Copy)]
@@ -62,13 +64,23 @@ impl SecondOrderSystem for MovingLoads {
         self.route.solve_mass(rhs);
     }
 
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         self.route
             .highest_modes()
             .into_iter()
             .enumerate()
-            .map(|(i, (w, xi))| (w, xi, format!("the highest mode kept on span {}", i + 1)))
+            .map(|(i, (w, xi))| {
+                StiffMode::of_linear_blocks(
+                    w,
+                    xi,
+                    format!("the highest mode kept on span {}", i + 1),
+                )
+            })
             .collect()
+    }
+
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        crate::route_linear_blocks(&self.route, 0)
     }
 
     fn dof_name(&self, dof: usize) -> String {

@@ -12,7 +12,9 @@
 //! so the tangent is non-symmetric when `c > 0`. Off the span the ground is rigid (`w_c = 0`).
 
 use monorail_beam::{ModeShapes, PointLoad, Span};
-use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
+use monorail_integrate::{
+    LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
+};
 
 pub struct SprungMass {
     span: Span,
@@ -111,7 +113,7 @@ impl SecondOrderSystem for SprungMass {
         rhs[nb] /= self.mass;
     }
 
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         // Conservative bounds: the spring between the mass and the lightest modal mass it can
         // load (phi <= 1), and the highest beam mode stiffened by the full spring.
         let modal_mass = 0.5 * self.span.section().mass_per_length() * self.span.length();
@@ -121,9 +123,24 @@ impl SecondOrderSystem for SprungMass {
         let (w_beam, xi_beam) = self.span.highest_mode();
         let w_beam = (w_beam * w_beam + k / modal_mass).sqrt();
         vec![
-            (w_spring, xi_spring, "the sprung mass on its spring".into()),
-            (w_beam, xi_beam, "the highest beam mode kept".into()),
+            StiffMode::new(w_spring, xi_spring, "the sprung mass on its spring"),
+            StiffMode::of_linear_blocks(w_beam, xi_beam, "the highest beam mode kept"),
         ]
+    }
+
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        let mut out = Vec::new();
+        self.span
+            .for_each_block(|offset, dim, mass, damping, stiffness| {
+                out.push(LinearBlock {
+                    offset,
+                    dim,
+                    mass: mass.to_vec(),
+                    damping: damping.to_vec(),
+                    stiffness: stiffness.to_vec(),
+                });
+            });
+        out
     }
 
     fn dof_name(&self, dof: usize) -> String {

@@ -32,7 +32,9 @@ use monorail_contact::{
     BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
     longitudinal_force, point_jacobian, radial_force_unclipped, side_force_and_moment,
 };
-use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
+use monorail_integrate::{
+    LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
+};
 use monorail_track::{Surface, Track};
 use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
@@ -1267,7 +1269,7 @@ impl SecondOrderSystem for TrainOnRoute {
             .solve_mass(&mut rhs[self.model.n_vehicle..]);
     }
 
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         let mut out = Vec::new();
         // Each bogie on all its tires at once (rigid ground): omega^2 <= sum k |G' n|^2 / m,
         // the trace bound over its translational and rotational inertias.
@@ -1295,7 +1297,7 @@ impl SecondOrderSystem for TrainOnRoute {
             }
             if w2 > 0.0 {
                 let w = w2.sqrt();
-                out.push((
+                out.push(StiffMode::new(
                     w,
                     (c_sum / (2.0 * w)).min(0.99),
                     format!("the tires of {}", self.model.train.body_name(b)),
@@ -1304,7 +1306,7 @@ impl SecondOrderSystem for TrainOnRoute {
             if creep > 0.0 {
                 // Creep acts as a damper of rate creep (1/s); Zhai's damped limit at xi = 1/2
                 // with omega = creep is below the exact bound 1/creep.
-                out.push((
+                out.push(StiffMode::new(
                     creep,
                     0.5,
                     format!("the tire creep of {}", self.model.train.body_name(b)),
@@ -1319,16 +1321,27 @@ impl SecondOrderSystem for TrainOnRoute {
             .iter()
             .map(|t| t.law.radial_stiffness)
             .sum();
+        // With the beam's blocks advanced exactly, what stays explicit is the tires' load on
+        // them: the tire stiffness against the modal mass, the coupling frequency.
         for (i, span) in self.model.route.spans().iter().enumerate() {
             let (w, xi) = span.highest_mode();
             let modal_mass = 0.5 * span.section().mass_per_length() * span.length();
-            out.push((
+            out.push(StiffMode::of_linear_blocks(
                 (w * w + k_total / modal_mass).sqrt(),
                 xi,
                 format!("the highest mode kept on span {}", i + 1),
             ));
+            out.push(StiffMode::new(
+                (k_total / modal_mass).sqrt(),
+                xi,
+                format!("the tires loading span {}", i + 1),
+            ));
         }
         out
+    }
+
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        crate::route_linear_blocks(&self.model.route, self.model.n_vehicle)
     }
 
     fn dof_name(&self, dof: usize) -> String {

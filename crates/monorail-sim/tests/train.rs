@@ -246,8 +246,8 @@ fn the_explicit_limit_bounds_the_vehicle_on_its_tires() {
     let bound = sys
         .stiffest_modes()
         .iter()
-        .filter(|(_, _, name)| name.starts_with("the tires of"))
-        .map(|(w, _, _)| *w)
+        .filter(|m| m.source.starts_with("the tires of"))
+        .map(|m| m.omega)
         .fold(0.0, f64::max);
     assert!(
         bound >= highest,
@@ -257,7 +257,7 @@ fn the_explicit_limit_bounds_the_vehicle_on_its_tires() {
 
 #[test]
 fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
-    use monorail_integrate::zhai::{Zhai, ZhaiParams};
+    use monorail_integrate::zhai::{BlockTreatment, Zhai, ZhaiParams};
     let mut sys = system(
         cars(1),
         route(2, 0.02, 2.0, Theory::Timoshenko, 4),
@@ -265,13 +265,13 @@ fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
     );
     let n = sys.n_dof();
     let z = vec![0.0; n];
-    // Three times the limit, check disabled: the shear spectrum of the spans blows up once the
-    // car loads them.
-    let (limit, ..) =
-        monorail_integrate::zhai::stability_limit(&sys, ZhaiParams::default()).unwrap();
+    // Three times the limit, check disabled, the beam's blocks integrated by Zhai's formulas:
+    // the shear spectrum of the spans blows up once the car loads them.
+    let params = ZhaiParams::default().with_blocks(BlockTreatment::Explicit);
+    let (limit, ..) = monorail_integrate::zhai::stability_limit(&sys, params).unwrap();
     let mut integ = Zhai::new(
         &mut sys,
-        ZhaiParams::default(),
+        params,
         3.0 * limit,
         0.0,
         &z,

@@ -1,0 +1,286 @@
+//! Exact advance of a system's linear blocks over one step of the explicit method.
+//!
+//! A block `M q'' + C q' + K q = g(t)` with modal damping splits, in its mass-normalised
+//! undamped eigenvectors `Phi` (`q = Phi eta`, `Phi' M Phi = I`), into oscillators
+//! `eta_j'' + 2 xi_j w_j eta_j' + w_j^2 eta_j = p_j(t)`, `p = Phi' g`. Over a step of length
+//! `h` the modal force is taken linear, extrapolated from the last two evaluations as Zhai's
+//! method extrapolates the acceleration, `p(t_n + tau) = p_n + (p_n - p_{n-1}) tau / h`
+//! (constant on the first step, as Zhai's self-start), and each oscillator is advanced
+//! *exactly* under it. The step is then never limited by the block's own frequencies, however
+//! high; what remains explicit is the coupling force `g`, evaluated once per step from the
+//! predicted state like every other force. Derivation and accuracy: `docs/integrators.md`.
+//!
+//! The coefficients come from the exponential of the balanced 4 x 4 system
+//! `z = (w eta, eta', P / w, (p_n - p_{n-1}) / w)`, `P(tau)` the force:
+//!
+//! ```text
+//! d z / d(tau / h) = [[0, W, 0, 0], [-W, -2 xi W, W, 0], [0, 0, 0, 1], [0, 0, 0, 0]] z,  W = w h
+//! ```
+//!
+//! whose entries are all of order `W`, so the exponential (scaling and squaring) is accurate
+//! at every `W` from 1e-6 to 1e3.
+
+use nalgebra::{DMatrix, Matrix4, SymmetricEigen};
+
+use crate::error::IntegrateError;
+use crate::system::LinearBlock;
+
+/// Largest block dimension supported (the beam blocks have 1 to 3 coordinates).
+pub const MAX_BLOCK_DIM: usize = 3;
+
+/// One damped oscillator of a block: its stiffness and damping rates and the exact one-step
+/// coefficients, `eta_{n+1} = e[0] eta + e[1] eta' + e[2] p + e[3] dp` and
+/// `eta'_{n+1} = e[4] eta + e[5] eta' + e[6] p + e[7] dp`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Oscillator {
+    omega2: f64,
+    two_xi_omega: f64,
+    e: [f64; 8],
+}
+
+/// The propagator of one block.
+#[derive(Debug, Clone)]
+struct BlockPropagator {
+    offset: usize,
+    dim: usize,
+    /// `Phi` (row-major: coordinate, mode) and `Phi' M` (row-major: mode, coordinate).
+    phi: [f64; 9],
+    to_modal: [f64; 9],
+    modes: [Oscillator; MAX_BLOCK_DIM],
+    /// Modal force of the previous step.
+    p_prev: [f64; MAX_BLOCK_DIM],
+}
+
+/// The exact propagators of every linear block of a system at one step length.
+#[derive(Debug, Clone)]
+pub struct ExactBlocks {
+    blocks: Vec<BlockPropagator>,
+}
+
+/// Exact one-step coefficients of `eta'' + 2 xi w eta' + w^2 eta = p_n + dp tau / h`.
+fn oscillator(omega: f64, xi: f64, h: f64) -> Oscillator {
+    let big = omega * h;
+    let a = Matrix4::new(
+        0.0,
+        big,
+        0.0,
+        0.0,
+        -big,
+        -2.0 * xi * big,
+        big,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    );
+    let x = a.exp();
+    // Back from z = (w eta, eta', p / w, dp / w).
+    let (w, w2) = (omega, omega * omega);
+    Oscillator {
+        omega2: w2,
+        two_xi_omega: 2.0 * xi * w,
+        e: [
+            x[(0, 0)],
+            x[(0, 1)] / w,
+            x[(0, 2)] / w2,
+            x[(0, 3)] / w2,
+            x[(1, 0)] * w,
+            x[(1, 1)],
+            x[(1, 2)] / w,
+            x[(1, 3)] / w,
+        ],
+    }
+}
+
+impl ExactBlocks {
+    /// Propagators of `blocks` for step `h`. Refuses a block that is not symmetric positive
+    /// definite, whose damping is not modal, or that overlaps another or `n_dof`.
+    pub fn new(blocks: &[LinearBlock], h: f64, n_dof: usize) -> Result<Self, IntegrateError> {
+        let mut out = Vec::with_capacity(blocks.len());
+        let mut end = 0;
+        for (i, b) in blocks.iter().enumerate() {
+            let field = || format!("linear block {i} (coordinates {}..)", b.offset);
+            let d = b.dim;
+            if d == 0
+                || d > MAX_BLOCK_DIM
+                || b.offset < end
+                || b.offset + d > n_dof
+                || [&b.mass, &b.damping, &b.stiffness]
+                    .iter()
+                    .any(|m| m.len() != d * d || m.iter().any(|x| !x.is_finite()))
+            {
+                return Err(IntegrateError::invalid(
+                    &field(),
+                    &format!(
+                        "of dimension 1 to {MAX_BLOCK_DIM}, finite, disjoint, in order and \
+                         within the {n_dof} coordinates"
+                    ),
+                    format!("dimension {d}"),
+                ));
+            }
+            end = b.offset + d;
+            let m = DMatrix::from_row_slice(d, d, &b.mass);
+            let k = DMatrix::from_row_slice(d, d, &b.stiffness);
+            let c = DMatrix::from_row_slice(d, d, &b.damping);
+            let not_spd = || {
+                IntegrateError::invalid(
+                    &field(),
+                    "with a symmetric positive definite mass and stiffness",
+                    "a matrix that is not",
+                )
+            };
+            let l = m.clone().cholesky().ok_or_else(not_spd)?.l();
+            let l_inv = l.try_inverse().ok_or_else(not_spd)?;
+            let a = &l_inv * &k * l_inv.transpose();
+            let eig = SymmetricEigen::new((&a + a.transpose()) * 0.5);
+            // Mass-normalised eigenvectors Phi = L^-T V.
+            let phi = l_inv.transpose() * &eig.eigenvectors;
+            let damping = phi.transpose() * &c * &phi;
+            let scale = damping.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+            let mut prop = BlockPropagator {
+                offset: b.offset,
+                dim: d,
+                phi: [0.0; 9],
+                to_modal: [0.0; 9],
+                modes: [Oscillator::default(); MAX_BLOCK_DIM],
+                p_prev: [0.0; MAX_BLOCK_DIM],
+            };
+            let to_modal = phi.transpose() * &m;
+            for j in 0..d {
+                let w2 = eig.eigenvalues[j];
+                if !(w2 > 0.0) {
+                    return Err(not_spd());
+                }
+                for r in 0..d {
+                    // Off-diagonal modal damping, relative to the largest entry: rounding of
+                    // a modal C built from the same eigenvectors stays near 1e-14.
+                    if r != j && damping[(r, j)].abs() > 1e-9 * scale {
+                        return Err(IntegrateError::invalid(
+                            &field(),
+                            "with modal damping (diagonal in the undamped eigenvectors) to be \
+                             advanced exactly",
+                            format!("an off-diagonal modal damping of {:.3e}", damping[(r, j)]),
+                        ));
+                    }
+                    prop.phi[r * d + j] = phi[(r, j)];
+                    prop.to_modal[j * d + r] = to_modal[(j, r)];
+                }
+                let omega = w2.sqrt();
+                prop.modes[j] = oscillator(omega, damping[(j, j)] / (2.0 * omega), h);
+            }
+            out.push(prop);
+        }
+        Ok(Self { blocks: out })
+    }
+
+    /// Whether coordinate ranges are covered: `(start, end)` of every block, in order.
+    pub fn ranges(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.blocks.iter().map(|b| (b.offset, b.offset + b.dim))
+    }
+
+    /// Advance every block's `q`, `v` by one step from the state `(q, v, a)` of its last force
+    /// evaluation (`a = M^-1 f`). `extrapolate = false` holds the force constant (first step).
+    #[inline]
+    pub fn step(&mut self, q: &mut [f64], v: &mut [f64], a: &[f64], extrapolate: bool) {
+        for b in &mut self.blocks {
+            let (o, d) = (b.offset, b.dim);
+            let mut eta = [0.0; MAX_BLOCK_DIM];
+            let mut eta_v = [0.0; MAX_BLOCK_DIM];
+            for j in 0..d {
+                let row = &b.to_modal[j * d..j * d + d];
+                let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
+                for k in 0..d {
+                    x += row[k] * q[o + k];
+                    y += row[k] * v[o + k];
+                    z += row[k] * a[o + k];
+                }
+                let m = &b.modes[j];
+                // The modal force: p = Phi' M a + w^2 eta + 2 xi w eta' = Phi' g.
+                let p = z + m.omega2 * x + m.two_xi_omega * y;
+                let dp = if extrapolate { p - b.p_prev[j] } else { 0.0 };
+                b.p_prev[j] = p;
+                let e = &m.e;
+                eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
+                eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+            }
+            for k in 0..d {
+                let row = &b.phi[k * d..k * d + d];
+                let (mut x, mut y) = (0.0, 0.0);
+                for j in 0..d {
+                    x += row[j] * eta[j];
+                    y += row[j] * eta_v[j];
+                }
+                q[o + k] = x;
+                v[o + k] = y;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Closed form of `x'' + 2 xi w x' + w^2 x = p0 + s t` from rest-free initial conditions
+    /// `(x0, v0)`, for xi < 1.
+    fn exact(w: f64, xi: f64, x0: f64, v0: f64, p0: f64, s: f64, t: f64) -> (f64, f64) {
+        let wd = w * (1.0 - xi * xi).sqrt();
+        // Particular solution (p0 + s t) / w^2 - 2 xi s / w^3.
+        let xp = |t: f64| (p0 + s * t) / (w * w) - 2.0 * xi * s / (w * w * w);
+        let vp = s / (w * w);
+        let (y0, dy0) = (x0 - xp(0.0), v0 - vp);
+        let e = (-xi * w * t).exp();
+        let (sn, cs) = (wd * t).sin_cos();
+        let y = e * (y0 * cs + (dy0 + xi * w * y0) / wd * sn);
+        let dy = e * (dy0 * cs - (xi * w * dy0 + w * w * y0) / wd * sn);
+        (y + xp(t), dy + vp)
+    }
+
+    #[test]
+    fn one_step_is_exact_for_a_linear_force_at_any_frequency() {
+        // Reference: the closed-form solution above, which shares nothing with the matrix
+        // exponential. Tolerance 1e-11 relative to the response's scale: the exponential's
+        // rounding grows like eps * W, W <= 1e3 here.
+        for &(w, xi, h) in &[
+            (20.0, 0.02, 1e-3),
+            (2e3, 0.02, 1e-3),
+            (1e4, 0.05, 1e-3),
+            (1e5, 0.02, 1e-2),
+            (3.0, 0.5, 1e-6),
+        ] {
+            let o = oscillator(w, xi, h);
+            let (x0, v0, p0, dp) = (1e-3, -0.2, 5.0, 0.7);
+            let x = o.e[0] * x0 + o.e[1] * v0 + o.e[2] * p0 + o.e[3] * dp;
+            let v = o.e[4] * x0 + o.e[5] * v0 + o.e[6] * p0 + o.e[7] * dp;
+            let (xr, vr) = exact(w, xi, x0, v0, p0, dp / h, h);
+            let scale_x = x0.abs() + v0.abs() / w + (p0.abs() + dp.abs()) / (w * w);
+            let scale_v = x0.abs() * w + v0.abs() + (p0.abs() + dp.abs()) / w;
+            assert!(
+                (x - xr).abs() <= 1e-11 * scale_x,
+                "w={w} h={h}: x {x} vs {xr}"
+            );
+            assert!(
+                (v - vr).abs() <= 1e-11 * scale_v,
+                "w={w} h={h}: v {v} vs {vr}"
+            );
+        }
+    }
+
+    #[test]
+    fn refuses_non_modal_damping() {
+        let b = LinearBlock {
+            offset: 0,
+            dim: 2,
+            mass: vec![1.0, 0.0, 0.0, 1.0],
+            damping: vec![1.0, 0.5, 0.5, 1.0],
+            stiffness: vec![1.0, 0.0, 0.0, 4.0],
+        };
+        let e = ExactBlocks::new(&[b], 1e-3, 2).unwrap_err().to_string();
+        assert!(e.contains("modal damping"), "{e}");
+    }
+}
