@@ -83,6 +83,13 @@ pub struct NewtonSettings {
     /// (modified Newton); refactorise only when the sparsity pattern changes or a correction
     /// shrinks by less than 4x. Linear systems always use the exact tangent.
     pub reuse_jacobian: bool,
+    /// For non-linear systems with linear blocks ([`crate::SecondOrderSystem::linear_blocks`]):
+    /// iterate with a Jacobian that drops the coupling between the blocks and the rest
+    /// (a partitioned Jacobian). The converged step is the same (the residual is exact); the
+    /// iteration contracts by about the ratio of the coupling stiffness to the blocks' and the
+    /// rest's effective stiffness (`~1e-4` for tires on beams), and the matrix's pattern no
+    /// longer depends on where the coupling acts, so its symbolic analysis is done once.
+    pub partitioned_jacobian: bool,
 }
 
 impl Default for NewtonSettings {
@@ -92,6 +99,7 @@ impl Default for NewtonSettings {
             relative: 1e-10,
             max_iterations: 25,
             reuse_jacobian: true,
+            partitioned_jacobian: true,
         }
     }
 }
@@ -112,6 +120,11 @@ pub struct Implicit {
     residual: Vec<f64>,
     scratch: Vec<f64>,
     pattern: Vec<(usize, usize)>,
+    /// The pattern the current symbolic analysis was made for (sorted, without repeats).
+    analysed: Vec<(usize, usize)>,
+    /// Partition of each coordinate for a partitioned Jacobian (0: outside every linear
+    /// block, `k + 1`: block `k`).
+    partition: Option<Vec<u32>>,
 }
 
 impl Implicit {
@@ -126,6 +139,17 @@ impl Implicit {
     ) -> Result<Self, IntegrateError> {
         let state = State::start(system, dt, t0, q0, v0)?;
         let n = state.q.len();
+        let blocks = system.linear_blocks();
+        let partition = (newton.partitioned_jacobian && !system.is_linear() && !blocks.is_empty())
+            .then(|| {
+                let mut p = vec![0u32; n];
+                for (k, b) in blocks.iter().enumerate() {
+                    for i in b.offset..(b.offset + b.dim).min(n) {
+                        p[i] = k as u32 + 1;
+                    }
+                }
+                p
+            });
         Ok(Self {
             params,
             newton,
@@ -141,11 +165,17 @@ impl Implicit {
             residual: vec![0.0; n],
             scratch: vec![0.0; n],
             pattern: Vec::new(),
+            analysed: Vec::new(),
+            partition,
         })
     }
 
     pub fn state(&self) -> &State {
         &self.state
+    }
+
+    pub fn params(&self) -> ImplicitParams {
+        self.params
     }
 
     /// Advance one step.
@@ -265,14 +295,24 @@ impl Implicit {
         if self.pattern_key != Some(key) || self.lu.is_none() {
             self.pattern.clear();
             system.pattern(t, &mut self.pattern);
-            let lu = SparseLu::new(system.n_dof(), &self.pattern)
-                .map_err(|message| IntegrateError::LinearSolver { t, message })?;
-            self.lu = Some(lu);
+            if let Some(p) = &self.partition {
+                self.pattern.retain(|&(r, c)| p[r] == p[c]);
+            }
+            self.pattern.sort_unstable();
+            self.pattern.dedup();
+            // A new symbolic analysis only when the (kept) pattern really changed: with a
+            // partitioned Jacobian a contact moving between blocks leaves it as it was.
+            if self.lu.is_none() || self.pattern != self.analysed {
+                let lu = SparseLu::new(system.n_dof(), &self.pattern)
+                    .map_err(|message| IntegrateError::LinearSolver { t, message })?;
+                self.lu = Some(lu);
+                std::mem::swap(&mut self.analysed, &mut self.pattern);
+            }
             self.pattern_key = Some(key);
         }
         let lu = self.lu.as_mut().expect("built above");
         {
-            let mut asm = lu.assembler();
+            let mut asm = lu.partitioned_assembler(self.partition.as_deref());
             system.tangent(t, &self.q_mid, &self.v_mid, cm, cc, ck, &mut asm);
         }
         lu.factorize()

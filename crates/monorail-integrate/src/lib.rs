@@ -104,6 +104,17 @@ impl Integrator {
         }
     }
 
+    /// Whether the last force evaluation of a step was at the accepted state (to within the
+    /// Newton tolerance): Zhai's and Newmark's are; generalized-alpha evaluates its forces at
+    /// an intermediate time. A caller that reads what the forces computed may then skip a
+    /// second evaluation.
+    pub fn forces_at_accepted_state(&self) -> bool {
+        match self {
+            Self::Explicit(_) => true,
+            Self::Implicit(i) => i.params().alpha_f == 0.0,
+        }
+    }
+
     /// Current state.
     pub fn state(&self) -> &State {
         match self {

@@ -14,13 +14,22 @@ pub struct TangentAssembler<'a> {
     row_idx: &'a [usize],
     values: &'a mut [f64],
     missing: &'a mut Option<(usize, usize)>,
+    /// Partition of each coordinate when the matrix keeps only entries within a partition
+    /// (a partitioned Jacobian): entries across partitions are dropped.
+    partition: Option<&'a [u32]>,
 }
 
 impl TangentAssembler<'_> {
     /// `A[row, col] += value`. An entry outside the declared pattern is remembered and
-    /// reported by the integrator as an error.
+    /// reported by the integrator as an error; with a partitioned Jacobian an entry across
+    /// partitions is dropped.
     #[inline]
     pub fn add(&mut self, row: usize, col: usize, value: f64) {
+        if let Some(p) = self.partition
+            && p[row] != p[col]
+        {
+            return;
+        }
         let (lo, hi) = (self.col_ptr[col], self.col_ptr[col + 1]);
         match self.row_idx[lo..hi].binary_search(&row) {
             Ok(k) => self.values[lo + k] += value,
@@ -30,6 +39,13 @@ impl TangentAssembler<'_> {
                 }
             }
         }
+    }
+
+    /// Whether the matrix drops the coupling between different linear blocks and the rest of
+    /// the system (a partitioned Jacobian): the system may then skip computing those entries.
+    #[inline]
+    pub fn drops_block_coupling(&self) -> bool {
+        self.partition.is_some()
     }
 }
 
@@ -75,6 +91,15 @@ impl SparseLu {
 
     /// Zero the values and hand out an assembler for them.
     pub fn assembler(&mut self) -> TangentAssembler<'_> {
+        self.partitioned_assembler(None)
+    }
+
+    /// [`SparseLu::assembler`] that keeps only entries within one partition
+    /// (`partition[i]` of coordinate `i`) when `partition` is given.
+    pub fn partitioned_assembler<'a>(
+        &'a mut self,
+        partition: Option<&'a [u32]>,
+    ) -> TangentAssembler<'a> {
         self.values.fill(0.0);
         self.missing = None;
         TangentAssembler {
@@ -82,6 +107,7 @@ impl SparseLu {
             row_idx: self.symbolic.row_idx(),
             values: &mut self.values,
             missing: &mut self.missing,
+            partition,
         }
     }
 

@@ -156,10 +156,12 @@ pub fn simulate_with_progress(
             integ.step(&mut system)?;
         }
         let s = integ.state();
-        match integ {
-            // Zhai's last force evaluation was at this accepted state.
-            Integrator::Explicit(_) => system.commit_contacts(s.t),
-            Integrator::Implicit(_) => system.observe_contacts(s.t, &s.q, &s.v),
+        if integ.forces_at_accepted_state() {
+            // The step's last force evaluation was at this state (Zhai; Newmark's last Newton
+            // iterate, within its tolerance): its radial forces are the state's.
+            system.commit_contacts(s.t);
+        } else {
+            system.observe_contacts(s.t, &s.q, &s.v);
         }
         if step % b.record_every != 0 {
             continue;

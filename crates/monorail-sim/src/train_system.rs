@@ -1450,7 +1450,13 @@ impl TangentSystem for TrainOnRoute {
                 continue; // separated: no force, no tangent
             }
             let tire = self.model.tires[i];
-            let len = self.map.len;
+            // A partitioned Jacobian keeps no tire entry on the beam's coordinates: the
+            // bogie's columns only.
+            let len = if out.drops_block_coupling() {
+                BODY_DOF
+            } else {
+                self.map.len
+            };
             let m = &self.map;
             let g = m.geometry;
             // Directions for the body columns (frame) and the beam columns (section axes).

@@ -269,16 +269,7 @@ fn an_unstable_coupled_run_stops_naming_time_and_coordinate() {
     // the shear spectrum of the spans blows up once the car loads them.
     let params = ZhaiParams::default().with_blocks(BlockTreatment::Explicit);
     let (limit, ..) = monorail_integrate::zhai::stability_limit(&sys, params).unwrap();
-    let mut integ = Zhai::new(
-        &mut sys,
-        params,
-        3.0 * limit,
-        0.0,
-        &z,
-        &z,
-        false,
-    )
-    .unwrap();
+    let mut integ = Zhai::new(&mut sys, params, 3.0 * limit, 0.0, &z, &z, false).unwrap();
     let err = (0..2_000_000)
         .find_map(|_| integ.step(&mut sys).err())
         .expect("must diverge");

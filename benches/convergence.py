@@ -1,0 +1,106 @@
+"""Step-size convergence study of the coupled run: the default scenario with each integrator at
+a ladder of steps, every index compared with a reference run at a small step.
+
+For each integrator and step it prints the largest relative difference over the cars of each
+index group against the reference (Zhai at the smallest step given), the beam's mid-span
+acceleration peak (largest over the spans) and the wall time. It is the study behind the
+default steps of ``solver.dt`` (``docs/performance.md``, "Step size").
+
+Run: ``python benches/convergence.py [--t-end T] [--dts 1e-4 5e-4 1e-3 ...]
+[--integrators zhai newmark] [--reference-dt 5e-5] [--workers 2]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import time
+
+import numpy as np
+
+import monorail
+
+# Index groups compared, by the suffix of their key in `Result.indices()["cars"][car]`.
+GROUPS = {
+    "Sperling W_z": "sperling_vertical",
+    "Sperling W_y": "sperling_lateral",
+    "vertical acc. max": "vertical_acceleration_max",
+    "lateral acc. max": "lateral_acceleration_max",
+    "vertical acc. rms": "vertical_acceleration_rms",
+    "ISO Wk": "iso2631_vertical_wk",
+    "running tire max": "running_tire_force_max",
+    "guide wheel max": "guide_wheel_force_max",
+}
+
+
+def run(args: tuple[str, float, float | None]) -> dict[str, object]:
+    """Indices, mid-span acceleration peaks and wall time of one run."""
+    integrator, dt, t_end = args
+    solver: dict[str, object] = {
+        "integrator": integrator,
+        "dt": dt,
+        "output_rate": min(1000.0, 1.0 / dt),
+    }
+    if t_end is not None:
+        solver["t_end"] = t_end
+    s = monorail.Scenario.default().replace(solver=solver)
+    t0 = time.perf_counter()
+    r = monorail.simulate(s)
+    wall = time.perf_counter() - t0
+    cars = r.indices()["cars"]
+    midspan = [
+        float(np.max(np.abs(r.channel(f"span{k + 1}.midspan.acceleration"))))
+        for k in range(len(r.spans))
+    ]
+    return {
+        "integrator": integrator,
+        "dt": dt,
+        "wall": wall,
+        "cars": {c: {k: float(v) for k, v in ix.items() if isinstance(v, float)} for c, ix in cars.items()},
+        "midspan": midspan,
+    }
+
+
+def worst(run_: dict[str, object], ref: dict[str, object], key: str) -> float:
+    """Largest relative difference of index `key` over the cars."""
+    cars = run_["cars"]
+    rc = ref["cars"]
+    assert isinstance(cars, dict) and isinstance(rc, dict)
+    return max(abs(cars[c][key] / rc[c][key] - 1.0) for c in rc)
+
+
+def main() -> None:
+    """Run the ladder and print the table (and, with --json, the raw figures)."""
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--t-end", type=float, default=None)
+    p.add_argument("--dts", type=float, nargs="+", default=[1e-4, 5e-4, 1e-3, 2e-3, 5e-3])
+    p.add_argument("--integrators", nargs="+", default=["zhai", "newmark"])
+    p.add_argument("--reference-dt", type=float, default=5e-5)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--json", type=str, default=None, help="write the raw results here")
+    a = p.parse_args()
+    jobs = [("zhai", a.reference_dt, a.t_end)] + [
+        (i, dt, a.t_end) for i in a.integrators for dt in a.dts
+    ]
+    with concurrent.futures.ProcessPoolExecutor(a.workers) as pool:
+        results = list(pool.map(run, jobs))
+    ref, rest = results[0], results[1:]
+    head = f"{'integrator':<10} {'dt (s)':>8} {'wall (s)':>8}"
+    head += "".join(f" {g:>17}" for g in GROUPS) + f" {'midspan acc. max':>17}"
+    print(f"reference: zhai at dt = {a.reference_dt:g} s, {ref['wall']:.1f} s wall")
+    print("largest relative difference over the cars (spans for the mid-span acceleration)")
+    print(head)
+    for r in rest:
+        line = f"{r['integrator']:<10} {r['dt']:>8g} {r['wall']:>8.2f}"
+        line += "".join(f" {worst(r, ref, k):>17.2e}" for k in GROUPS.values())
+        m, mr = np.array(r["midspan"]), np.array(ref["midspan"])
+        line += f" {np.max(np.abs(m / mr - 1.0)):>17.2e}"
+        print(line)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
