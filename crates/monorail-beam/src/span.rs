@@ -159,6 +159,38 @@ pub struct SectionMotion {
     pub w_rotation: f64,
 }
 
+impl SectionMotion {
+    /// The motion of the section's point `y` to the left of the symmetry plane and `h` above
+    /// the shear-centre axis, the section moving rigidly: its displacement `(u, v - h phi,
+    /// w + y phi)` and the slopes of its lateral and vertical displacement `(0, v' - h phi',
+    /// w' + y phi')`. The same map as [`Span::for_each_point_entry`] at `(y, h)`, summed.
+    #[inline]
+    pub fn at_point(&self, y: f64, h: f64) -> ([f64; 3], [f64; 3]) {
+        (
+            [self.u, self.v - h * self.phi, self.w + y * self.phi],
+            [
+                0.0,
+                self.v_slope - h * self.phi_slope,
+                self.w_slope + y * self.phi_slope,
+            ],
+        )
+    }
+}
+
+impl PointLoad {
+    /// Add a force `f` (span axes) acting at the section's point `y` to the left of the
+    /// symmetry plane and `h` above the shear-centre axis: its components, and its torque
+    /// about the shear-centre axis `y f_z - h f_y`. The transpose of
+    /// [`SectionMotion::at_point`].
+    #[inline]
+    pub fn add_force_at_point(&mut self, f: [f64; 3], y: f64, h: f64) {
+        self.fx += f[0];
+        self.fy += f[1];
+        self.fz += f[2];
+        self.torque += y * f[2] - h * f[1];
+    }
+}
+
 /// One non-zero of the map from a span's coordinates to the motion of a point of the section
 /// ([`Span::for_each_point_entry`]): the value multiplies the coordinate it is visited with.
 ///
@@ -190,6 +222,9 @@ pub struct Span {
     n_dof: usize,
     /// `k_n = n pi / L` for n = 1..N, so the point map divides nothing per call.
     wavenumbers: Vec<f64>,
+    /// Vertical modal flexibility `1/K_n` of each mode n (`1/(E I k^4)`, plus `1/(kappa G A
+    /// k^2)` for Timoshenko), for the quasi-static deflection.
+    static_flexibility: Vec<f64>,
 }
 
 impl Span {
@@ -220,8 +255,22 @@ impl Span {
             modes: Vec::with_capacity(6 * n_modes),
             n_dof: 0,
             wavenumbers: Vec::new(),
+            static_flexibility: Vec::new(),
         };
         span.wavenumbers = (1..=n_modes).map(|n| span.wavenumber(n)).collect();
+        let ei = section.youngs_modulus * section.inertia_vertical;
+        let kga = section.shear_rigidity();
+        span.static_flexibility = span
+            .wavenumbers
+            .iter()
+            .map(|&k| {
+                let mut flex = 1.0 / (ei * k.powi(4));
+                if theory == Theory::Timoshenko {
+                    flex += 1.0 / (kga * k * k);
+                }
+                flex
+            })
+            .collect();
         span.build_blocks();
         Ok(span)
     }
@@ -526,28 +575,31 @@ impl Span {
         Ok(f)
     }
 
-    /// Highest circular frequency of the span (rad/s) and its damping ratio.
     /// Quasi-static vertical deflection (m, along the load) at `x_obs` under a vertical force
     /// `p` (N) at `x_load`, from the modes kept: `sum_n (2/L) sin(k x_load) sin(k x_obs) p /
     /// K_n` with the modal flexibility `1/K_n = 1/(E I k^4)` (+ `1/(kappa G A k^2)` for
     /// Timoshenko). The reference of dynamic amplification: the same truncation as the run.
     pub fn static_vertical_deflection(&self, x_load: f64, p: f64, x_obs: f64) -> f64 {
-        let s = self.section();
-        let ei = s.youngs_modulus * s.inertia_vertical;
-        let kga = s.shear_rigidity();
         let l = self.length();
-        (1..=self.n_modes())
-            .map(|n| {
-                let k = self.wavenumber(n);
-                let mut flex = 1.0 / (ei * k.powi(4));
-                if self.theory() == Theory::Timoshenko {
-                    flex += 1.0 / (kga * k * k);
-                }
-                2.0 / l * (k * x_load).sin() * (k * x_obs).sin() * p * flex
-            })
-            .sum()
+        // sin(n theta) for both stations by the Chebyshev recurrence (modes.rs): two sin/cos
+        // pairs for all N modes, no allocation.
+        let (ta, tb) = (
+            std::f64::consts::PI * x_load / l,
+            std::f64::consts::PI * x_obs / l,
+        );
+        let (sa1, ca1) = ta.sin_cos();
+        let (sb1, cb1) = tb.sin_cos();
+        let (mut sa, mut sa_prev, mut sb, mut sb_prev) = (sa1, 0.0, sb1, 0.0);
+        let mut w = 0.0;
+        for &flex in &self.static_flexibility {
+            w += flex * sa * sb;
+            (sa, sa_prev) = (2.0 * ca1 * sa - sa_prev, sa);
+            (sb, sb_prev) = (2.0 * cb1 * sb - sb_prev, sb);
+        }
+        2.0 / l * p * w
     }
 
+    /// Highest circular frequency of the span (rad/s) and its damping ratio.
     pub fn highest_mode(&self) -> (f64, f64) {
         self.modes
             .iter()
@@ -982,6 +1034,49 @@ mod tests {
                 assert!(
                     close(work_modal, work_physical),
                     "{theory:?}: {work_modal} vs {work_physical}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_point_motion_and_load_of_the_section_are_the_point_map_summed() {
+        // SectionMotion::at_point and PointLoad::add_force_at_point against the point map at
+        // (y, h) applied entry by entry: the same sums in another order, so equal to rounding
+        // (1e-12 relative to the terms' scale).
+        let base = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+            let span = Span::new(22.0, base, theory, 7).unwrap();
+            let q: Vec<f64> = (0..span.n_dof()).map(|k| (k as f64 * 0.37).sin()).collect();
+            let mut shapes = ModeShapes::new(7);
+            shapes.evaluate(22.0, 6.3);
+            let (y, h) = (-0.42, 1.1);
+            let (mut disp, mut slope) = ([0.0; 3], [0.0; 3]);
+            span.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                PointEntry::Displacement(d, v) => disp[d] += v * q[k],
+                PointEntry::Slope(d, v) => slope[d] += v * q[k],
+                _ => {}
+            });
+            let (d2, s2) = span.section_motion(&shapes, &q).at_point(y, h);
+            for d in 0..3 {
+                assert!((disp[d] - d2[d]).abs() < 1e-12, "{theory:?} disp {d}");
+                assert!((slope[d] - s2[d]).abs() < 1e-12, "{theory:?} slope {d}");
+            }
+            let force = [3.0, -2.0, 5.0];
+            let mut by_map = vec![0.0; span.n_dof()];
+            span.for_each_point_entry(&shapes, y, h, |k, e| {
+                if let PointEntry::Displacement(d, v) = e {
+                    by_map[k] += v * force[d];
+                }
+            });
+            let mut load = PointLoad::default();
+            load.add_force_at_point(force, y, h);
+            let mut by_load = vec![0.0; span.n_dof()];
+            span.add_point_load(&shapes, &load, &mut by_load);
+            for k in 0..span.n_dof() {
+                assert!(
+                    (by_map[k] - by_load[k]).abs() < 1e-12,
+                    "{theory:?} load {k}"
                 );
             }
         }

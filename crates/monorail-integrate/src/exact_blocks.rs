@@ -49,6 +49,10 @@ struct BlockPropagator {
     modes: [Oscillator; MAX_BLOCK_DIM],
     /// Modal force of the previous step.
     p_prev: [f64; MAX_BLOCK_DIM],
+    /// The modal state `(eta, eta')` the block's `q`, `v` were last written from: kept, so a
+    /// step transforms only the acceleration.
+    eta: [f64; MAX_BLOCK_DIM],
+    eta_v: [f64; MAX_BLOCK_DIM],
 }
 
 /// The exact propagators of every linear block of a system at one step length.
@@ -98,9 +102,16 @@ fn oscillator(omega: f64, xi: f64, h: f64) -> Oscillator {
 }
 
 impl ExactBlocks {
-    /// Propagators of `blocks` for step `h`. Refuses a block that is not symmetric positive
-    /// definite, whose damping is not modal, or that overlaps another or `n_dof`.
-    pub fn new(blocks: &[LinearBlock], h: f64, n_dof: usize) -> Result<Self, IntegrateError> {
+    /// Propagators of `blocks` for step `h`, starting from the coordinates `q` and velocities
+    /// `v` of the whole system. Refuses a block that is not symmetric positive definite, whose
+    /// damping is not modal, or that overlaps another or the system's coordinates.
+    pub fn new(
+        blocks: &[LinearBlock],
+        h: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<Self, IntegrateError> {
+        let n_dof = q.len();
         let mut out = Vec::with_capacity(blocks.len());
         let mut end = 0;
         for (i, b) in blocks.iter().enumerate() {
@@ -149,6 +160,8 @@ impl ExactBlocks {
                 to_modal: [0.0; 9],
                 modes: [Oscillator::default(); MAX_BLOCK_DIM],
                 p_prev: [0.0; MAX_BLOCK_DIM],
+                eta: [0.0; MAX_BLOCK_DIM],
+                eta_v: [0.0; MAX_BLOCK_DIM],
             };
             let to_modal = phi.transpose() * &m;
             for j in 0..d {
@@ -172,6 +185,10 @@ impl ExactBlocks {
                 }
                 let omega = w2.sqrt();
                 prop.modes[j] = oscillator(omega, damping[(j, j)] / (2.0 * omega), h);
+                for r in 0..d {
+                    prop.eta[j] += to_modal[(j, r)] * q[b.offset + r];
+                    prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
+                }
             }
             out.push(prop);
         }
@@ -183,37 +200,32 @@ impl ExactBlocks {
         self.blocks.iter().map(|b| (b.offset, b.offset + b.dim))
     }
 
-    /// Advance every block's `q`, `v` by one step from the state `(q, v, a)` of its last force
-    /// evaluation (`a = M^-1 f`). `extrapolate = false` holds the force constant (first step).
+    /// Advance every block's `q`, `v` by one step from the state of its last force evaluation:
+    /// the modal state kept from the last step (or the start) and the acceleration
+    /// `a = M^-1 f` there. `extrapolate = false` holds the force constant (first step).
     #[inline]
     pub fn step(&mut self, q: &mut [f64], v: &mut [f64], a: &[f64], extrapolate: bool) {
         for b in &mut self.blocks {
             let (o, d) = (b.offset, b.dim);
-            let mut eta = [0.0; MAX_BLOCK_DIM];
-            let mut eta_v = [0.0; MAX_BLOCK_DIM];
             for j in 0..d {
                 let row = &b.to_modal[j * d..j * d + d];
-                let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
-                for k in 0..d {
-                    x += row[k] * q[o + k];
-                    y += row[k] * v[o + k];
-                    z += row[k] * a[o + k];
-                }
+                let z: f64 = row.iter().zip(&a[o..o + d]).map(|(t, a)| t * a).sum();
                 let m = &b.modes[j];
+                let (x, y) = (b.eta[j], b.eta_v[j]);
                 // The modal force: p = Phi' M a + w^2 eta + 2 xi w eta' = Phi' g.
                 let p = z + m.omega2 * x + m.two_xi_omega * y;
                 let dp = if extrapolate { p - b.p_prev[j] } else { 0.0 };
                 b.p_prev[j] = p;
                 let e = &m.e;
-                eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
-                eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+                b.eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
+                b.eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
             }
             for k in 0..d {
                 let row = &b.phi[k * d..k * d + d];
                 let (mut x, mut y) = (0.0, 0.0);
                 for j in 0..d {
-                    x += row[j] * eta[j];
-                    y += row[j] * eta_v[j];
+                    x += row[j] * b.eta[j];
+                    y += row[j] * b.eta_v[j];
                 }
                 q[o + k] = x;
                 v[o + k] = y;
@@ -280,7 +292,9 @@ mod tests {
             damping: vec![1.0, 0.5, 0.5, 1.0],
             stiffness: vec![1.0, 0.0, 0.0, 4.0],
         };
-        let e = ExactBlocks::new(&[b], 1e-3, 2).unwrap_err().to_string();
+        let e = ExactBlocks::new(&[b], 1e-3, &[0.0; 2], &[0.0; 2])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("modal damping"), "{e}");
     }
 }

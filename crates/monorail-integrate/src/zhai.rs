@@ -183,7 +183,7 @@ impl Zhai {
         let (exact, explicit_ranges) = if blocks.is_empty() {
             (None, vec![(0, n)])
         } else {
-            let exact = ExactBlocks::new(&blocks, dt, n)?;
+            let exact = ExactBlocks::new(&blocks, dt, &state.q, &state.v)?;
             let mut ranges = Vec::new();
             let mut start = 0;
             for (a, b) in exact.ranges() {

@@ -1,6 +1,6 @@
 //! Running a scenario and recording its channels.
 
-use monorail_beam::ModeShapes;
+use monorail_beam::{ModeShapes, PointEntry, Span};
 use monorail_contact::BODY_DOF;
 use monorail_integrate::Integrator;
 use monorail_vehicle::BodyKind;
@@ -133,17 +133,17 @@ pub fn simulate_with_progress(
         front_station: opts.front_station,
         speed: b.speed,
     };
-    let midspan: Vec<ModeShapes> = system
+    // Each span's mid-span map (the span's point map on the shear-centre axis at L/2),
+    // reduced to its non-zeros once: a sample costs a few dot products per span.
+    let beam0 = system.beam_offset();
+    let probes: Vec<MidspanProbe> = system
         .route()
         .spans()
         .iter()
-        .map(|s| {
-            let mut m = ModeShapes::new(s.n_modes());
-            m.evaluate(s.length(), 0.5 * s.length());
-            m
-        })
+        .enumerate()
+        .map(|(k, sp)| MidspanProbe::new(sp, beam0 + system.route().dof_offset(k)))
         .collect();
-    let beam0 = system.beam_offset();
+    let mut span_static = vec![0.0; probes.len()];
     let mut sample = 0;
     let report_every = (n_steps / 100).max(1);
     for step in 0..=n_steps {
@@ -167,6 +167,8 @@ pub fn simulate_with_progress(
             continue;
         }
         record.t.push(s.t);
+        // The quasi-static deflection of every span, once per sample.
+        system.static_midspan_deflections(s.t, &mut span_static);
         for (c, src) in sources.iter().enumerate() {
             let value = match *src {
                 Source::CarBody { body, x, lateral } => {
@@ -176,10 +178,10 @@ pub fn simulate_with_progress(
                         // acceleration in the yawing frame, y'' + x psi'' + v^2 (kappa + x
                         // kappa') (with the frame's centripetal and yaw accelerations), plus
                         // sin(phi) times its vertical specific force g + z'' - x theta''.
-                        let ps = system.track().plan.state(system.body_station(body, s.t));
+                        let (kappa, kappa_rate) = system.body_curvature(body, s.t);
                         let v2 = system.speed().powi(2);
                         let (sp, cp) = s.q[o + 2].sin_cos();
-                        cp * (s.a[o] + x * s.a[o + 4] + v2 * (ps.curvature + x * ps.curvature_rate))
+                        cp * (s.a[o] + x * s.a[o + 4] + v2 * (kappa + x * kappa_rate))
                             + sp * (b_gravity + s.a[o + 1] - x * s.a[o + 3])
                     } else {
                         // u_z = z - theta x
@@ -188,20 +190,15 @@ pub fn simulate_with_progress(
                 }
                 Source::TireForce(i) => system.radial_forces()[i],
                 Source::Midspan { span, quantity } => {
-                    let o = beam0 + system.route().dof_offset(span);
-                    let sp = &system.route().spans()[span];
-                    let x = match quantity {
-                        Midspan::Acceleration => &s.a,
-                        _ => &s.q,
-                    };
-                    let m = sp.section_motion(&midspan[span], &x[o..o + sp.n_dof()]);
+                    let p = &probes[span];
                     match quantity {
-                        Midspan::Deflection | Midspan::Acceleration => -m.w,
-                        Midspan::LateralDeflection => m.v,
-                        Midspan::Torsion => m.phi,
+                        Midspan::Deflection => -dot(&p.w, &s.q),
+                        Midspan::Acceleration => -dot(&p.w, &s.a),
+                        Midspan::LateralDeflection => dot(&p.v, &s.q),
+                        Midspan::Torsion => dot(&p.phi, &s.q),
                     }
                 }
-                Source::MidspanStatic(span) => system.static_midspan_deflection(span, s.t),
+                Source::MidspanStatic(span) => span_static[span],
             };
             record.data[c * n_samples + sample] = value;
         }
@@ -219,6 +216,43 @@ pub fn simulate_with_progress(
         })
         .collect();
     Ok(record)
+}
+
+/// The mid-span section's vertical and lateral deflection and roll of one span as sparse rows
+/// over the system's coordinates.
+struct MidspanProbe {
+    w: Vec<(usize, f64)>,
+    v: Vec<(usize, f64)>,
+    phi: Vec<(usize, f64)>,
+}
+
+impl MidspanProbe {
+    fn new(span: &Span, offset: usize) -> Self {
+        let mut shapes = ModeShapes::new(span.n_modes());
+        shapes.evaluate(span.length(), 0.5 * span.length());
+        let mut p = Self {
+            w: Vec::new(),
+            v: Vec::new(),
+            phi: Vec::new(),
+        };
+        span.for_each_point_entry(&shapes, 0.0, 0.0, |k, e| {
+            let (row, x) = match e {
+                PointEntry::Displacement(2, x) => (&mut p.w, x),
+                PointEntry::Displacement(1, x) => (&mut p.v, x),
+                PointEntry::Rotation(0, x) => (&mut p.phi, x),
+                _ => return,
+            };
+            if x != 0.0 {
+                row.push((offset + k, x));
+            }
+        });
+        p
+    }
+}
+
+#[inline]
+fn dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
+    row.iter().map(|&(k, c)| c * x[k]).sum()
 }
 
 fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {

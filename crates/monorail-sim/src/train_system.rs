@@ -27,7 +27,7 @@
 
 use std::sync::Arc;
 
-use monorail_beam::{ModeShapes, PointEntry, Route};
+use monorail_beam::{ModeShapes, PointEntry, PointLoad, Route, SectionMotion};
 use monorail_contact::{
     BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
     longitudinal_force, point_jacobian, radial_force_unclipped, side_force_and_moment,
@@ -270,6 +270,9 @@ pub struct TrainOnRoute {
     /// Rest pose of each body on the track, valid at `geometry_time`.
     body_rest: Vec<BodyRest>,
     monitor: ContactMonitor,
+    /// The beam's section motion (from q and from q') at the contact station `(span, x)`
+    /// last evaluated within the current force evaluation.
+    station_motion: Option<((usize, f64), SectionMotion, SectionMotion)>,
     radial_forces: Vec<f64>,
     local_q: Vec<f64>,
     local_v: Vec<f64>,
@@ -463,6 +466,7 @@ impl TrainOnRoute {
             body_frames: Vec::new(),
             body_rest: Vec::new(),
             monitor: ContactMonitor::new(n_tires),
+            station_motion: None,
             radial_forces: vec![0.0; n_tires],
             local_q: vec![0.0; len],
             local_v: vec![0.0; len],
@@ -491,19 +495,21 @@ impl TrainOnRoute {
         self.model.tires.iter().map(|t| t.law.preload).collect()
     }
 
-    /// Quasi-static mid-span deflection of span `span` (m, downward) under the running tires'
-    /// static loads at their stations at time `t`: the reference of dynamic amplification.
-    pub fn static_midspan_deflection(&self, span: usize, t: f64) -> f64 {
-        let sp = &self.model.route.spans()[span];
-        let mid = 0.5 * sp.length();
-        (0..self.model.tires.len())
-            .filter(|&i| self.model.tires[i].surface == Surface::Running)
-            .filter_map(|i| {
-                let (k, x) = self.model.route.locate(self.tire_station(i, t))?;
-                (k == span)
-                    .then(|| sp.static_vertical_deflection(x, self.model.tires[i].law.preload, mid))
-            })
-            .sum()
+    /// Quasi-static mid-span deflection of every span (m, downward; `out[span]`) under the
+    /// running tires' static loads at their stations at time `t`: the reference of dynamic
+    /// amplification.
+    pub fn static_midspan_deflections(&self, t: f64, out: &mut [f64]) {
+        out.fill(0.0);
+        let spans = self.model.route.spans();
+        for (i, tire) in self.model.tires.iter().enumerate() {
+            if tire.surface != Surface::Running {
+                continue;
+            }
+            if let Some((k, x)) = self.model.route.locate(self.tire_station(i, t)) {
+                let sp = &spans[k];
+                out[k] += sp.static_vertical_deflection(x, tire.law.preload, 0.5 * sp.length());
+            }
+        }
     }
 
     /// Station of body `b`'s centre at time `t` (m). A bogie's offset from its car body is
@@ -518,6 +524,16 @@ impl TrainOnRoute {
         } else {
             s + along * cos_grade(&self.model.track, s)
         }
+    }
+
+    /// Curvature of the plan at body `b`'s station at time `t` (1/m) and its rate along the
+    /// station (1/m^2).
+    pub fn body_curvature(&self, b: usize, t: f64) -> (f64, f64) {
+        if self.geometry_time == t {
+            return self.body_frames[b];
+        }
+        let ps = self.model.track.plan.state(self.body_station(b, t));
+        (ps.curvature, ps.curvature_rate)
     }
 
     /// The rest pose of body `b` at time `t` (time only).
@@ -602,6 +618,7 @@ impl TrainOnRoute {
     /// once per accepted step (not from inside an implicit iteration).
     pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.update_geometry(t);
+        self.station_motion = None;
         for i in 0..self.model.tires.len() {
             let radial = self.contact(i, q, v).0.0.max(0.0);
             self.radial_forces[i] = radial;
@@ -1102,36 +1119,65 @@ impl TrainOnRoute {
         (raw, dot3(s, rv), heading, rv)
     }
 
-    /// Tire `i`'s response at `(q, v)` (`tire_response`) and the span under it, mode by
-    /// mode: the fast path of the force evaluation, at the time of the last
-    /// `update_geometry`.
+    /// Tire `i`'s response at `(q, v)` (`tire_response`) and the span under it: the fast path
+    /// of the force evaluation, at the time of the last `update_geometry`. The beam's motion
+    /// is summed over the modes once per contact station ([`TrainOnRoute::station_motion`])
+    /// and read at each tire's point of the section.
     fn contact(&mut self, i: usize, q: &[f64], v: &[f64]) -> (TireResponse, Option<(usize, f64)>) {
-        let ob = self.model.tires[i].body * BODY_DOF;
+        let located = self.model.route.locate(self.tire_geometry[i].1.station);
+        if let Some((span, x)) = located {
+            self.update_station_motion(span, x, q, v);
+        }
+        let tire = &self.model.tires[i];
+        let ob = tire.body * BODY_DOF;
         let (rot, g) = &self.tire_geometry[i];
         let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
-        let located = self.model.route.locate(g.station);
-        if let Some((span, x)) = located {
-            if self.shapes_at != Some((span, x)) {
-                self.shapes
-                    .evaluate(self.model.route.spans()[span].length(), x);
-                self.shapes_at = Some((span, x));
-            }
-            let o = self.model.n_vehicle + self.model.route.dof_offset(span);
-            let nd = self.model.route.spans()[span].n_dof();
-            let (bq, bc) = self.beam_motion(i, span, &q[o..o + nd]);
-            let (bv, _) = self.beam_motion(i, span, &v[o..o + nd]);
-            let (bq, bv) = (rot.apply(bq), rot.apply(bv));
+        if let (Some(_), Some((_, mq, mv))) = (located, &self.station_motion) {
+            // R = [G, -T B]: the beam part of R q is minus the surface point's motion.
+            let (dq, sq) = mq.at_point(tire.beam_y, tire.beam_h);
+            let (dv, _) = mv.at_point(tire.beam_y, tire.beam_h);
+            let (bq, bv) = (rot.apply(dq), rot.apply(dv));
             for d in 0..3 {
-                rq[d] += bq[d];
-                rv[d] += bv[d];
+                rq[d] -= bq[d];
+                rv[d] -= bv[d];
             }
-            cq = rot.apply(bc);
+            cq = rot.apply(sq);
         }
         (
             self.tire_response(i, g, rq, rv, cq, q[ob + 3], q[ob + 4]),
             located,
         )
+    }
+
+    /// The section motion (from `q` and `v`) of span `span` at local station `x`, kept in
+    /// `station_motion` for every tire at that station until the next force evaluation.
+    fn update_station_motion(&mut self, span: usize, x: f64, q: &[f64], v: &[f64]) {
+        if matches!(self.station_motion, Some((key, ..)) if key == (span, x)) {
+            return;
+        }
+        let sp = &self.model.route.spans()[span];
+        if self.shapes_at != Some((span, x)) {
+            self.shapes.evaluate(sp.length(), x);
+            self.shapes_at = Some((span, x));
+        }
+        let o = self.model.n_vehicle + self.model.route.dof_offset(span);
+        let r = o..o + sp.n_dof();
+        self.station_motion = Some((
+            (span, x),
+            sp.section_motion(&self.shapes, &q[r.clone()]),
+            sp.section_motion(&self.shapes, &v[r]),
+        ));
+    }
+
+    /// Add the load gathered at one contact station onto its span (`f` the whole system's
+    /// forces); the shapes are that station's.
+    fn flush_station_load(&self, station: (usize, f64), load: &PointLoad, f: &mut [f64]) {
+        debug_assert_eq!(self.shapes_at, Some(station));
+        let (span, _) = station;
+        let sp = &self.model.route.spans()[span];
+        let o = self.model.n_vehicle + self.model.route.dof_offset(span);
+        sp.add_point_load(&self.shapes, load, &mut f[o..o + sp.n_dof()]);
     }
 
     /// Visit the non-zero beam entries of tire `i`'s map on `span` (local column `k`): rows
@@ -1156,30 +1202,6 @@ impl TrainOnRoute {
             PointEntry::Slope(d, v) => visit(k, Entry::C(d, v)),
             PointEntry::Rotation(d, v) if d > 0 => visit(k, Entry::A(-n0[d] * v)),
             PointEntry::Rotation(..) | PointEntry::Twist(_) => {}
-        });
-    }
-
-    /// The beam surface's motion at tire `i` in section axes from the span's modal
-    /// coordinates `x` (`q` or `q'`): `-B x` (the beam part of `R x`) and `B_x x`.
-    fn beam_motion(&self, i: usize, span: usize, x: &[f64]) -> ([f64; 3], [f64; 3]) {
-        let (mut u, mut c) = ([0.0; 3], [0.0; 3]);
-        let sp = &self.model.route.spans()[span];
-        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
-            Entry::R(d, v) => u[d] += v * x[k],
-            Entry::C(d, v) => c[d] += v * x[k],
-            Entry::A(_) => {}
-        });
-        (u, c)
-    }
-
-    /// Generalized forces on span `span`'s coordinates (`f` its slice) of a force `fsec`
-    /// (section axes) and an aligning moment `moment` at tire `i`: the transpose of the map.
-    fn beam_load(&self, i: usize, span: usize, fsec: [f64; 3], moment: f64, f: &mut [f64]) {
-        let sp = &self.model.route.spans()[span];
-        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
-            Entry::R(d, v) => f[k] += v * fsec[d],
-            Entry::A(v) => f[k] += v * moment,
-            Entry::C(..) => {}
         });
     }
 }
@@ -1229,9 +1251,20 @@ impl SecondOrderSystem for TrainOnRoute {
         self.model
             .route
             .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
-        // Tires, mode by mode (the dense map of `build_map` serves the tangent; the two are
-        // the same sums, checked against each other by the finite-difference tangent test).
+        // Tires: the beam's motion summed once per contact station, and the loads of the
+        // station's tires gathered into one point load on the span (the dense map of
+        // `build_map` serves the tangent; the two are the same sums, checked against each
+        // other by the finite-difference tangent test).
+        self.station_motion = None;
+        let mut pending: Option<((usize, f64), PointLoad)> = None;
         for i in 0..self.model.tires.len() {
+            let key = self.model.route.locate(self.tire_geometry[i].1.station);
+            if let Some((station, load)) = pending
+                && Some(station) != key
+            {
+                self.flush_station_load(station, &load, f);
+                pending = None;
+            }
             let (response, located) = self.contact(i, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
             let tire = &self.model.tires[i];
@@ -1251,12 +1284,18 @@ impl SecondOrderSystem for TrainOnRoute {
             f[ob + 2] += moment * g.n[0];
             f[ob + 3] += moment * g.n[1];
             f[ob + 4] += moment * g.n[2];
-            if let Some((span, _)) = located {
-                let o = nv + self.model.route.dof_offset(span);
-                let nd = self.model.route.spans()[span].n_dof();
+            if let Some(station) = located {
+                // The reaction on the beam at the tire's point of the section, and the
+                // aligning moment about the normal on the section's rotations (n_x = 0).
                 let fsec = rot.apply_transpose(fvec);
-                self.beam_load(i, span, fsec, moment, &mut f[o..o + nd]);
+                let load = &mut pending.get_or_insert((station, PointLoad::default())).1;
+                load.add_force_at_point([-fsec[0], -fsec[1], -fsec[2]], tire.beam_y, tire.beam_h);
+                load.moment_vertical += tire.n0[1] * moment;
+                load.moment_lateral -= tire.n0[2] * moment;
             }
+        }
+        if let Some((station, load)) = pending {
+            self.flush_station_load(station, &load, f);
         }
     }
 
