@@ -15,5 +15,6 @@ pub use modes::ModeShapes;
 pub use route::Route;
 pub use section::{Section, SectionOptions};
 pub use span::{
-    Direction, ModeKind, NaturalMode, PointEntry, PointLoad, SectionMotion, Span, Spectrum, Theory,
+    Direction, ModeKind, ModeTerms, NaturalMode, PointEntry, PointLoad, SectionMotion, Span,
+    Spectrum, Theory,
 };

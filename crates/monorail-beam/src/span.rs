@@ -706,6 +706,31 @@ impl Span {
         }
     }
 
+    /// Visit every mode n of the span with its coordinates and its shape values at the station
+    /// where `shapes` were evaluated ([`ModeTerms`]): the one place that knows which
+    /// coordinate each shape multiplies. The point map, the section motion and the point load
+    /// are all built on it (this is inlined; no allocation, no division).
+    #[inline(always)]
+    pub fn for_each_mode(&self, shapes: &ModeShapes, mut visit: impl FnMut(&ModeTerms)) {
+        let timoshenko = self.theory == Theory::Timoshenko;
+        for n in 1..=self.n_modes {
+            let lateral = self.lateral_dof(n);
+            let vertical = self.vertical_dof(n);
+            let cn = shapes.cos[n - 1];
+            visit(&ModeTerms {
+                u: self.longitudinal_dof(n),
+                v: lateral,
+                w: vertical,
+                phi: self.torsion_dof(n),
+                rotations: timoshenko.then_some((lateral + 1, vertical + 1)),
+                sl: shapes.longitudinal[n - 1],
+                sn: shapes.sin[n - 1],
+                cn,
+                kc: self.wavenumbers[n - 1] * cn,
+            });
+        }
+    }
+
     /// Visit every entry of the map from this span's coordinates to the motion of a point of
     /// the section at the station where `shapes` were evaluated: the point lies `y` to the
     /// left of the beam's symmetry plane and `h` above the shear-centre axis. `visit(k, e)`
@@ -718,10 +743,9 @@ impl Span {
     /// Twist:         Phi_n k C_n
     /// ```
     ///
-    /// The one place that knows which coordinate each shape multiplies: the section motion,
-    /// the point load and the train's tire map are all built on it. Entries come mode by mode
-    /// in a fixed order; a caller matching on the kind (this is inlined) pays only for the
-    /// kinds it keeps. No allocation, no division.
+    /// Built on [`Span::for_each_mode`]; the train's dense tire map uses it. Entries come mode
+    /// by mode in a fixed order; a caller matching on the kind (this is inlined) pays only for
+    /// the kinds it keeps.
     #[inline(always)]
     pub fn for_each_point_entry(
         &self,
@@ -731,58 +755,58 @@ impl Span {
         mut visit: impl FnMut(usize, PointEntry),
     ) {
         use PointEntry::{Displacement, Rotation, Slope, Twist};
-        let timoshenko = self.theory == Theory::Timoshenko;
-        for n in 1..=self.n_modes {
-            let (sn, cn, sl) = (
-                shapes.sin[n - 1],
-                shapes.cos[n - 1],
-                shapes.longitudinal[n - 1],
-            );
-            let kc = self.wavenumbers[n - 1] * cn;
-            let (iu, iv, iw, ip) = (
-                self.longitudinal_dof(n),
-                self.lateral_dof(n),
-                self.vertical_dof(n),
-                self.torsion_dof(n),
-            );
-            visit(iu, Displacement(0, sl));
-            visit(iv, Displacement(1, sn));
-            visit(iv, Slope(1, kc));
-            visit(iw, Displacement(2, sn));
-            visit(iw, Slope(2, kc));
+        self.for_each_mode(shapes, |m| {
+            let (sn, kc) = (m.sn, m.kc);
+            visit(m.u, Displacement(0, m.sl));
+            visit(m.v, Displacement(1, sn));
+            visit(m.v, Slope(1, kc));
+            visit(m.w, Displacement(2, sn));
+            visit(m.w, Slope(2, kc));
             // The roll about the shear-centre axis moves the point by (0, -h, y) phi.
-            visit(ip, Displacement(1, -h * sn));
-            visit(ip, Displacement(2, y * sn));
-            visit(ip, Slope(1, -h * kc));
-            visit(ip, Slope(2, y * kc));
-            visit(ip, Rotation(0, sn));
-            visit(ip, Twist(kc));
-            if timoshenko {
-                visit(self.lateral_dof(n) + 1, Rotation(2, cn));
-                visit(self.vertical_dof(n) + 1, Rotation(1, -cn));
-            } else {
-                visit(iv, Rotation(2, kc));
-                visit(iw, Rotation(1, -kc));
+            visit(m.phi, Displacement(1, -h * sn));
+            visit(m.phi, Displacement(2, y * sn));
+            visit(m.phi, Slope(1, -h * kc));
+            visit(m.phi, Slope(2, y * kc));
+            visit(m.phi, Rotation(0, sn));
+            visit(m.phi, Twist(kc));
+            match m.rotations {
+                Some((theta, psi)) => {
+                    visit(theta, Rotation(2, m.cn));
+                    visit(psi, Rotation(1, -m.cn));
+                }
+                None => {
+                    visit(m.v, Rotation(2, kc));
+                    visit(m.w, Rotation(1, -kc));
+                }
             }
-        }
+        });
     }
 
     /// Section motion at the station where `shapes` were evaluated (for this span): the point
-    /// map of [`Span::for_each_point_entry`] on the shear-centre axis.
+    /// map of [`Span::for_each_point_entry`] on the shear-centre axis, summed mode by mode.
     #[inline]
     pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
         let mut m = SectionMotion::default();
-        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
-            PointEntry::Displacement(0, v) => m.u += v * q[k],
-            PointEntry::Displacement(1, v) => m.v += v * q[k],
-            PointEntry::Displacement(_, v) => m.w += v * q[k],
-            PointEntry::Slope(1, v) => m.v_slope += v * q[k],
-            PointEntry::Slope(_, v) => m.w_slope += v * q[k],
-            PointEntry::Rotation(0, v) => m.phi += v * q[k],
-            // Slope sense: psi = -theta_y.
-            PointEntry::Rotation(1, v) => m.w_rotation -= v * q[k],
-            PointEntry::Rotation(_, v) => m.v_rotation += v * q[k],
-            PointEntry::Twist(v) => m.phi_slope += v * q[k],
+        self.for_each_mode(shapes, |t| {
+            let (v, w, phi) = (q[t.v], q[t.w], q[t.phi]);
+            m.u += t.sl * q[t.u];
+            m.v += t.sn * v;
+            m.w += t.sn * w;
+            m.phi += t.sn * phi;
+            m.v_slope += t.kc * v;
+            m.w_slope += t.kc * w;
+            m.phi_slope += t.kc * phi;
+            // Slope sense: the rotation about y is -psi (Euler: -w').
+            match t.rotations {
+                Some((theta, psi)) => {
+                    m.v_rotation += t.cn * q[theta];
+                    m.w_rotation += t.cn * q[psi];
+                }
+                None => {
+                    m.v_rotation += t.kc * v;
+                    m.w_rotation += t.kc * w;
+                }
+            }
         });
         m
     }
@@ -795,16 +819,41 @@ impl Span {
     /// (minus the rotation about y) and `moment_lateral` on `theta`.
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
-        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
-            PointEntry::Displacement(0, v) => f[k] += load.fx * v,
-            PointEntry::Displacement(1, v) => f[k] += load.fy * v,
-            PointEntry::Displacement(_, v) => f[k] += load.fz * v,
-            PointEntry::Rotation(0, v) => f[k] += load.torque * v,
-            PointEntry::Rotation(1, v) => f[k] -= load.moment_vertical * v,
-            PointEntry::Rotation(_, v) => f[k] += load.moment_lateral * v,
-            PointEntry::Slope(..) | PointEntry::Twist(_) => {}
+        self.for_each_mode(shapes, |t| {
+            f[t.u] += load.fx * t.sl;
+            f[t.v] += load.fy * t.sn;
+            f[t.w] += load.fz * t.sn;
+            f[t.phi] += load.torque * t.sn;
+            match t.rotations {
+                Some((theta, psi)) => {
+                    f[theta] += load.moment_lateral * t.cn;
+                    f[psi] += load.moment_vertical * t.cn;
+                }
+                None => {
+                    f[t.v] += load.moment_lateral * t.kc;
+                    f[t.w] += load.moment_vertical * t.kc;
+                }
+            }
         });
     }
+}
+
+/// Mode n of a span at one station ([`Span::for_each_mode`]): the local indices of its
+/// coordinates and its shape values.
+#[derive(Debug, Clone, Copy)]
+pub struct ModeTerms {
+    /// `U_n`, `V_n`, `W_n`, `Phi_n`.
+    pub u: usize,
+    pub v: usize,
+    pub w: usize,
+    pub phi: usize,
+    /// Timoshenko: the section rotations `(Theta_n, Psi_n)`; Euler: none (the slopes).
+    pub rotations: Option<(usize, usize)>,
+    /// `sin((2n - 1) pi x / (2 L))`, `sin(n pi x / L)`, `cos(n pi x / L)`, `k_n cos(n pi x / L)`.
+    pub sl: f64,
+    pub sn: f64,
+    pub cn: f64,
+    pub kc: f64,
 }
 
 /// Undamped eigenpairs of a block (ascending, mass-normalised) and its modal damping matrix

@@ -19,6 +19,12 @@
 //!
 //! whose entries are all of order `W`, so the exponential (scaling and squaring) is accurate
 //! at every `W` from 1e-6 to 1e3.
+//!
+//! The modal state `(eta, eta')` and the modal force are kept between steps; after each force
+//! evaluation only the force is transformed (`p = Phi' g` from a system's coupling force,
+//! [`crate::SecondOrderSystem::coupling_rates`], or `p = Phi' M a + w^2 eta + 2 xi w eta'`
+//! from its acceleration), and the blocks are stored by dimension so the small products
+//! unroll.
 
 use nalgebra::{DMatrix, Matrix4, SymmetricEigen};
 
@@ -27,7 +33,6 @@ use crate::system::LinearBlock;
 
 /// Largest block dimension supported (the beam blocks have 1 to 3 coordinates).
 pub const MAX_BLOCK_DIM: usize = 3;
-
 /// One damped oscillator of a block: its stiffness and damping rates and the exact one-step
 /// coefficients, `eta_{n+1} = e[0] eta + e[1] eta' + e[2] p + e[3] dp` and
 /// `eta'_{n+1} = e[4] eta + e[5] eta' + e[6] p + e[7] dp`.
@@ -38,27 +43,85 @@ struct Oscillator {
     e: [f64; 8],
 }
 
-/// The propagator of one block.
+/// The propagator of one block of dimension `D`, with its modal state.
 #[derive(Debug, Clone)]
-struct BlockPropagator {
+struct Propagator<const D: usize> {
     offset: usize,
-    dim: usize,
-    /// `Phi` (row-major: coordinate, mode) and `Phi' M` (row-major: mode, coordinate).
-    phi: [f64; 9],
-    to_modal: [f64; 9],
-    modes: [Oscillator; MAX_BLOCK_DIM],
-    /// Modal force of the previous step.
-    p_prev: [f64; MAX_BLOCK_DIM],
-    /// The modal state `(eta, eta')` the block's `q`, `v` were last written from: kept, so a
-    /// step transforms only the acceleration.
-    eta: [f64; MAX_BLOCK_DIM],
-    eta_v: [f64; MAX_BLOCK_DIM],
+    /// `Phi[coordinate][mode]` and `(Phi' M)[mode][coordinate]`.
+    phi: [[f64; D]; D],
+    to_modal: [[f64; D]; D],
+    modes: [Oscillator; D],
+    /// Modal state and modal force at the current step, and the force of the step before.
+    eta: [f64; D],
+    eta_v: [f64; D],
+    p: [f64; D],
+    p_prev: [f64; D],
 }
 
-/// The exact propagators of every linear block of a system at one step length.
+impl<const D: usize> Propagator<D> {
+    #[inline(always)]
+    fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
+        for j in 0..D {
+            let (m, x, y, p) = (&self.modes[j], self.eta[j], self.eta_v[j], self.p[j]);
+            let dp = if extrapolate { p - self.p_prev[j] } else { 0.0 };
+            self.p_prev[j] = p;
+            let e = &m.e;
+            self.eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
+            self.eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+        }
+        let (q, v) = (
+            &mut q[self.offset..self.offset + D],
+            &mut v[self.offset..self.offset + D],
+        );
+        for k in 0..D {
+            let (mut x, mut y) = (0.0, 0.0);
+            for j in 0..D {
+                x += self.phi[k][j] * self.eta[j];
+                y += self.phi[k][j] * self.eta_v[j];
+            }
+            q[k] = x;
+            v[k] = y;
+        }
+    }
+
+    /// `p = Phi' g` from the coupling force `g` in `a`'s rows, which are then overwritten
+    /// with the acceleration `Phi (p - w^2 eta - 2 xi w eta')`.
+    #[inline(always)]
+    fn from_coupling(&mut self, a: &mut [f64]) {
+        let a = &mut a[self.offset..self.offset + D];
+        let mut modal = [0.0; D];
+        for j in 0..D {
+            let mut p = 0.0;
+            for k in 0..D {
+                p += self.phi[k][j] * a[k];
+            }
+            self.p[j] = p;
+            let m = &self.modes[j];
+            modal[j] = p - m.omega2 * self.eta[j] - m.two_xi_omega * self.eta_v[j];
+        }
+        for k in 0..D {
+            a[k] = (0..D).map(|j| self.phi[k][j] * modal[j]).sum();
+        }
+    }
+
+    /// `p = Phi' M a + w^2 eta + 2 xi w eta' (= Phi' g)` from the acceleration in `a`.
+    #[inline(always)]
+    fn from_acceleration(&mut self, a: &[f64]) {
+        let a = &a[self.offset..self.offset + D];
+        for j in 0..D {
+            let z: f64 = (0..D).map(|k| self.to_modal[j][k] * a[k]).sum();
+            let m = &self.modes[j];
+            self.p[j] = z + m.omega2 * self.eta[j] + m.two_xi_omega * self.eta_v[j];
+        }
+    }
+}
+
+/// The exact propagators of every linear block of a system at one step length, by dimension.
 #[derive(Debug, Clone)]
 pub struct ExactBlocks {
-    blocks: Vec<BlockPropagator>,
+    one: Vec<Propagator<1>>,
+    two: Vec<Propagator<2>>,
+    three: Vec<Propagator<3>>,
 }
 
 /// Exact one-step coefficients of `eta'' + 2 xi w eta' + w^2 eta = p_n + dp tau / h`.
@@ -102,17 +165,23 @@ fn oscillator(omega: f64, xi: f64, h: f64) -> Oscillator {
 }
 
 impl ExactBlocks {
-    /// Propagators of `blocks` for step `h`, starting from the coordinates `q` and velocities
-    /// `v` of the whole system. Refuses a block that is not symmetric positive definite, whose
-    /// damping is not modal, or that overlaps another or the system's coordinates.
+    /// Propagators of `blocks` for step `h`, starting from the whole system's state `(q, v)`
+    /// and its acceleration `a` there. Refuses a block that is not symmetric positive
+    /// definite, whose damping is not modal, or that overlaps another or the system's
+    /// coordinates.
     pub fn new(
         blocks: &[LinearBlock],
         h: f64,
         q: &[f64],
         v: &[f64],
+        a: &[f64],
     ) -> Result<Self, IntegrateError> {
         let n_dof = q.len();
-        let mut out = Vec::with_capacity(blocks.len());
+        let mut out = Self {
+            one: Vec::new(),
+            two: Vec::new(),
+            three: Vec::new(),
+        };
         let mut end = 0;
         for (i, b) in blocks.iter().enumerate() {
             let field = || format!("linear block {i} (coordinates {}..)", b.offset);
@@ -135,103 +204,127 @@ impl ExactBlocks {
                 ));
             }
             end = b.offset + d;
-            let m = DMatrix::from_row_slice(d, d, &b.mass);
-            let k = DMatrix::from_row_slice(d, d, &b.stiffness);
-            let c = DMatrix::from_row_slice(d, d, &b.damping);
-            let not_spd = || {
-                IntegrateError::invalid(
-                    &field(),
-                    "with a symmetric positive definite mass and stiffness",
-                    "a matrix that is not",
-                )
-            };
-            let l = m.clone().cholesky().ok_or_else(not_spd)?.l();
-            let l_inv = l.try_inverse().ok_or_else(not_spd)?;
-            let a = &l_inv * &k * l_inv.transpose();
-            let eig = SymmetricEigen::new((&a + a.transpose()) * 0.5);
-            // Mass-normalised eigenvectors Phi = L^-T V.
-            let phi = l_inv.transpose() * &eig.eigenvectors;
-            let damping = phi.transpose() * &c * &phi;
-            let scale = damping.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
-            let mut prop = BlockPropagator {
-                offset: b.offset,
-                dim: d,
-                phi: [0.0; 9],
-                to_modal: [0.0; 9],
-                modes: [Oscillator::default(); MAX_BLOCK_DIM],
-                p_prev: [0.0; MAX_BLOCK_DIM],
-                eta: [0.0; MAX_BLOCK_DIM],
-                eta_v: [0.0; MAX_BLOCK_DIM],
-            };
-            let to_modal = phi.transpose() * &m;
-            for j in 0..d {
-                let w2 = eig.eigenvalues[j];
-                if !(w2 > 0.0) {
-                    return Err(not_spd());
-                }
-                for r in 0..d {
-                    // Off-diagonal modal damping, relative to the largest entry: rounding of
-                    // a modal C built from the same eigenvectors stays near 1e-14.
-                    if r != j && damping[(r, j)].abs() > 1e-9 * scale {
-                        return Err(IntegrateError::invalid(
-                            &field(),
-                            "with modal damping (diagonal in the undamped eigenvectors) to be \
-                             advanced exactly",
-                            format!("an off-diagonal modal damping of {:.3e}", damping[(r, j)]),
-                        ));
-                    }
-                    prop.phi[r * d + j] = phi[(r, j)];
-                    prop.to_modal[j * d + r] = to_modal[(j, r)];
-                }
-                let omega = w2.sqrt();
-                prop.modes[j] = oscillator(omega, damping[(j, j)] / (2.0 * omega), h);
-                for r in 0..d {
-                    prop.eta[j] += to_modal[(j, r)] * q[b.offset + r];
-                    prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
-                }
+            match d {
+                1 => out.one.push(propagator(b, h, q, v, a, &field)?),
+                2 => out.two.push(propagator(b, h, q, v, a, &field)?),
+                _ => out.three.push(propagator(b, h, q, v, a, &field)?),
             }
-            out.push(prop);
         }
-        Ok(Self { blocks: out })
+        Ok(out)
     }
 
-    /// Whether coordinate ranges are covered: `(start, end)` of every block, in order.
-    pub fn ranges(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.blocks.iter().map(|b| (b.offset, b.offset + b.dim))
+    /// `(start, end)` of every block's coordinates, ascending.
+    pub fn ranges(&self) -> Vec<(usize, usize)> {
+        let mut r: Vec<(usize, usize)> = self
+            .one
+            .iter()
+            .map(|b| (b.offset, b.offset + 1))
+            .chain(self.two.iter().map(|b| (b.offset, b.offset + 2)))
+            .chain(self.three.iter().map(|b| (b.offset, b.offset + 3)))
+            .collect();
+        r.sort_unstable();
+        r
     }
 
-    /// Advance every block's `q`, `v` by one step from the state of its last force evaluation:
-    /// the modal state kept from the last step (or the start) and the acceleration
-    /// `a = M^-1 f` there. `extrapolate = false` holds the force constant (first step).
+    /// Advance every block's `q`, `v` by one step under the modal force of the last force
+    /// evaluation, linearly extrapolated from the one before (`extrapolate = false`: held
+    /// constant, the first step).
     #[inline]
-    pub fn step(&mut self, q: &mut [f64], v: &mut [f64], a: &[f64], extrapolate: bool) {
-        for b in &mut self.blocks {
-            let (o, d) = (b.offset, b.dim);
-            for j in 0..d {
-                let row = &b.to_modal[j * d..j * d + d];
-                let z: f64 = row.iter().zip(&a[o..o + d]).map(|(t, a)| t * a).sum();
-                let m = &b.modes[j];
-                let (x, y) = (b.eta[j], b.eta_v[j]);
-                // The modal force: p = Phi' M a + w^2 eta + 2 xi w eta' = Phi' g.
-                let p = z + m.omega2 * x + m.two_xi_omega * y;
-                let dp = if extrapolate { p - b.p_prev[j] } else { 0.0 };
-                b.p_prev[j] = p;
-                let e = &m.e;
-                b.eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
-                b.eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+    pub fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
+        self.one.iter_mut().for_each(|b| b.step(q, v, extrapolate));
+        self.two.iter_mut().for_each(|b| b.step(q, v, extrapolate));
+        self.three
+            .iter_mut()
+            .for_each(|b| b.step(q, v, extrapolate));
+    }
+
+    /// After a force evaluation by [`crate::SecondOrderSystem::coupling_rates`]: take the
+    /// modal force from the coupling force in the blocks' rows of `a` and overwrite those rows
+    /// with the blocks' acceleration.
+    #[inline]
+    pub fn from_coupling(&mut self, a: &mut [f64]) {
+        self.one.iter_mut().for_each(|b| b.from_coupling(a));
+        self.two.iter_mut().for_each(|b| b.from_coupling(a));
+        self.three.iter_mut().for_each(|b| b.from_coupling(a));
+    }
+
+    /// After a force evaluation by `force` and `solve_mass`: take the modal force from the
+    /// acceleration `a`.
+    #[inline]
+    pub fn from_acceleration(&mut self, a: &[f64]) {
+        self.one.iter_mut().for_each(|b| b.from_acceleration(a));
+        self.two.iter_mut().for_each(|b| b.from_acceleration(a));
+        self.three.iter_mut().for_each(|b| b.from_acceleration(a));
+    }
+}
+
+/// The propagator of block `b` (dimension `D`) at step `h`, its modal state from the system's
+/// `q`, `v` and its modal force from the acceleration `a`.
+fn propagator<const D: usize>(
+    b: &LinearBlock,
+    h: f64,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    field: &dyn Fn() -> String,
+) -> Result<Propagator<D>, IntegrateError> {
+    let m = DMatrix::from_row_slice(D, D, &b.mass);
+    let k = DMatrix::from_row_slice(D, D, &b.stiffness);
+    let c = DMatrix::from_row_slice(D, D, &b.damping);
+    let not_spd = || {
+        IntegrateError::invalid(
+            &field(),
+            "with a symmetric positive definite mass and stiffness",
+            "a matrix that is not",
+        )
+    };
+    let l = m.clone().cholesky().ok_or_else(not_spd)?.l();
+    let l_inv = l.try_inverse().ok_or_else(not_spd)?;
+    let sym = &l_inv * &k * l_inv.transpose();
+    let eig = SymmetricEigen::new((&sym + sym.transpose()) * 0.5);
+    // Mass-normalised eigenvectors Phi = L^-T V.
+    let phi = l_inv.transpose() * &eig.eigenvectors;
+    let damping = phi.transpose() * &c * &phi;
+    let scale = damping.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+    let to_modal = phi.transpose() * &m;
+    let mut prop = Propagator::<D> {
+        offset: b.offset,
+        phi: [[0.0; D]; D],
+        to_modal: [[0.0; D]; D],
+        modes: [Oscillator::default(); D],
+        eta: [0.0; D],
+        eta_v: [0.0; D],
+        p: [0.0; D],
+        p_prev: [0.0; D],
+    };
+    for j in 0..D {
+        let w2 = eig.eigenvalues[j];
+        if !(w2 > 0.0) {
+            return Err(not_spd());
+        }
+        for r in 0..D {
+            // Off-diagonal modal damping, relative to the largest entry: rounding of a modal C
+            // built from the same eigenvectors stays near 1e-14.
+            if r != j && damping[(r, j)].abs() > 1e-9 * scale {
+                return Err(IntegrateError::invalid(
+                    &field(),
+                    "with modal damping (diagonal in the undamped eigenvectors) to be advanced \
+                     exactly",
+                    format!("an off-diagonal modal damping of {:.3e}", damping[(r, j)]),
+                ));
             }
-            for k in 0..d {
-                let row = &b.phi[k * d..k * d + d];
-                let (mut x, mut y) = (0.0, 0.0);
-                for j in 0..d {
-                    x += row[j] * b.eta[j];
-                    y += row[j] * b.eta_v[j];
-                }
-                q[o + k] = x;
-                v[o + k] = y;
-            }
+            prop.phi[r][j] = phi[(r, j)];
+            prop.to_modal[j][r] = to_modal[(j, r)];
+        }
+        let omega = w2.sqrt();
+        prop.modes[j] = oscillator(omega, damping[(j, j)] / (2.0 * omega), h);
+        for r in 0..D {
+            prop.eta[j] += to_modal[(j, r)] * q[b.offset + r];
+            prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
         }
     }
+    prop.from_acceleration(a);
+    Ok(prop)
 }
 
 #[cfg(test)]
@@ -292,7 +385,7 @@ mod tests {
             damping: vec![1.0, 0.5, 0.5, 1.0],
             stiffness: vec![1.0, 0.0, 0.0, 4.0],
         };
-        let e = ExactBlocks::new(&[b], 1e-3, &[0.0; 2], &[0.0; 2])
+        let e = ExactBlocks::new(&[b], 1e-3, &[0.0; 2], &[0.0; 2], &[0.0; 2])
             .unwrap_err()
             .to_string();
         assert!(e.contains("modal damping"), "{e}");

@@ -73,6 +73,16 @@ pub trait SecondOrderSystem {
         Vec::new()
     }
 
+    /// The rates an explicit step that advances the linear blocks exactly needs, in one pass:
+    /// overwrite `out` with `M^{-1} f(t, q, q')` on the coordinates outside the blocks and with
+    /// the coupling force `g_b` (`f` without the blocks' own `-C_b q_b' - K_b q_b`, not divided
+    /// by the mass) on the blocks' coordinates, and return `true`. The default returns `false`
+    /// without writing: the integrator then calls `force` and `solve_mass` and recovers the
+    /// coupling from the acceleration. Called once per explicit step; it must not allocate.
+    fn coupling_rates(&mut self, _t: f64, _q: &[f64], _q_dot: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
+
     /// A human-readable name of coordinate `dof` for error messages.
     fn dof_name(&self, dof: usize) -> String {
         format!("dof {dof}")

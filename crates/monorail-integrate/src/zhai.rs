@@ -183,7 +183,7 @@ impl Zhai {
         let (exact, explicit_ranges) = if blocks.is_empty() {
             (None, vec![(0, n)])
         } else {
-            let exact = ExactBlocks::new(&blocks, dt, &state.q, &state.v)?;
+            let exact = ExactBlocks::new(&blocks, dt, &state.q, &state.v, &state.a)?;
             let mut ranges = Vec::new();
             let mut start = 0;
             for (a, b) in exact.ranges() {
@@ -240,13 +240,23 @@ impl Zhai {
             }
         }
         if let Some(exact) = &mut self.exact {
-            exact.step(&mut s.q, &mut s.v, &s.a, self.started);
+            exact.step(&mut s.q, &mut s.v, self.started);
         }
         std::mem::swap(&mut self.a_prev, &mut s.a);
         s.step += 1;
         s.t = s.t0 + s.step as f64 * h;
-        system.force(s.t, &s.q, &s.v, &mut s.a);
-        system.solve_mass(&mut s.a);
+        match &mut self.exact {
+            Some(exact) if system.coupling_rates(s.t, &s.q, &s.v, &mut s.a) => {
+                exact.from_coupling(&mut s.a);
+            }
+            exact => {
+                system.force(s.t, &s.q, &s.v, &mut s.a);
+                system.solve_mass(&mut s.a);
+                if let Some(exact) = exact {
+                    exact.from_acceleration(&s.a);
+                }
+            }
+        }
         self.started = true;
         check_finite(system, s).map_err(|e| match (e, self.step_limit) {
             (

@@ -36,6 +36,19 @@ impl MovingLoads {
         &self.route
     }
 
+    /// Add the generalized forces of every load on the route at time `t` into `f`.
+    fn add_loads(&mut self, t: f64, f: &mut [f64]) {
+        for load in &self.loads {
+            let s = load.initial_station + self.speed * t;
+            if let Some((i, x)) = self.route.locate(s) {
+                let span = &self.route.spans()[i];
+                let o = self.route.dof_offset(i);
+                self.shapes.evaluate(span.length(), x);
+                span.add_point_load(&self.shapes, &load.load, &mut f[o..o + span.n_dof()]);
+            }
+        }
+    }
+
     /// Station of load `j` at time `t`.
     pub fn load_station(&self, j: usize, t: f64) -> f64 {
         self.loads[j].initial_station + self.speed * t
@@ -49,15 +62,14 @@ impl SecondOrderSystem for MovingLoads {
 
     fn force(&mut self, t: f64, q: &[f64], q_dot: &[f64], f: &mut [f64]) {
         self.route.internal_force(q, q_dot, f);
-        for load in &self.loads {
-            let s = load.initial_station + self.speed * t;
-            if let Some((i, x)) = self.route.locate(s) {
-                let span = &self.route.spans()[i];
-                let o = self.route.dof_offset(i);
-                self.shapes.evaluate(span.length(), x);
-                span.add_point_load(&self.shapes, &load.load, &mut f[o..o + span.n_dof()]);
-            }
-        }
+        self.add_loads(t, f);
+    }
+
+    fn coupling_rates(&mut self, t: f64, _q: &[f64], _q_dot: &[f64], out: &mut [f64]) -> bool {
+        // Every coordinate is in a linear block: the loads are the coupling force.
+        out.fill(0.0);
+        self.add_loads(t, out);
+        true
     }
 
     fn solve_mass(&self, rhs: &mut [f64]) {

@@ -1204,14 +1204,10 @@ impl TrainOnRoute {
             PointEntry::Rotation(..) | PointEntry::Twist(_) => {}
         });
     }
-}
-
-impl SecondOrderSystem for TrainOnRoute {
-    fn n_dof(&self) -> usize {
-        self.model.n_vehicle + self.model.route.n_dof()
-    }
-
-    fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
+    /// Every force on the system at `(t, q, v)` into `f` (overwritten): the train's, the
+    /// tires' on both sides, and with `beam_internal` the spans' own `-K q - C q'` (without it
+    /// the spans' rows hold the coupling force alone).
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64], beam_internal: bool) {
         let nv = self.model.n_vehicle;
         f[..nv].fill(0.0);
         self.update_geometry(t);
@@ -1248,9 +1244,13 @@ impl SecondOrderSystem for TrainOnRoute {
                 f[ob + k] += fb[k];
             }
         }
-        self.model
-            .route
-            .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
+        if beam_internal {
+            self.model
+                .route
+                .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
+        } else {
+            f[nv..].fill(0.0);
+        }
         // Tires: the beam's motion summed once per contact station, and the loads of the
         // station's tires gathered into one point load on the span (the dense map of
         // `build_map` serves the tangent; the two are the same sums, checked against each
@@ -1297,6 +1297,24 @@ impl SecondOrderSystem for TrainOnRoute {
         if let Some((station, load)) = pending {
             self.flush_station_load(station, &load, f);
         }
+    }
+}
+
+impl SecondOrderSystem for TrainOnRoute {
+    fn n_dof(&self) -> usize {
+        self.model.n_vehicle + self.model.route.n_dof()
+    }
+
+    fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
+        self.forces(t, q, v, f, true);
+    }
+
+    fn coupling_rates(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        self.forces(t, q, v, out, false);
+        for (r, m) in out[..self.model.n_vehicle].iter_mut().zip(&self.model.mass) {
+            *r /= m;
+        }
+        true
     }
 
     fn solve_mass(&self, rhs: &mut [f64]) {
