@@ -712,22 +712,27 @@ impl Span {
     /// are all built on it (this is inlined; no allocation, no division).
     #[inline(always)]
     pub fn for_each_mode(&self, shapes: &ModeShapes, mut visit: impl FnMut(&ModeTerms)) {
-        let timoshenko = self.theory == Theory::Timoshenko;
         for n in 1..=self.n_modes {
-            let lateral = self.lateral_dof(n);
-            let vertical = self.vertical_dof(n);
-            let cn = shapes.cos[n - 1];
-            visit(&ModeTerms {
-                u: self.longitudinal_dof(n),
-                v: lateral,
-                w: vertical,
-                phi: self.torsion_dof(n),
-                rotations: timoshenko.then_some((lateral + 1, vertical + 1)),
-                sl: shapes.longitudinal[n - 1],
-                sn: shapes.sin[n - 1],
-                cn,
-                kc: self.wavenumbers[n - 1] * cn,
-            });
+            visit(&self.mode_terms(shapes, n));
+        }
+    }
+
+    /// Mode n (1-based) of [`Span::for_each_mode`].
+    #[inline(always)]
+    pub fn mode_terms(&self, shapes: &ModeShapes, n: usize) -> ModeTerms {
+        let lateral = self.lateral_dof(n);
+        let vertical = self.vertical_dof(n);
+        let cn = shapes.cos[n - 1];
+        ModeTerms {
+            u: self.longitudinal_dof(n),
+            v: lateral,
+            w: vertical,
+            phi: self.torsion_dof(n),
+            rotations: (self.theory == Theory::Timoshenko).then_some((lateral + 1, vertical + 1)),
+            sl: shapes.longitudinal[n - 1],
+            sn: shapes.sin[n - 1],
+            cn,
+            kc: self.wavenumbers[n - 1] * cn,
         }
     }
 
@@ -787,7 +792,9 @@ impl Span {
     #[inline]
     pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
         let mut m = SectionMotion::default();
-        self.for_each_mode(shapes, |t| {
+        // A plain loop over the modes (not a visitor) so that the sums stay in registers.
+        for n in 1..=self.n_modes {
+            let t = self.mode_terms(shapes, n);
             let (v, w, phi) = (q[t.v], q[t.w], q[t.phi]);
             m.u += t.sl * q[t.u];
             m.v += t.sn * v;
@@ -807,7 +814,7 @@ impl Span {
                     m.w_rotation += t.kc * w;
                 }
             }
-        });
+        }
         m
     }
 
@@ -819,7 +826,8 @@ impl Span {
     /// (minus the rotation about y) and `moment_lateral` on `theta`.
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
-        self.for_each_mode(shapes, |t| {
+        for n in 1..=self.n_modes {
+            let t = self.mode_terms(shapes, n);
             f[t.u] += load.fx * t.sl;
             f[t.v] += load.fy * t.sn;
             f[t.w] += load.fz * t.sn;
@@ -834,7 +842,7 @@ impl Span {
                     f[t.w] += load.moment_vertical * t.kc;
                 }
             }
-        });
+        }
     }
 }
 

@@ -13,8 +13,8 @@ pub mod kinematics;
 pub mod tire;
 
 pub use events::{ContactEvent, ContactMonitor};
-pub use kinematics::{BODY_DOF, PointJacobian, Rotation, cross, point_jacobian};
+pub use kinematics::{BODY_DOF, PointJacobian, Rotation, cross, point_jacobian, sin_cos};
 pub use tire::{
-    TireKind, TireParams, longitudinal_force, radial_force, radial_force_unclipped,
-    side_force_and_moment,
+    TireKind, TireParams, friction_limited, longitudinal_force, radial_force,
+    radial_force_unclipped, side_force_and_moment,
 };

@@ -27,6 +27,9 @@ pub struct TireParams {
     pub longitudinal_stiffness: f64,
     /// Radial preload P0 (N) at the reference state.
     pub preload: f64,
+    /// Friction coefficient mu (-): the creep forces (side and longitudinal together) never
+    /// exceed `mu` times the radial force ([`friction_limited`]).
+    pub friction: f64,
 }
 
 /// A tire parameter outside its range.
@@ -48,6 +51,7 @@ impl TireParams {
             ("aligning_stiffness", self.aligning_stiffness, false),
             ("longitudinal_stiffness", self.longitudinal_stiffness, false),
             ("preload", self.preload, false),
+            ("friction", self.friction, true),
         ];
         for (name, value, strict) in checks {
             let ok = value.is_finite() && if strict { value > 0.0 } else { value >= 0.0 };
@@ -101,6 +105,29 @@ pub fn side_force_and_moment(
     (-p.cornering_stiffness * alpha, p.aligning_stiffness * alpha)
 }
 
+/// The creep forces of a tire pressed on with radial force `radial` (N) under Coulomb's
+/// limit: the side force `side` and longitudinal creep `longitudinal` (N) of the linear laws
+/// together, and the aligning moment `moment` with them, scaled by `min(1, mu N / |F|)` where
+/// `|F|` is the magnitude of the creep force vector. The forces then vanish continuously as
+/// the tire unloads (no jump when contact is lost). Returns `(side, moment, longitudinal,
+/// scale)`.
+#[inline]
+pub fn friction_limited(
+    p: &TireParams,
+    radial: f64,
+    side: f64,
+    moment: f64,
+    longitudinal: f64,
+) -> (f64, f64, f64, f64) {
+    let demand = side.hypot(longitudinal);
+    let limit = p.friction * radial.max(0.0);
+    if demand <= limit {
+        return (side, moment, longitudinal, 1.0);
+    }
+    let scale = limit / demand;
+    (side * scale, moment * scale, longitudinal * scale, scale)
+}
+
 /// Longitudinal creep force (N) of a running tire whose contact point slips forward at
 /// `slip_velocity` (m/s) relative to pure rolling: `F_x = -K_x slip_velocity / speed`.
 #[inline]
@@ -111,6 +138,22 @@ pub fn longitudinal_force(p: &TireParams, speed: f64, slip_velocity: f64) -> f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn creep_is_friction_limited_and_vanishes_with_the_radial_force() {
+        // Coulomb's limit by hand: mu N = 0.7 * 1000 = 700 N against a demand of
+        // |(-600, 800)| = 1000 N scales every creep term by 0.7.
+        let p = running();
+        let (s, m, x, k) = friction_limited(&p, 1000.0, -600.0, 50.0, 800.0);
+        assert!((k - 0.7).abs() < 1e-15);
+        assert!((s + 420.0).abs() < 1e-9 && (x - 560.0).abs() < 1e-9 && (m - 35.0).abs() < 1e-9);
+        assert_eq!(
+            friction_limited(&p, 2000.0, -600.0, 50.0, 800.0),
+            (-600.0, 50.0, 800.0, 1.0)
+        );
+        let (s, m, x, _) = friction_limited(&p, 0.0, -600.0, 50.0, 800.0);
+        assert_eq!((s, m, x), (0.0, 0.0, 0.0));
+    }
     use crate::kinematics::{add_point_force, point_jacobian, point_motion};
 
     fn running() -> TireParams {
@@ -121,6 +164,7 @@ mod tests {
             aligning_stiffness: 5e3,
             longitudinal_stiffness: 300e3,
             preload: 40e3,
+            friction: 0.7,
         }
     }
 

@@ -61,6 +61,18 @@ pub(crate) fn check_finite<S: SecondOrderSystem + ?Sized>(
     s: &State,
 ) -> Result<(), IntegrateError> {
     let bound = system.state_bound();
+    // One branch-free pass (NaN fails every comparison); the scan below only names the
+    // culprit.
+    let ok =
+        s.q.iter()
+            .zip(&s.v)
+            .zip(&s.a)
+            .fold(true, |ok, ((q, v), a)| {
+                ok & (q.abs() <= bound) & (v.abs() <= bound) & a.is_finite()
+            });
+    if ok {
+        return Ok(());
+    }
     for i in 0..s.q.len() {
         let (q, v, a) = (s.q[i], s.v[i], s.a[i]);
         let reason = if !(q.is_finite() && v.is_finite() && a.is_finite()) {

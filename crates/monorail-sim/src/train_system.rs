@@ -30,7 +30,8 @@ use std::sync::Arc;
 use monorail_beam::{ModeShapes, PointEntry, PointLoad, Route, SectionMotion};
 use monorail_contact::{
     BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
-    longitudinal_force, point_jacobian, radial_force_unclipped, side_force_and_moment,
+    friction_limited, longitudinal_force, point_jacobian, radial_force_unclipped,
+    side_force_and_moment, sin_cos,
 };
 use monorail_integrate::{
     LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
@@ -132,6 +133,8 @@ struct TireData {
     /// Contact point relative to the beam's shear-centre axis: lateral offset and height (m).
     beam_y: f64,
     beam_h: f64,
+    /// `G0' n0 F0`: the static load's generalized force on the bogie on level track.
+    static_load: [f64; BODY_DOF],
     /// The tire's laws ([`monorail_contact::tire`]) with the static radial force as the
     /// reference `P0` (running tires: their share of the weight; side wheels: the preload)
     /// and no longitudinal creep for the side wheels.
@@ -289,13 +292,8 @@ fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// `G q` for the 5 coordinates of one body starting at `q[o]`.
 #[inline]
 fn motion(g: &PointJacobian, q: &[f64], o: usize) -> [f64; 3] {
-    let mut u = [0.0; 3];
-    for d in 0..3 {
-        for k in 0..BODY_DOF {
-            u[d] += g[d][k] * q[o + k];
-        }
-    }
-    u
+    let x: &[f64; BODY_DOF] = q[o..o + BODY_DOF].try_into().expect("five coordinates");
+    g.map(|row| row[0] * x[0] + row[1] * x[1] + row[2] * x[2] + row[3] * x[3] + row[4] * x[4])
 }
 
 impl TrainModel {
@@ -346,9 +344,11 @@ impl TrainModel {
                 let body = &bodies[t.body];
                 let n = t.normal;
                 let contact_height = t.offset[2] + body.cg_height;
+                let g = point_jacobian(t.offset);
                 TireData {
                     body: t.body,
-                    g: point_jacobian(t.offset),
+                    g,
+                    static_load: std::array::from_fn(|k| (0..3).map(|d| g[d][k] * n[d] * f0).sum()),
                     n0: n,
                     // s = n x e_x
                     s0: [0.0, n[2], -n[1]],
@@ -544,9 +544,9 @@ impl TrainOnRoute {
         let (grade, pitch, pitch_rate) = grade_angle(&self.model.track, s);
         let (gamma, phi) = (pitch, ps.cant);
         let h = self.model.train.bodies()[b].cg_height;
-        let rot = Rot::new(0.0, -gamma, phi);
-        let (sg, cg) = gamma.sin_cos();
-        let (sp, cp) = phi.sin_cos();
+        let (sg, cg) = sin_cos(gamma);
+        let (sp, cp) = sin_cos(phi);
+        let rot = Rot::from_sin_cos([(0.0, 1.0), (-sg, cg), (sp, cp)]);
         let (dg, dp) = (vel * pitch_rate, vel * ps.cant_rate);
         // The centre of gravity at R0 (0, 0, H) from the running surface under the station:
         // (-H sin g cos p, -H sin p, H cos g cos p), z above the elevation.
@@ -813,9 +813,10 @@ impl TrainOnRoute {
         let ps = track.plan.state(s);
         let (grade, pitch, pitch_rate) = grade_angle(track, s);
         let rel = track.plan.relative_motion(body.station, s);
+        let trig = [sin_cos(rel.heading), sin_cos(-pitch), sin_cos(ps.cant)];
         StationGeometry {
-            rot: Rot::new(rel.heading, -pitch, ps.cant),
-            trig: [rel.heading.sin_cos(), (-pitch).sin_cos(), ps.cant.sin_cos()],
+            rot: Rot::from_sin_cos(trig),
+            trig,
             rel,
             cant_rate: ps.cant_rate,
             elevation: track.profile.elevation(s),
@@ -840,7 +841,7 @@ impl TrainOnRoute {
         let rot = g.rot;
         let n = rot.apply(tire.n0);
         let side = rot.apply(tire.s0);
-        let tangent = rot.apply([1.0, 0.0, 0.0]);
+        let tangent = [rot.m[0][0], rot.m[1][0], rot.m[2][0]];
         // Rest surface point: (chord, offset, elevation) + T (0, eta, zeta); the tire's point
         // from the bogie's rest pose.
         let p = [0.0, tire.rest[1], tire.rest[2]];
@@ -919,7 +920,7 @@ impl TrainOnRoute {
         let mut tires = std::mem::take(&mut self.tire_geometry);
         let mut last: Option<(usize, f64, StationGeometry, f64)> = None;
         for (i, slot) in tires.iter_mut().enumerate() {
-            let tire = self.model.tires[i];
+            let tire = &self.model.tires[i];
             let bogie = &self.body_rest[tire.body];
             let (g, station) = match last {
                 Some((b, x, g, st)) if b == tire.body && x == tire.rest[0] => (g, st),
@@ -1018,6 +1019,17 @@ impl TrainOnRoute {
 
     /// The force vector and aligning moment of tire `i` from its response (`tire_response`).
     fn tire_force_from(&mut self, i: usize, response: TireResponse) -> ([f64; 3], f64) {
+        let (fvec, moment, _) = self.tire_force_and_creep_scale(i, response);
+        (fvec, moment)
+    }
+
+    /// [`TrainOnRoute::tire_force_from`] and the factor the friction limit puts on the creep
+    /// forces (1 below the limit).
+    fn tire_force_and_creep_scale(
+        &mut self,
+        i: usize,
+        response: TireResponse,
+    ) -> ([f64; 3], f64, f64) {
         let (raw, side_slip, heading, rv) = response;
         let tire = &self.model.tires[i];
         let radial = raw.max(0.0);
@@ -1028,16 +1040,20 @@ impl TrainOnRoute {
         // the contact point's velocity along the surface tangent relative to the surface point
         // at its moving station (`R q' + delta'`: on a grade the bogie's climb at `v G` is the
         // track's, not a slip).
-        let (side_force, moment, fx) = if radial > 0.0 {
+        // The creep forces are friction-limited, so they vanish continuously as the tire
+        // unloads.
+        let (side_force, moment, fx, scale) = if radial > 0.0 {
             let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
             let (side, moment) = side_force_and_moment(&tire.law, vel, side_slip, heading);
             let creep = longitudinal_force(&tire.law, vel, dot3(g.t, slip));
-            (side, moment, creep + g.traction)
+            let (side, moment, creep, scale) =
+                friction_limited(&tire.law, radial, side, moment, creep);
+            (side, moment, creep + g.traction, scale)
         } else {
-            (0.0, 0.0, 0.0)
+            (0.0, 0.0, 0.0, 0.0)
         };
         let fvec = [0, 1, 2].map(|d| radial * g.n[d] + side_force * g.s[d] + fx * g.t[d]);
-        (fvec, moment)
+        (fvec, moment, scale)
     }
 
     /// Force of every tire on its bogie (N, in the bogie's frame: x along the tangent at the
@@ -1273,13 +1289,9 @@ impl TrainOnRoute {
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the
             // suspension preloads) and the moment about n.
-            let f0 = tire.law.preload;
             for k in 0..BODY_DOF {
-                let mut x = 0.0;
-                for d in 0..3 {
-                    x += g.g[d][k] * fvec[d] - tire.g[d][k] * tire.n0[d] * f0;
-                }
-                f[ob + k] += x;
+                let x = g.g[0][k] * fvec[0] + g.g[1][k] * fvec[1] + g.g[2][k] * fvec[2];
+                f[ob + k] += x - tire.static_load[k];
             }
             f[ob + 2] += moment * g.n[0];
             f[ob + 3] += moment * g.n[1];
@@ -1502,10 +1514,14 @@ impl TangentSystem for TrainOnRoute {
         for i in 0..self.model.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
-            let (raw, ..) = self.tire_state(i);
-            if raw <= 0.0 {
+            let response = self.tire_state(i);
+            if response.0 <= 0.0 {
                 continue; // separated: no force, no tangent
             }
+            // Under the friction limit the creep terms are scaled; the limit's own dependence
+            // on the radial force and the slip direction is left out (a modified-Newton
+            // Jacobian: it only has to contract, the residual is exact).
+            let (_, _, creep) = self.tire_force_and_creep_scale(i, response);
             let tire = self.model.tires[i];
             // A partitioned Jacobian keeps no tire entry on the beam's coordinates: the
             // bogie's columns only.
@@ -1549,11 +1565,12 @@ impl TangentSystem for TrainOnRoute {
                     let mut x =
                         (ck * tire.law.radial_stiffness + cc * tire.law.radial_damping) * rn * rn_c
                             - ck * tire.law.radial_damping * vel * rn * cn_c;
-                    x += -ck * tire.law.cornering_stiffness * rs * hs_c
+                    let mut creep_part = -ck * tire.law.cornering_stiffness * rs * hs_c
                         + cc * tire.law.cornering_stiffness / vel * rs * rs_c;
-                    x += ck * tire.law.aligning_stiffness * ar * hs_c
+                    creep_part += ck * tire.law.aligning_stiffness * ar * hs_c
                         - cc * tire.law.aligning_stiffness / vel * ar * rs_c;
-                    x += cc * tire.law.longitudinal_stiffness / vel * rx * rx_c;
+                    creep_part += cc * tire.law.longitudinal_stiffness / vel * rx * rx_c;
+                    x += creep * creep_part;
                     self.dense[r * len + c] = x;
                 }
             }

@@ -109,6 +109,7 @@ pub struct TireData {
     pub aligning_stiffness: f64,
     pub longitudinal_stiffness: f64,
     pub preload: f64,
+    pub friction: f64,
 }
 
 impl From<TireData> for TireParams {
@@ -120,6 +121,7 @@ impl From<TireData> for TireParams {
             aligning_stiffness: t.aligning_stiffness,
             longitudinal_stiffness: t.longitudinal_stiffness,
             preload: t.preload,
+            friction: t.friction,
         }
     }
 }
