@@ -40,7 +40,7 @@ def in_process(s: monorail.Scenario, repeat: int) -> tuple[list[float], float, i
         times.append(time.perf_counter() - t0)
     assert result is not None
     simulated = float(result.t[-1] - result.t[0])
-    dt = float(s.to_dict()["solver"]["dt"])
+    dt = s.step
     return times, simulated, round(simulated / dt)
 
 

@@ -57,7 +57,10 @@ def run(args: tuple[str, float, float | None]) -> dict[str, object]:
         "integrator": integrator,
         "dt": dt,
         "wall": wall,
-        "cars": {c: {k: float(v) for k, v in ix.items() if isinstance(v, float)} for c, ix in cars.items()},
+        "cars": {
+            c: {k: float(v) for k, v in ix.items() if isinstance(v, float)}
+            for c, ix in cars.items()
+        },
         "midspan": midspan,
     }
 

@@ -6,6 +6,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+DEFAULT_STEP: float
+
 __version__: str
 
 class SimulationError(RuntimeError):

@@ -39,7 +39,7 @@ class Scenario:
         """Return the default scenario.
 
         The six-car Chongqing train at 40 km/h, AW0, over ten 22 m Timoshenko spans, Zhai's
-        method at dt = 1e-4 s.
+        method at its default step (1 ms).
         """
         return cls(json.loads(_native.scenario_default()))
 
@@ -77,6 +77,12 @@ class Scenario:
                 raise ValueError(f"{name}: must be one of {sorted(data)}, got {name!r}")
             data[name].update(fields)
         return Scenario(data)
+
+    @property
+    def step(self) -> float:
+        """The run's time step (s): ``solver.dt``, or the default step when it is not set."""
+        dt = self.to_dict()["solver"].get("dt")
+        return float(_native.DEFAULT_STEP if dt is None else dt)
 
     def alignment(self) -> Alignment:
         """Return the alignment (plan and profile) this scenario describes.

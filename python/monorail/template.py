@@ -83,7 +83,7 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
     },
     "solver": {
         "integrator": '"zhai" (explicit), "newmark" or "generalized_alpha" (implicit)',
-        "dt": "fixed step, s, (0, 0.01]; Zhai: below its stability limit",
+        "dt": "fixed step, s, (0, 0.01] (default: 1e-3 for every integrator)",
         "output_rate": "recorded samples per second, Hz, (0, 1/dt]",
         "gravity": "m/s^2, [0, 20]",
         "t_end": "end time, s (default: the train has run route.exit past the last span)",

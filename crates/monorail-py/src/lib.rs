@@ -726,6 +726,10 @@ impl PyAlignment {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
     m.add_class::<PySpan>()?;
+    m.add(
+        "DEFAULT_STEP",
+        monorail_sim::scenario::SolverSection::DEFAULT_STEP,
+    )?;
     m.add_function(wrap_pyfunction!(moving_force, m)?)?;
     m.add_function(wrap_pyfunction!(moving_sprung_mass, m)?)?;
     m.add_function(wrap_pyfunction!(zhai_critical_omega_h, m)?)?;

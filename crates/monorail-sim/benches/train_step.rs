@@ -39,7 +39,7 @@ fn loaded_system(method: &str) -> (TrainOnRoute, Vec<f64>, Vec<f64>) {
 fn bench(c: &mut Criterion) {
     for method in ["zhai", "newmark"] {
         let (mut sys, q, v) = loaded_system(method);
-        let dt = Scenario::default().solver.dt;
+        let dt = Scenario::default().solver.step();
         let m = Method::from_name(method).unwrap();
         // Each timed step starts from the same state: a fresh integrator, one untimed step
         // (the implicit one factorises there), then the timed, steady-state step.

@@ -152,8 +152,9 @@ impl Default for RouteSection {
 pub struct SolverSection {
     /// `"zhai"`, `"newmark"` or `"generalized_alpha"`.
     pub integrator: String,
-    /// Fixed time step (s), > 0.
-    pub dt: f64,
+    /// Fixed time step (s), in (0, 0.01]; `None`: [`SolverSection::DEFAULT_STEP`], chosen by
+    /// the step-size study of `docs/performance.md`.
+    pub dt: Option<f64>,
     /// Recorded samples per second (Hz), in (0, 1/dt].
     pub output_rate: f64,
     /// Gravitational acceleration (m/s^2), in [0, 20].
@@ -166,11 +167,25 @@ impl Default for SolverSection {
     fn default() -> Self {
         Self {
             integrator: "zhai".into(),
-            dt: 1e-4,
+            dt: None,
             output_rate: 1000.0,
             gravity: 9.81,
             t_end: None,
         }
+    }
+}
+
+impl SolverSection {
+    /// The default step (s) of every integrator. With the beam's modal blocks advanced exactly
+    /// (explicit) or implicitly, no mode above the indices' band limits it: at 1 ms every car
+    /// index is within 0.1 % of its dt -> 0 value for both integrators and the beam's mid-span
+    /// acceleration within 2 % in the band that deck-acceleration checks use, and the record
+    /// keeps its 1 kHz rate.
+    pub const DEFAULT_STEP: f64 = 1e-3;
+
+    /// The step of the run (s): `dt`, or the default.
+    pub fn step(&self) -> f64 {
+        self.dt.unwrap_or(Self::DEFAULT_STEP)
     }
 }
 
@@ -530,18 +545,19 @@ impl Scenario {
                 format!("{:?}", s.integrator),
             )
         })?;
+        let dt = s.step();
         check(
-            s.dt.is_finite() && s.dt > 0.0 && s.dt <= 0.01,
+            dt.is_finite() && dt > 0.0 && dt <= 0.01,
             "solver.dt",
             "> 0 and <= 0.01 (s)",
-            s.dt,
+            dt,
         )?;
         check(
             s.output_rate.is_finite()
                 && s.output_rate > 0.0
-                && s.output_rate <= 1.0 / s.dt * (1.0 + 1e-9),
+                && s.output_rate <= 1.0 / dt * (1.0 + 1e-9),
             "solver.output_rate",
-            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / s.dt),
+            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / dt),
             s.output_rate,
         )?;
         check(
@@ -855,7 +871,7 @@ impl Scenario {
         let span = Span::new(length, section, theory, self.route.n_modes)?;
         let route = Route::new(vec![span; self.route.n_spans], self.route.approach)?;
         let speed = self.train.speed_kmh / 3.6;
-        let dt = self.solver.dt;
+        let dt = self.solver.step();
         let record_every = ((1.0 / (self.solver.output_rate * dt)).round() as usize).max(1);
         let train_length: f64 = train.cars().iter().map(|c| c.length).sum();
         let t_end = self

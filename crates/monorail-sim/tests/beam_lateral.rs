@@ -89,7 +89,7 @@ fn lateral_deflection_and_torsion_match_static_beam_theory_under_the_measured_ti
     ];
     s.irregularity.enabled = false;
     s.solver.integrator = "newmark".into();
-    s.solver.dt = DT;
+    s.solver.dt = Some(DT);
     s.solver.output_rate = 1.0 / DT;
     s.solver.t_end = Some(15.0);
     let rec = simulate(&s).unwrap();
