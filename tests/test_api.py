@@ -30,6 +30,7 @@ from monorail.beam import (
     moving_sprung_mass,
     zhai_critical_omega_h,
 )
+from monorail.verification import fryba_midspan_deflection
 
 REPO = Path(__file__).resolve().parents[1]
 NAN = float("nan")
@@ -467,14 +468,20 @@ def test_zhai_critical_omega_h_bad_damping_ratio_raises_value_error(damping_rati
 # --- explicit stability limit --------------------------------------------------------------
 
 
-@pytest.mark.parametrize("direction", ["vertical", "lateral"])
-def test_moving_force_dt_above_zhai_limit_raises_value_error_about_stability(span, direction):
-    dt = 2.0 * zhai_dt_limit(span)
-    with pytest.raises(ValueError) as err:
-        moving_force(span, FORCE, SPEED, dt, direction=direction)
-    msg = str(err.value)
-    assert msg.startswith("dt:")
-    assert "stability limit" in msg
+def test_moving_force_with_zhai_is_not_limited_by_the_beam_modes(euler_span, section):
+    # Zhai's method advances the beam's modal blocks exactly under the linearly extrapolated
+    # force, so steps of ten and five times the beam's explicit limit are stable. Reference:
+    # Fryba's closed-form modal series at the same instants. What error is left (the
+    # extrapolation of the modal force, the constant-force first step) is second order: halving
+    # the step must cut the peak's error by at least 3 (4 in the limit; the peak moves between
+    # samples) and the larger step's error stays below 1 %.
+    errors = []
+    for factor in (10.0, 5.0):
+        res = moving_force(euler_span, FORCE, SPEED, factor * zhai_dt_limit(euler_span))
+        ref = fryba_midspan_deflection(res.t, section, LENGTH, FORCE, SPEED, 4)
+        errors.append(abs(np.max(res.midspan_deflection) / np.max(ref) - 1))
+    assert errors[0] < 1e-2, errors
+    assert errors[1] < errors[0] / 3, errors
 
 
 @pytest.mark.parametrize("integrator", ["newmark", "generalized_alpha"])
@@ -487,7 +494,8 @@ def test_moving_force_dt_above_zhai_limit_runs_with_implicit_integrator(span, in
 
 
 def test_moving_sprung_mass_dt_above_zhai_limit_raises_value_error_and_runs_implicitly(span):
-    dt = 2.0 * zhai_dt_limit(span)
+    # The mass on its spring stays explicit: its limit is below 2 / sqrt(k / m).
+    dt = 1.5 * 2.0 / math.sqrt(STIFFNESS / MASS)
     with pytest.raises(ValueError) as err:
         moving_sprung_mass(span, MASS, STIFFNESS, SPEED, dt)
     assert str(err.value).startswith("dt:")

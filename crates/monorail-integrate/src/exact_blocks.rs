@@ -26,6 +26,9 @@
 //! from its acceleration), and the blocks are stored by dimension so the small products
 //! unroll.
 
+// The small products index several arrays at once, as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, Matrix4, SymmetricEigen};
 
 use crate::error::IntegrateError;
@@ -87,7 +90,7 @@ impl<const D: usize> Propagator<D> {
     /// `p = Phi' g` from the coupling force `g` in `a`'s rows, which are then overwritten
     /// with the acceleration `Phi (p - w^2 eta - 2 xi w eta')`.
     #[inline(always)]
-    fn from_coupling(&mut self, a: &mut [f64]) {
+    fn take_coupling(&mut self, a: &mut [f64]) {
         let a = &mut a[self.offset..self.offset + D];
         let mut modal = [0.0; D];
         for j in 0..D {
@@ -106,7 +109,7 @@ impl<const D: usize> Propagator<D> {
 
     /// `p = Phi' M a + w^2 eta + 2 xi w eta' (= Phi' g)` from the acceleration in `a`.
     #[inline(always)]
-    fn from_acceleration(&mut self, a: &[f64]) {
+    fn take_acceleration(&mut self, a: &[f64]) {
         let a = &a[self.offset..self.offset + D];
         for j in 0..D {
             let z: f64 = (0..D).map(|k| self.to_modal[j][k] * a[k]).sum();
@@ -242,19 +245,19 @@ impl ExactBlocks {
     /// modal force from the coupling force in the blocks' rows of `a` and overwrite those rows
     /// with the blocks' acceleration.
     #[inline]
-    pub fn from_coupling(&mut self, a: &mut [f64]) {
-        self.one.iter_mut().for_each(|b| b.from_coupling(a));
-        self.two.iter_mut().for_each(|b| b.from_coupling(a));
-        self.three.iter_mut().for_each(|b| b.from_coupling(a));
+    pub fn take_coupling(&mut self, a: &mut [f64]) {
+        self.one.iter_mut().for_each(|b| b.take_coupling(a));
+        self.two.iter_mut().for_each(|b| b.take_coupling(a));
+        self.three.iter_mut().for_each(|b| b.take_coupling(a));
     }
 
     /// After a force evaluation by `force` and `solve_mass`: take the modal force from the
     /// acceleration `a`.
     #[inline]
-    pub fn from_acceleration(&mut self, a: &[f64]) {
-        self.one.iter_mut().for_each(|b| b.from_acceleration(a));
-        self.two.iter_mut().for_each(|b| b.from_acceleration(a));
-        self.three.iter_mut().for_each(|b| b.from_acceleration(a));
+    pub fn take_acceleration(&mut self, a: &[f64]) {
+        self.one.iter_mut().for_each(|b| b.take_acceleration(a));
+        self.two.iter_mut().for_each(|b| b.take_acceleration(a));
+        self.three.iter_mut().for_each(|b| b.take_acceleration(a));
     }
 }
 
@@ -323,7 +326,7 @@ fn propagator<const D: usize>(
             prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
         }
     }
-    prop.from_acceleration(a);
+    prop.take_acceleration(a);
     Ok(prop)
 }
 

@@ -247,13 +247,13 @@ impl Zhai {
         s.t = s.t0 + s.step as f64 * h;
         match &mut self.exact {
             Some(exact) if system.coupling_rates(s.t, &s.q, &s.v, &mut s.a) => {
-                exact.from_coupling(&mut s.a);
+                exact.take_coupling(&mut s.a);
             }
             exact => {
                 system.force(s.t, &s.q, &s.v, &mut s.a);
                 system.solve_mass(&mut s.a);
                 if let Some(exact) = exact {
-                    exact.from_acceleration(&s.a);
+                    exact.take_acceleration(&s.a);
                 }
             }
         }
