@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -20,6 +21,37 @@ if TYPE_CHECKING:
 __all__ = ["ContactEvent", "Result"]
 
 FloatArray = npt.NDArray[np.float64]
+
+# Mid-span channels: name, unit, long name.
+_MIDSPAN = (
+    ("deflection", "m", "mid-span deflection, positive downward"),
+    ("acceleration", "m/s^2", "mid-span acceleration, positive downward"),
+    ("static_deflection", "m", "quasi-static mid-span deflection"),
+    ("lateral_deflection", "m", "mid-span lateral deflection of the shear centre, positive left"),
+    ("torsion", "rad", "mid-span roll about the beam axis, positive up on the left"),
+)
+# Optional per-body channels: variable, channel suffix, unit, long name.
+_DISPLACEMENT = (
+    ("body_lateral_displacement", "displacement.lateral", "m", "lateral, from the rest pose"),
+    ("body_bounce_displacement", "displacement.bounce", "m", "bounce, from the rest pose"),
+    ("body_pitch", "displacement.pitch", "rad", "pitch, from the rest pose"),
+    ("body_yaw", "displacement.yaw", "rad", "yaw, from the rest pose"),
+)
+_ROLL = (
+    ("body_roll", "roll.relative", "rad", "roll from the rest pose (the cant), positive left up"),
+    ("body_roll_total", "roll.total", "rad", "roll in total, cant included, positive left up"),
+)
+
+
+def _netcdf_engine() -> str:
+    """Return the installed NetCDF-4 engine of xarray (h5netcdf preferred)."""
+    import importlib.util
+
+    for engine, module in (("h5netcdf", "h5netcdf"), ("netcdf4", "netCDF4")):
+        if importlib.util.find_spec(module) is not None:
+            return engine
+    raise ImportError("to_netcdf: needs h5netcdf (pip install h5netcdf) or netCDF4")
+
 
 # Tire kinds in channel names, and the index keys they report under.
 _KINDS = {"running": "running_tire", "guide": "guide_wheel", "stabilizing": "stabilizing_wheel"}
@@ -57,10 +89,15 @@ class Result:
         Static radial force of every tire (N), by tire name (``"MCF.bogie1.running.front_left"``).
     car_offsets : dict of str to float
         Station of each car body's centre relative to the train's front (m, <= 0).
+    tire_offsets : dict of str to (float, float)
+        Per tire: its bogie's centre ahead of its car body's centre and the tire ahead of its
+        bogie's centre, measured along the car (m).
     speed : float
         Running speed (m/s).
     scenario : Scenario or None
         The scenario that produced the result.
+    created : str
+        When the result was made (UTC, ISO 8601), for its provenance.
     """
 
     def __init__(self, raw: dict[str, Any], scenario: Scenario | None = None) -> None:
@@ -71,9 +108,14 @@ class Result:
         self.events: list[ContactEvent] = [ContactEvent(*e) for e in raw["events"]]
         self.static_tire_forces: dict[str, float] = dict(raw.get("static_tire_forces", {}))
         self.car_offsets: dict[str, float] = dict(raw.get("car_offsets", {}))
-        self.front_station: float = float(raw.get("front_station", 0.0))
+        self.front_station: float = float(raw.get("front_station", 0.0))  # m, at t = 0
+        self.tire_offsets: dict[str, tuple[float, float]] = {
+            name: (float(bogie), float(tire)) for name, bogie, tire in raw.get("tire_offsets", [])
+        }
         self.speed: float = float(raw.get("speed", 0.0))
+        self._sample_rate: float | None = raw.get("sample_rate")
         self.scenario = scenario
+        self.created: str = datetime.now(UTC).isoformat(timespec="seconds")
         self._index = {name: i for i, name in enumerate(self.channels)}
 
     # ----------------------------------------------------------------- access
@@ -90,7 +132,14 @@ class Result:
 
     @property
     def sample_rate(self) -> float:
-        """Recorded samples per second (Hz)."""
+        """Recorded samples per second (Hz).
+
+        The core's rate, ``1 / (dt * k)`` for the integer recording interval ``k`` (exactly
+        ``solver.output_rate`` when that is what ``k`` gives); for a record without it, the
+        mean spacing of :attr:`t`.
+        """
+        if self._sample_rate is not None:
+            return float(self._sample_rate)
         if len(self.t) < 2:
             raise ValueError("sample_rate: needs at least 2 samples")
         return float((len(self.t) - 1) / (self.t[-1] - self.t[0]))
@@ -110,9 +159,48 @@ class Result:
         """Span numbers (1-based)."""
         return sorted({int(c.split(".")[0][4:]) for c in self.channels if c.startswith("span")})
 
+    def station(self) -> FloatArray:
+        """Station (m) of the train's front at every sample."""
+        return self.front_station + self.speed * np.asarray(self.t)
+
     def car_station(self, car: str) -> FloatArray:
         """Station (m) of a car body's centre at every sample."""
         return self.front_station + self.car_offsets[car] + self.speed * self.t
+
+    def tire_station(self, tire: str) -> FloatArray:
+        """Station (m) of a tire's contact point at every sample.
+
+        As the core places it: the bogie's offset from its car body's centre and the tire's
+        from its bogie are measured along the car, so on a grade ``G`` each is shortened by
+        ``cos(atan G)`` (stations are horizontal arc lengths); level when the result has no
+        scenario.
+        """
+        car = tire.split(".")[0]
+        bogie, along = self.tire_offsets[tire]
+        s_car = self.car_station(car)
+        s_bogie = s_car + bogie * self._cos_grade(s_car)
+        return s_bogie + along * self._cos_grade(s_bogie)
+
+    def _cos_grade(self, s: FloatArray) -> FloatArray:
+        if self.scenario is None:
+            return np.ones_like(s)
+        if not hasattr(self, "_alignment"):
+            self._alignment = self.scenario.alignment()
+        return np.cos(np.arctan(self._alignment.grade(s)))
+
+    # ------------------------------------------------------------- provenance
+    def provenance(self) -> dict[str, Any]:
+        """Return what made this result: package version, scenario (TOML), seed and date."""
+        from monorail import __version__
+
+        scenario = self.scenario
+        return {
+            "software": "monorail",
+            "version": __version__,
+            "created": self.created,
+            "seed": None if scenario is None else int(scenario["irregularity"]["seed"]),
+            "scenario_toml": "" if scenario is None else scenario.to_toml(),
+        }
 
     # ---------------------------------------------------------------- indices
     def indices(
@@ -145,10 +233,15 @@ class Result:
             ``running_tire_dynamic_load_factor`` (max force over static), and
             ``running_tire_unloading_max`` ((static - min) / static), the guide and stabilizing
             wheels' ``_force_max`` and ``_force_min`` (the contact margin), ``contact_loss``
-            (any tire of the car lost contact) and ``contact_loss_events``. Beam, per span and
+            (any tire of the car lost contact), ``contact_loss_events`` and
+            ``contact_loss_tires`` (the tires that lost contact). Beam, per span and
             overall: mid-span ``deflection_max``, ``acceleration_max`` and
             ``dynamic_amplification`` (peak deflection over the peak quasi-static deflection
-            under the static tire loads).
+            under the static tire loads); per span ``fully_crossed`` (every running tire has
+            crossed it by the end), and overall the amplification only over those spans
+            (listed in ``dynamic_amplification_spans``; None when there are none): a span the
+            train only began to cross has not yet seen its peak response. ``provenance``:
+            see :meth:`provenance`.
         """
         fs = self.sample_rate
         cars: dict[str, dict[str, Any]] = {}
@@ -194,6 +287,7 @@ class Result:
             mine = [e for e in lost if e.tire.startswith(f"{car}.")]
             out["contact_loss"] = bool(mine)
             out["contact_loss_events"] = len(mine)
+            out["contact_loss_tires"] = sorted({e.tire for e in mine}, key=self.tires.index)
             cars[car] = out
         beam: dict[str, Any] = {"spans": {}}
         for s in self.spans:
@@ -205,14 +299,20 @@ class Result:
                 "acceleration_max": float(np.max(np.abs(acc))),
                 # None for a span the train has not reached.
                 "dynamic_amplification": evaluation.dynamic_amplification(w, ws),
+                # Every running tire has been on the span and has left it: the quasi-static
+                # deflection rose and is exactly 0 again (no tire on the span) at the end.
+                "fully_crossed": bool(np.max(ws) > 0.0 and ws[-1] == 0.0),
             }
-        spans = list(beam["spans"].values())
+        spans = beam["spans"]
         if spans:
-            beam["deflection_max"] = max(v["deflection_max"] for v in spans)
-            beam["acceleration_max"] = max(v["acceleration_max"] for v in spans)
-            daf = [v["dynamic_amplification"] for v in spans if v["dynamic_amplification"]]
+            beam["deflection_max"] = max(v["deflection_max"] for v in spans.values())
+            beam["acceleration_max"] = max(v["acceleration_max"] for v in spans.values())
+            crossed = [k for k, v in spans.items() if v["fully_crossed"]]
+            daf = [spans[k]["dynamic_amplification"] for k in crossed]
             beam["dynamic_amplification"] = max(daf) if daf else None
+            beam["dynamic_amplification_spans"] = crossed
         return {
+            "provenance": self.provenance(),
             "cars": cars,
             "beam": beam,
             "events": [{"t": e.t, "tire": e.tire, "lost": e.lost} for e in self.events],
@@ -273,12 +373,18 @@ class Result:
 
     # ----------------------------------------------------------------- xarray
     def to_xarray(self) -> xarray.Dataset:
-        """Return the time series as an ``xarray.Dataset``.
+        """Return the time series as an ``xarray.Dataset`` (float64, in memory).
 
         Dimensions ``time`` (s), ``car``, ``position`` (car-body point: ``cg``,
-        ``over_bogie1``, ``over_bogie2``), ``tire`` and ``span``; every variable carries its
-        unit in ``attrs["units"]``; the tire coordinate has ``tire_car``, ``tire_kind`` and
-        the static force; the scenario is stored as JSON in the dataset's attributes.
+        ``over_bogie1``, ``over_bogie2``), ``tire`` and ``span``, and with the optional
+        ``[output]`` groups ``body`` (every car body and bogie) and ``connection`` (every
+        suspension connection) with ``direction`` (``along``, ``lateral``, ``vertical``).
+        Every variable carries its unit in ``attrs["units"]``. Stations (m) next to time:
+        ``station`` (the train's front), ``car_station`` (each car body's centre) and
+        ``tire_station`` (each tire), so ``ds.tire_force.sel(tire=name).plot(x="tire_station")``
+        plots against the line. The tire coordinate has ``tire_car``, ``tire_kind`` and the
+        static force; the attributes hold the provenance (:meth:`provenance`), the scenario
+        as TOML and JSON, and the contact events as JSON.
         """
         import xarray as xr
 
@@ -294,7 +400,7 @@ class Result:
                 [stack([f"{c}.{p}.acceleration.{direction}" for p in places]) for c in cars]
             )
 
-        data_vars = {
+        data_vars: dict[str, Any] = {
             "car_body_acceleration_vertical": (
                 ("car", "position", "time"),
                 per_place("vertical"),
@@ -310,42 +416,24 @@ class Result:
                 stack([f"{n}.force" for n in tires]),
                 {"units": "N", "long_name": "tire radial force"},
             ),
-            "midspan_deflection": (
-                ("span", "time"),
-                stack([f"span{s}.midspan.deflection" for s in spans]),
-                {"units": "m", "long_name": "mid-span deflection, positive downward"},
-            ),
-            "midspan_acceleration": (
-                ("span", "time"),
-                stack([f"span{s}.midspan.acceleration" for s in spans]),
-                {"units": "m/s^2", "long_name": "mid-span acceleration, positive downward"},
-            ),
-            "midspan_static_deflection": (
-                ("span", "time"),
-                stack([f"span{s}.midspan.static_deflection" for s in spans]),
-                {"units": "m", "long_name": "quasi-static mid-span deflection"},
-            ),
-            "midspan_lateral_deflection": (
-                ("span", "time"),
-                stack([f"span{s}.midspan.lateral_deflection" for s in spans]),
-                {
-                    "units": "m",
-                    "long_name": "mid-span lateral deflection of the shear centre, positive left",
-                },
-            ),
-            "midspan_torsion": (
-                ("span", "time"),
-                stack([f"span{s}.midspan.torsion" for s in spans]),
-                {
-                    "units": "rad",
-                    "long_name": "mid-span roll about the beam axis, positive up on the left",
-                },
-            ),
         }
-        coords = {
-            "time": ("time", np.asarray(self.t), {"units": "s"}),
+        for what, unit, long_name in _MIDSPAN:
+            data_vars[f"midspan_{what}"] = (
+                ("span", "time"),
+                stack([f"span{s}.midspan.{what}" for s in spans]),
+                {"units": unit, "long_name": long_name},
+            )
+        t = np.asarray(self.t)
+        coords: dict[str, Any] = {
+            "time": ("time", t, {"units": "s"}),
+            "station": ("time", self.station(), {"units": "m", "long_name": "front station"}),
             "car": ("car", np.array(cars, dtype=str)),
             "car_offset": ("car", np.array([self.car_offsets[c] for c in cars]), {"units": "m"}),
+            "car_station": (
+                ("car", "time"),
+                np.array([self.car_station(c) for c in cars]).reshape(len(cars), len(t)),
+                {"units": "m", "long_name": "station of the car body's centre"},
+            ),
             "position": ("position", np.array(["cg", "over_bogie1", "over_bogie2"], dtype=str)),
             "tire": ("tire", np.array(tires, dtype=str)),
             "tire_car": ("tire", np.array([n.split(".")[0] for n in tires], dtype=str)),
@@ -357,19 +445,86 @@ class Result:
             ),
             "span": ("span", np.array(spans, dtype=np.int64)),
         }
+        if tires and self.tire_offsets:
+            coords["tire_station"] = (
+                ("tire", "time"),
+                np.array([self.tire_station(n) for n in tires]).reshape(len(tires), len(t)),
+                {"units": "m", "long_name": "station of the tire's contact point"},
+            )
+        suffix = ".displacement.lateral"
+        bodies = [c[: -len(suffix)] for c in self.channels if c.endswith(suffix)]
+        rolls = [c[: -len(".roll.total")] for c in self.channels if c.endswith(".roll.total")]
+        for body_names, group in ((bodies, _DISPLACEMENT), (rolls, _ROLL)):
+            if not body_names:
+                continue
+            if "body" in coords and list(coords["body"][1]) != body_names:
+                raise ValueError("to_xarray: the displacement and roll channels differ in bodies")
+            coords["body"] = ("body", np.array(body_names, dtype=str))
+            for var, suffix, unit, long_name in group:
+                data_vars[var] = (
+                    ("body", "time"),
+                    stack([f"{b}.{suffix}" for b in body_names]),
+                    {"units": unit, "long_name": long_name},
+                )
+        connections = [
+            c[: -len(".force.along")] for c in self.channels if c.endswith(".force.along")
+        ]
+        if connections:
+            directions = ("along", "lateral", "vertical")
+            coords["connection"] = ("connection", np.array(connections, dtype=str))
+            coords["direction"] = ("direction", np.array(directions, dtype=str))
+            data_vars["suspension_force"] = (
+                ("connection", "direction", "time"),
+                np.stack([stack([f"{c}.force.{d}" for d in directions]) for c in connections]),
+                {
+                    "units": "N",
+                    "long_name": "dynamic suspension force on the bogie (static part removed), "
+                    "in the bogie's frame rolled by the cant",
+                },
+            )
+        prov = self.provenance()
         attrs = {
             "title": "monorail simulation",
+            "software": prov["software"],
+            "version": prov["version"],
+            "created": prov["created"],
+            "seed": -1 if prov["seed"] is None else prov["seed"],
+            "scenario_toml": prov["scenario_toml"],
+            "scenario_json": self.scenario.to_json() if self.scenario is not None else "",
+            "sample_rate": self.sample_rate,
+            "sample_rate_units": "Hz",
             "speed": self.speed,
             "speed_units": "m/s",
             "front_station": self.front_station,
-            "scenario_json": self.scenario.to_json() if self.scenario is not None else "",
             "events_json": json.dumps([e.__dict__ for e in self.events]),
         }
         return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
-    def to_netcdf(self, path: str | Path) -> None:
-        """Write :meth:`to_xarray` to a NetCDF file (NetCDF-3 through SciPy)."""
-        self.to_xarray().to_netcdf(path, engine="scipy")
+    def to_netcdf(self, path: str | Path, float32: bool = True, complevel: int = 4) -> None:
+        """Write :meth:`to_xarray` to a compressed NetCDF-4 file.
+
+        Every array along time is chunked by time (4096 samples) and deflate-compressed with
+        the byte shuffle. With ``float32`` (the default) the recorded channels and the tire and
+        car stations are stored in single precision, a relative rounding of 6e-8 (0.03 mm
+        on a 500 m station), far below the model's accuracy; time, the front station and
+        the per-tire and per-car constants stay float64. Needs ``h5netcdf`` (or ``netCDF4``).
+        """
+        ds = self.to_xarray()
+        n = ds.sizes["time"]
+        encoding: dict[str, dict[str, Any]] = {}
+        for name, var in {**ds.data_vars, **ds.coords}.items():
+            if "time" not in var.dims or name in ("time", "station"):
+                continue
+            enc: dict[str, Any] = {
+                "zlib": True,
+                "complevel": complevel,
+                "shuffle": True,
+                "chunksizes": tuple(min(n, 4096) if d == "time" else ds.sizes[d] for d in var.dims),
+            }
+            if float32:
+                enc["dtype"] = "float32"
+            encoding[str(name)] = enc
+        ds.to_netcdf(path, engine=_netcdf_engine(), encoding=encoding)
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"

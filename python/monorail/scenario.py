@@ -1,8 +1,8 @@
 """Scenarios: everything a run needs, validated in the Rust core.
 
-A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route`` and
-``solver`` (every field, unit, default and range is listed in ``docs/scenario.md``). It is
-immutable; :meth:`Scenario.replace` returns a changed copy, validated again. km/h appears only
+A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route``,
+``alignment``, ``irregularity``, ``solver`` and ``output`` (every field, unit, default and
+range is listed in ``docs/scenario.md``). It is immutable; :meth:`Scenario.replace` returns a changed copy, validated again. km/h appears only
 in ``train.speed_kmh``; everything else is SI.
 """
 
@@ -58,9 +58,12 @@ class Scenario:
         """Return a deep copy of the scenario as a nested dict (every field present)."""
         return copy.deepcopy(self._data)
 
-    def to_toml(self, path: str | Path) -> None:
-        """Write the scenario to a TOML file."""
-        Path(path).write_text(_native.scenario_to_toml(json.dumps(self._data)), encoding="utf-8")
+    def to_toml(self, path: str | Path | None = None) -> str:
+        """Return the scenario as TOML text, and write it to ``path`` when one is given."""
+        text = _native.scenario_to_toml(json.dumps(self._data))
+        if path is not None:
+            Path(path).write_text(text, encoding="utf-8")
+        return text
 
     def to_json(self) -> str:
         """Return the scenario as a JSON string (the form the core consumes)."""

@@ -454,7 +454,9 @@ fn simulate<'py>(
     }
     d.set_item("car_offsets", cars)?;
     d.set_item("front_station", rec.front_station)?;
+    d.set_item("tire_offsets", rec.tire_offsets)?;
     d.set_item("speed", rec.speed)?;
+    d.set_item("sample_rate", rec.sample_rate)?;
     Ok(d)
 }
 

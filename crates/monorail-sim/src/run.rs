@@ -6,7 +6,7 @@ use monorail_integrate::Integrator;
 use monorail_vehicle::BodyKind;
 
 use crate::error::SimError;
-use crate::scenario::Scenario;
+use crate::scenario::{OutputSection, Scenario};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
 
 /// A contact event with the tire's name.
@@ -32,8 +32,14 @@ pub struct Record {
     /// front's station at t = 0 (m): a car's centre is at `front + offset + speed t`.
     pub car_offsets: Vec<(String, f64)>,
     pub front_station: f64,
+    /// Per tire, by name: its bogie's centre ahead of its car body's centre, and the tire's
+    /// contact point ahead of its bogie's centre, both measured along the car (m).
+    pub tire_offsets: Vec<(String, f64, f64)>,
     /// Speed (m/s).
     pub speed: f64,
+    /// Recorded samples per second (Hz): `1 / (dt * record_every)`, reported as
+    /// `solver.output_rate` itself when that is what the integer interval gives.
+    pub sample_rate: f64,
 }
 
 impl Record {
@@ -62,6 +68,15 @@ enum Source {
     Midspan { span: usize, quantity: Midspan },
     /// Quasi-static mid-span deflection under the static tire loads, of a span.
     MidspanStatic(usize),
+    /// Coordinate `dof` of body `body` (lateral, bounce, roll, pitch, yaw), less its rest pose
+    /// on the track when `relative`.
+    Body {
+        body: usize,
+        dof: usize,
+        relative: bool,
+    },
+    /// Component `axis` of the dynamic force of suspension connection `connection`.
+    Suspension { connection: usize, axis: usize },
 }
 
 /// What a mid-span channel reads from the section motion.
@@ -99,7 +114,10 @@ pub fn simulate_with_progress(
     let mut system = TrainOnRoute::new(b.train, b.route, b.track, &eq, opts)?;
     let n_steps = (b.t_end / b.dt).ceil() as usize;
     let n_samples = n_steps / b.record_every + 1;
-    let (channels, units, sources) = channel_list(&system);
+    let (channels, units, sources) = channel_list(&system, &scenario.output);
+    let needs_suspension = sources
+        .iter()
+        .any(|s| matches!(s, Source::Suspension { .. }));
     if channels.len().saturating_mul(n_samples) > 400_000_000 {
         return Err(SimError::invalid(
             "solver.output_rate",
@@ -122,6 +140,31 @@ pub fn simulate_with_progress(
         .filter(|b| b.kind == BodyKind::CarBody)
         .map(|b| (train.cars()[b.car].name.clone(), b.station_offset))
         .collect();
+    let tire_offsets = train
+        .tires()
+        .iter()
+        .enumerate()
+        .map(|(i, tire)| {
+            let bogie = &train.bodies()[tire.body];
+            let car_body = train
+                .bodies()
+                .iter()
+                .find(|x| x.car == bogie.car && x.kind == BodyKind::CarBody)
+                .map_or(bogie.station_offset, |x| x.station_offset);
+            (
+                train.tire_name(i),
+                bogie.station_offset - car_body,
+                tire.offset[0],
+            )
+        })
+        .collect();
+    let interval = b.dt * b.record_every as f64;
+    let requested = scenario.solver.output_rate;
+    let sample_rate = if (requested * interval - 1.0).abs() <= 1e-9 {
+        requested
+    } else {
+        1.0 / interval
+    };
     let mut record = Record {
         t: Vec::with_capacity(n_samples),
         channels,
@@ -131,7 +174,9 @@ pub fn simulate_with_progress(
         static_tire_forces,
         car_offsets,
         front_station: opts.front_station,
+        tire_offsets,
         speed: b.speed,
+        sample_rate,
     };
     let midspan: Vec<ModeShapes> = system
         .route()
@@ -165,6 +210,11 @@ pub fn simulate_with_progress(
             continue;
         }
         record.t.push(s.t);
+        let suspension = if needs_suspension {
+            system.connection_forces(s.t, &s.q, &s.v)
+        } else {
+            Vec::new()
+        };
         for (c, src) in sources.iter().enumerate() {
             let value = match *src {
                 Source::CarBody { body, x, lateral } => {
@@ -200,6 +250,19 @@ pub fn simulate_with_progress(
                     }
                 }
                 Source::MidspanStatic(span) => system.static_midspan_deflection(span, s.t),
+                Source::Body {
+                    body,
+                    dof,
+                    relative,
+                } => {
+                    let rest = if relative {
+                        system.rest_pose(body, s.t)[dof]
+                    } else {
+                        0.0
+                    };
+                    s.q[body * BODY_DOF + dof] - rest
+                }
+                Source::Suspension { connection, axis } => suspension[connection][axis],
             };
             record.data[c * n_samples + sample] = value;
         }
@@ -219,7 +282,10 @@ pub fn simulate_with_progress(
     Ok(record)
 }
 
-fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {
+fn channel_list(
+    system: &TrainOnRoute,
+    output: &OutputSection,
+) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {
     let mut names = Vec::new();
     let mut units = Vec::new();
     let mut sources = Vec::new();
@@ -272,5 +338,60 @@ fn channel_list(system: &TrainOnRoute) -> (Vec<String>, Vec<&'static str>, Vec<S
         );
         midspan("torsion", "rad", motion(Midspan::Torsion));
     }
+    for group in &output.channels {
+        optional_channels(system, group, &mut names, &mut units, &mut sources);
+    }
     (names, units, sources)
+}
+
+/// The channels of one `[output]` group (docs/scenario.md, `[output]`).
+fn optional_channels(
+    system: &TrainOnRoute,
+    group: &str,
+    names: &mut Vec<String>,
+    units: &mut Vec<&'static str>,
+    sources: &mut Vec<Source>,
+) {
+    let train = system.train();
+    let mut push = |name: String, unit, source| {
+        names.push(name);
+        units.push(unit);
+        sources.push(source);
+    };
+    match group {
+        "displacement" | "roll" => {
+            let picks: &[(&str, usize, &str, bool)] = if group == "roll" {
+                &[
+                    ("roll.relative", 2, "rad", true),
+                    ("roll.total", 2, "rad", false),
+                ]
+            } else {
+                &[
+                    ("displacement.lateral", 0, "m", true),
+                    ("displacement.bounce", 1, "m", true),
+                    ("displacement.pitch", 3, "rad", true),
+                    ("displacement.yaw", 4, "rad", true),
+                ]
+            };
+            for body in 0..train.bodies().len() {
+                for &(what, dof, unit, relative) in picks {
+                    let source = Source::Body {
+                        body,
+                        dof,
+                        relative,
+                    };
+                    push(format!("{}.{what}", train.body_name(body)), unit, source);
+                }
+            }
+        }
+        "suspension_force" => {
+            for (connection, c) in train.connections().iter().enumerate() {
+                for (axis, dir) in ["along", "lateral", "vertical"].into_iter().enumerate() {
+                    let source = Source::Suspension { connection, axis };
+                    push(format!("{}.force.{dir}", c.name), "N", source);
+                }
+            }
+        }
+        _ => unreachable!("output.channels is validated"),
+    }
 }

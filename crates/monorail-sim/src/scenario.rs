@@ -174,6 +174,20 @@ impl Default for SolverSection {
     }
 }
 
+/// The optional channel groups of `[output]`, beyond the default channels.
+pub const OUTPUT_GROUPS: [&str; 3] = ["displacement", "roll", "suspension_force"];
+
+/// `[output]`: which optional channel groups to record (none by default).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSection {
+    /// Any of [`OUTPUT_GROUPS`], each at most once: `"displacement"` (every body's lateral,
+    /// bounce, pitch and yaw from its rest pose on the track), `"roll"` (every body's roll,
+    /// from the cant and in total), `"suspension_force"` (every suspension connection's
+    /// dynamic force).
+    pub channels: Vec<String>,
+}
+
 /// An element of a custom horizontal alignment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
@@ -360,6 +374,7 @@ pub struct Scenario {
     pub alignment: AlignmentSection,
     pub irregularity: IrregularitySection,
     pub solver: SolverSection,
+    pub output: OutputSection,
 }
 
 /// What a scenario builds: the model, ready to run.
@@ -552,6 +567,15 @@ impl Scenario {
         )?;
         if let Some(te) = s.t_end {
             check(te.is_finite() && te > 0.0, "solver.t_end", "> 0 (s)", te)?;
+        }
+        let groups = &self.output.channels;
+        for (i, g) in groups.iter().enumerate() {
+            check(
+                OUTPUT_GROUPS.contains(&g.as_str()) && !groups[..i].contains(g),
+                &format!("output.channels[{i}]"),
+                &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
+                format!("{g:?}"),
+            )?;
         }
         Ok(())
     }
@@ -931,6 +955,23 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("unknown field `colour`"), "{err}");
+    }
+
+    #[test]
+    fn output_groups_are_named_with_their_index() {
+        assert_eq!(Scenario::default().output.channels, Vec::<String>::new());
+        let ok =
+            Scenario::from_toml("[output]\nchannels = [\"roll\", \"displacement\"]\n").unwrap();
+        assert_eq!(ok.output.channels, ["roll", "displacement"]);
+        assert_eq!(
+            err("[output]\nchannels = [\"roll\", \"forces\"]\n"),
+            "output.channels[1]: must be one of [\"displacement\", \"roll\", \"suspension_force\"], \
+             each at most once, got \"forces\""
+        );
+        assert!(
+            err("[output]\nchannels = [\"roll\", \"roll\"]\n").starts_with("output.channels[1]:")
+        );
+        assert!(err("[output]\nextra = 1\n").contains("unknown field `extra`"));
     }
 
     fn err(toml: &str) -> String {

@@ -518,6 +518,12 @@ impl TrainOnRoute {
         }
     }
 
+    /// The rest pose of body `b` on the track at time `t`: `(y, z, roll, pitch, yaw)` (m, rad),
+    /// the coordinates a body would have resting at its station (elevation, cant, grade).
+    pub fn rest_pose(&self, b: usize, t: f64) -> [f64; BODY_DOF] {
+        self.rest_of(b, t).q
+    }
+
     /// The rest pose of body `b` at time `t` (time only).
     fn body_rest_at(&self, b: usize, t: f64) -> BodyRest {
         let s = self.body_station(b, t);
