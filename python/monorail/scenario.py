@@ -2,8 +2,8 @@
 
 A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route``,
 ``alignment``, ``irregularity``, ``solver`` and ``output`` (every field, unit, default and
-range is listed in ``docs/scenario.md``). It is immutable; :meth:`Scenario.replace` returns a changed copy, validated again. km/h appears only
-in ``train.speed_kmh``; everything else is SI.
+range is listed in ``docs/scenario.md``). It is immutable; :meth:`Scenario.replace` returns a
+changed copy, validated again. km/h appears only in ``train.speed_kmh``; everything else is SI.
 """
 
 from __future__ import annotations
