@@ -82,6 +82,8 @@ def vehicle_modes(scenario: Scenario) -> dict[str, _npt.NDArray[_np.float64] | l
     -------
     dict
         ``frequency`` (Hz, ascending), ``label`` (e.g. ``"MCF car body bounce"``),
-        ``dominant`` (the coordinate with the largest kinetic-energy share) and ``share``.
+        ``dominant`` (the coordinate with the largest kinetic-energy share), ``share`` and
+        ``damping_ratio`` (the modal damping of the suspension dampers and the tires' radial
+        damping, creep left out).
     """
     return dict(_native.vehicle_modes(scenario.to_json()))

@@ -3,9 +3,11 @@
 - ``monorail run [SCENARIO.toml] [--out DIR] [--json] [--quiet]``: run a scenario (the
   embedded default, the paper's compound case, when none is given) and print its indices;
 - ``monorail init FILE.toml``: write the default scenario, every field commented;
-- ``monorail presets``: list the embedded presets;
-- ``monorail modes [SCENARIO.toml]``: the vehicle's natural frequencies on rigid track;
-- ``monorail verify [--json]``: the beam verification report against closed forms.
+- ``monorail presets``: the embedded presets, each with a description and its key numbers;
+- ``monorail modes [SCENARIO.toml]``: the vehicle's natural frequencies and damping ratios on
+  rigid track, identical cars listed once;
+- ``monorail verify [--json]``: the beam, vehicle and coupled-model checks against
+  independent references.
 
 A user mistake (a bad field, a missing file) prints one line and exits with code 2; a run
 that fails numerically exits with code 1; Ctrl-C exits with code 130.
@@ -146,42 +148,137 @@ def _init(args: argparse.Namespace) -> int:
     return 0
 
 
+def _first_clause(text: str) -> str:
+    """Return a description up to its first colon: one short line."""
+    return text.split(": ")[0]
+
+
+def _preset_lines(kind: str, name: str) -> list[str]:
+    """Return a preset's one-line description and a line of its key numbers."""
+    import tomllib
+
+    from monorail import preset_text
+    from monorail.beam import Section, Span
+
+    p = tomllib.loads(preset_text(kind, name))
+    if kind == "train":
+        formation = p["formation"]
+        types = [p["car_types"][c] for c in formation]
+        length = sum(p["car"][t]["length"] for t in types)
+        masses = {
+            load: sum(p["car"][t][load]["mass"] + 2 * p["bogie"]["mass"] for t in types)
+            for load in ("AW0", "AW2", "AW3")
+        }
+        numbers = (
+            f"{len(formation)} cars ({' '.join(formation)}), {length:.1f} m, bogie centres "
+            f"{2 * p['geometry']['bogie_half_spacing']:g} m apart; mass "
+            + ", ".join(f"{load} {m / 1e3:.1f} t" for load, m in masses.items())
+        )
+    else:
+        section = Section.rectangle(
+            p["width"],
+            p["height"],
+            p["youngs_modulus"],
+            p["poisson"],
+            p["density"],
+            p["damping_ratio"],
+        )
+        f1 = Span(p["span_length"], section, "timoshenko", 1).frequencies("vertical")[0]
+        numbers = (
+            f"{p['span_length']:g} m span, {p['width']:g} x {p['height']:g} m section, "
+            f"E {p['youngs_modulus'] / 1e9:g} GPa, {100 * p['damping_ratio']:g} % damping, "
+            f"first vertical bending {f1:.3f} Hz"
+        )
+    return [f"  {name}: {_first_clause(p['description'])}", f"      {numbers}"]
+
+
 def _presets(args: argparse.Namespace) -> int:
     from monorail import presets
 
     for kind, names in presets().items():
-        print(f"{kind}: {', '.join(names)}")
+        print(f"{kind} presets:")
+        for name in names:
+            print("\n".join(_preset_lines(kind, name)))
     return 0
 
 
 def _modes(args: argparse.Namespace) -> int:
     from monorail import vehicle_modes
 
-    m = vehicle_modes(_scenario(args.scenario))
-    print(f"{'mode':>4}  {'f (Hz)':>8}  label")
-    for i, (f, label) in enumerate(zip(m["frequency"], m["label"], strict=True), start=1):
-        print(f"{i:>4}  {f:8.3f}  {label}")
+    scenario = _scenario(args.scenario)
+    m = vehicle_modes(scenario)
+    preset = scenario["train"]["preset"]
+    import tomllib
+
+    from monorail import preset_text
+
+    car_types = (
+        tomllib.loads(preset_text("train", preset))["car_types"]
+        if scenario["train"]["preset_file"] is None
+        else {}
+    )
+    # Group the cars whose modes are the same (same type, same numbers) and list them once.
+    by_car: dict[str, list[tuple[float, float, str]]] = {}
+    for f, z, label in zip(m["frequency"], m["damping_ratio"], m["label"], strict=True):
+        car, rest = label.split(" ", 1)
+        by_car.setdefault(car, []).append((float(f), float(z), rest))
+    groups: list[tuple[list[str], list[tuple[float, float, str]]]] = []
+    for car, modes in by_car.items():
+        for cars, ref in groups:
+            same_type = car_types.get(car) == car_types.get(cars[0])
+            close = len(ref) == len(modes) and all(
+                abs(a[0] - b[0]) <= 1e-9 * max(a[0], 1.0) and a[2] == b[2]
+                for a, b in zip(ref, modes, strict=True)
+            )
+            if same_type and close:
+                cars.append(car)
+                break
+        else:
+            groups.append(([car], modes))
+    print(f"monorail {__version__}: natural modes of the train on rigid track")
+    for cars, modes in groups:
+        kind = car_types.get(cars[0], "car")
+        count = f"{len(cars)} identical {kind} cars" if len(cars) > 1 else f"1 {kind} car"
+        print(f"\n{count}: {', '.join(cars)}")
+        print(f"{'mode':>4}  {'f (Hz)':>8}  {'damping':>8}  label")
+        for i, (f, z, label) in enumerate(modes, start=1):
+            print(f"{i:>4}  {f:8.3f}  {100 * z:6.1f} %  {label}")
+    print(
+        "\n(damping: modal ratio of the dampers and the tires' radial damping; the tires' "
+        "creep forces, which damp as well, are left out)"
+    )
     return 0
 
 
 def _verify(args: argparse.Namespace) -> int:
-    from monorail.verification import beam_report
+    from monorail.verification import report
 
-    rows = beam_report()
+    parts = report()
+    rows = [r for part in parts.values() for r in part]
     if args.json:
         print(json.dumps([r.to_dict() for r in rows], indent=2))
     else:
         width = max(len(r.check) for r in rows)
-        print(f"monorail {__version__}: track-beam verification against closed forms")
-        print(f"{'check':<{width}}  {'reference':>13}  {'monorail':>13}  {'rel. error':>10}  ok")
-        for r in rows:
-            mark = "yes" if r.passed else "NO"
+        print(f"monorail {__version__}: verification against independent references")
+        titles = {
+            "beam": "track beam: closed forms (Timoshenko frequency equation, Fryba's series)",
+            "vehicle": "vehicle: hand statics and the two-mass bounce model",
+            "coupled": "coupled: one car crawling over a span, static influence line",
+        }
+        for part, part_rows in parts.items():
+            print(f"\n{titles[part]}")
             print(
-                f"{r.check:<{width}}  {r.reference:13.6e}  {r.computed:13.6e}  "
-                f"{r.relative_error:10.2e}  {mark}"
+                f"{'check':<{width}}  {'reference':>13}  {'monorail':>13}  {'rel. error':>10}  "
+                f"{'tolerance':>9}  ok"
             )
+            for r in part_rows:
+                mark = "yes" if r.passed else "NO"
+                print(
+                    f"{r.check:<{width}}  {r.reference:13.6e}  {r.computed:13.6e}  "
+                    f"{r.relative_error:10.2e}  {r.tolerance:9.0e}  {mark}"
+                )
         failed = sum(not r.passed for r in rows)
-        print(f"{len(rows) - failed} passed, {failed} failed")
+        print(f"\n{len(rows) - failed} passed, {failed} failed")
     return 0 if all(r.passed for r in rows) else 1
 
 
@@ -202,12 +299,12 @@ def _parser() -> argparse.ArgumentParser:
     init.add_argument("file", help="TOML file to write")
     init.add_argument("--force", action="store_true", help="overwrite an existing file")
     init.set_defaults(handler=_init)
-    presets = sub.add_parser("presets", help="list the embedded presets")
+    presets = sub.add_parser("presets", help="the embedded presets and their key numbers")
     presets.set_defaults(handler=_presets)
     modes = sub.add_parser("modes", help="natural frequencies of the vehicle on rigid track")
     modes.add_argument("scenario", nargs="?", help="scenario TOML (default: the default)")
     modes.set_defaults(handler=_modes)
-    verify = sub.add_parser("verify", help="beam verification report against closed forms")
+    verify = sub.add_parser("verify", help="verification against independent references")
     verify.add_argument("--json", action="store_true", help="print the report as JSON")
     verify.set_defaults(handler=_verify)
     return parser

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import tomllib
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -52,6 +53,45 @@ def _netcdf_engine() -> str:
             return engine
     raise ImportError("to_netcdf: needs h5netcdf (pip install h5netcdf) or netCDF4")
 
+
+# Rows of the summary table: label, per-car index key, unit, format ("kN": shown in kN).
+_SUMMARY_ROWS = tuple(
+    [
+        row
+        for d, sym in (("vertical", "z"), ("lateral", "y"))
+        for row in (
+            (f"{d} acceleration max", f"{d}_acceleration_max", "m/s^2", "{:.3f}"),
+            (f"{d} acceleration RMS", f"{d}_acceleration_rms", "m/s^2", "{:.3f}"),
+            (
+                f"{d} acceleration over bogies max",
+                f"{d}_acceleration_over_bogies_max",
+                "m/s^2",
+                "{:.3f}",
+            ),
+            (
+                f"{d} acceleration over bogies RMS",
+                f"{d}_acceleration_over_bogies_rms",
+                "m/s^2",
+                "{:.3f}",
+            ),
+            (f"Sperling W_{sym}", f"sperling_{d}", "-", "{:.2f}"),
+            (f"Sperling grade {d}", f"sperling_{d}_grade", "grade", "{}"),
+        )
+    ]
+    + [
+        ("ISO 2631 vertical Wk RMS", "iso2631_vertical_wk", "m/s^2", "{:.3f}"),
+        ("ISO 2631 lateral Wd RMS", "iso2631_lateral_wd", "m/s^2", "{:.3f}"),
+        ("running tire force max", "running_tire_force_max", "kN", "{:.1f}"),
+        ("running tire force min", "running_tire_force_min", "kN", "{:.1f}"),
+        ("running tire dynamic load factor", "running_tire_dynamic_load_factor", "-", "{:.3f}"),
+        ("running tire unloading max", "running_tire_unloading_max", "-", "{:.3f}"),
+        ("guide wheel force max", "guide_wheel_force_max", "kN", "{:.1f}"),
+        ("guide wheel force min", "guide_wheel_force_min", "kN", "{:.1f}"),
+        ("stabilizing wheel force max", "stabilizing_wheel_force_max", "kN", "{:.1f}"),
+        ("stabilizing wheel force min", "stabilizing_wheel_force_min", "kN", "{:.1f}"),
+        ("contact loss events", "contact_loss_events", "count", "{:d}"),
+    ]
+)
 
 # Tire kinds in channel names, and the index keys they report under.
 _KINDS = {"running": "running_tire", "guide": "guide_wheel", "stabilizing": "stabilizing_wheel"}
@@ -325,49 +365,94 @@ class Result:
             },
         }
 
+    def header(self) -> str:
+        """Return what was run, in three lines: train and speed, route and line, solver.
+
+        The radius is the smallest one the train's front met (``straight`` when none) and the
+        grades the lowest and highest it met, sampled every 0.5 m.
+        """
+        rate = f"{self.sample_rate:g} Hz recorded"
+        span_t = f"{self.t[-1] - self.t[0]:.2f} s" if len(self.t) else "0 s"
+        if self.scenario is None:
+            return f"{len(self.cars)} cars at {3.6 * self.speed:.1f} km/h; {span_t}, {rate}"
+        sc = self.scenario
+        train, route, solver = sc["train"], sc["route"], sc["solver"]
+        from monorail import preset_text
+
+        beam = tomllib.loads(preset_text("beam", route["beam"]))
+        length = route["span_length"] or beam["span_length"]
+        end = float(self.station()[-1]) if len(self.t) else 0.0
+        st = np.arange(0.0, max(end, 0.0) + 0.5, 0.5)
+        alignment = sc.alignment()
+        kappa = float(np.max(np.abs(alignment.curvature(st))))
+        radius = "straight" if kappa == 0.0 else f"min radius {1 / kappa:.0f} m"
+        grade = 100 * alignment.grade(st)
+        return "\n".join(
+            [
+                f"train: {len(self.cars)} cars of {train['preset']} ({train['load_case']}) at "
+                f"{train['speed_kmh']:g} km/h",
+                f"line: {sc['alignment']['kind']}, {radius}, grade {grade.min():+.2f} % to "
+                f"{grade.max():+.2f} %; {route['n_spans']} x {length:g} m {route['theory']} "
+                f"spans ({route['beam']})",
+                f"solver: {solver['integrator']}, dt = {solver['dt']:g} s, {span_t} simulated, "
+                f"{rate}",
+            ]
+        )
+
     def summary(self, **kwargs: Any) -> str:
-        """Return the main indices as a readable table (arguments as :meth:`indices`)."""
+        """Return the run's header and every scalar index as a table, with units.
+
+        Arguments as :meth:`indices`. One row per per-car index of :meth:`indices` (the
+        per-segment lists aside), the tires that lost contact by car, and the beam's mid-span
+        peaks with the dynamic amplification over the spans the train fully crossed.
+        """
         ind = self.indices(**kwargs)
-        rows = [
-            ("vertical acceleration max", "vertical_acceleration_max", "m/s^2", "{:.3f}"),
-            ("lateral acceleration max", "lateral_acceleration_max", "m/s^2", "{:.3f}"),
-            ("Sperling W_z", "sperling_vertical", "", "{:.2f}"),
-            ("Sperling W_y", "sperling_lateral", "", "{:.2f}"),
-            ("running tire force max", "running_tire_force_max", "kN", "{:.1f}"),
-            ("running tire unloading max", "running_tire_unloading_max", "", "{:.3f}"),
-            ("guide wheel force max", "guide_wheel_force_max", "kN", "{:.1f}"),
-            ("guide wheel force min", "guide_wheel_force_min", "kN", "{:.1f}"),
-            ("stabilizing wheel force max", "stabilizing_wheel_force_max", "kN", "{:.1f}"),
-            ("stabilizing wheel force min", "stabilizing_wheel_force_min", "kN", "{:.1f}"),
-            ("contact loss events", "contact_loss_events", "", "{:d}"),
-        ]
         cars = list(ind["cars"])
-        width = max(len(r[0]) for r in rows) + 8
-        col = max(9, max(len(c) for c in cars) + 2, 11)
-        lines = [f"{'index':<{width}}" + "".join(f"{c:>{col}}" for c in cars)]
-        for label, key, unit, fmt in rows:
-            name = f"{label} ({unit})" if unit else label
+        width = max(len(f"{r[0]} ({r[2]})") for r in _SUMMARY_ROWS) + 2
+        col = max(11, max(len(c) for c in cars) + 2)  # "excellent" and a gap
+        lines = [self.header(), ""]
+        lines.append(f"{'index (unit)':<{width}}" + "".join(f"{c:>{col}}" for c in cars))
+        for label, key, unit, fmt in _SUMMARY_ROWS:
             cells = []
             for c in cars:
                 v = ind["cars"][c][key]
                 cells.append(fmt.format(v / 1e3 if unit == "kN" else v))
-            lines.append(f"{name:<{width}}" + "".join(f"{x:>{col}}" for x in cells))
-        for direction in ("vertical", "lateral"):
-            key = f"sperling_{direction}_grade"
-            grades = "".join(f"{ind['cars'][c][key]:>{col}}" for c in cars)
-            lines.append(f"{f'Sperling grade ({direction})':<{width}}" + grades)
+            lines.append(f"{f'{label} ({unit})':<{width}}" + "".join(f"{x:>{col}}" for x in cells))
+        lost = [e for e in self.events if e.lost]
+        for c in cars:
+            tires = ind["cars"][c]["contact_loss_tires"]
+            if tires:
+                counts = ", ".join(
+                    f"{t[len(c) + 1 :]} ({sum(e.tire == t for e in lost)}x)" for t in tires
+                )
+                lines.append(f"contact lost on {c}: {counts}")
+        if not lost:
+            lines.append("contact lost: no tire")
         b = ind["beam"]
-        if b.get("dynamic_amplification") is not None:
+        if b.get("deflection_max") is not None:
             lines.append(
-                f"beam: mid-span deflection max {1e3 * b['deflection_max']:.3f} mm, "
-                f"acceleration max {b['acceleration_max']:.3f} m/s^2, "
-                f"dynamic amplification {b['dynamic_amplification']:.3f}"
+                f"beam mid-span, all {len(b['spans'])} spans: deflection max "
+                f"{1e3 * b['deflection_max']:.3f} mm, acceleration max "
+                f"{b['acceleration_max']:.3f} m/s^2"
             )
-        s = ind["settings"]
+            crossed = b["dynamic_amplification_spans"]
+            if b["dynamic_amplification"] is None:
+                lines.append("beam dynamic amplification (-): none, no span fully crossed")
+            else:
+                which = (
+                    f"spans {crossed[0]}-{crossed[-1]}"
+                    if crossed == list(range(crossed[0], crossed[-1] + 1))
+                    else "spans " + ", ".join(map(str, crossed))
+                )
+                lines.append(
+                    f"beam dynamic amplification (-): {b['dynamic_amplification']:.3f}, the "
+                    f"largest over the {len(crossed)} spans the train fully crossed ({which})"
+                )
+        st = ind["settings"]
         lines.append(
-            f"(Sperling: {s['sperling_method']} method, {s['sperling_segment_s']} s segments, "
-            f"{s['sperling_band_hz'][0]}-{s['sperling_band_hz'][1]} Hz; "
-            f"{len(self.t)} samples at {s['sample_rate_hz']:.0f} Hz)"
+            f"(Sperling: {st['sperling_method']} method, {st['sperling_segment_s']} s segments, "
+            f"{st['sperling_band_hz'][0]}-{st['sperling_band_hz'][1]} Hz; "
+            f"{len(self.t)} samples at {st['sample_rate_hz']:g} Hz)"
         )
         return "\n".join(lines)
 

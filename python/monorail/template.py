@@ -21,6 +21,7 @@ SECTION_DOCS = {
     ),
     "irregularity": "Beam-surface irregularities, seeded (the same seed gives the same run).",
     "solver": "Integrator, step and recording.",
+    "output": "Optional channel groups, off by default (docs/scenario.md, [output]).",
 }
 
 FIELD_DOCS: dict[str, dict[str, str]] = {
@@ -88,6 +89,12 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
         "gravity": "m/s^2, [0, 20]",
         "t_end": "end time, s (default: the train has run route.exit past the last span)",
     },
+    "output": {
+        "channels": (
+            'extra channel groups: any of "displacement" (bodies from their rest pose), '
+            '"roll" (bodies\' roll), "suspension_force"'
+        ),
+    },
 }
 
 _SURFACES = ("running", "guide", "stabilizing")
@@ -126,7 +133,7 @@ def commented_toml(scenario: Scenario | None = None) -> str:
         "# field takes its default. Units are SI unless the name says _kmh or _percent.",
         "# Reference: docs/scenario.md.",
     ]
-    for section in ("train", "route", "alignment", "irregularity", "solver"):
+    for section in ("train", "route", "alignment", "irregularity", "solver", "output"):
         out += ["", f"# {SECTION_DOCS[section]}", f"[{section}]"]
         out += _fields(data[section], FIELD_DOCS[section])
         if section == "irregularity":

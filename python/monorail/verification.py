@@ -7,10 +7,19 @@ core, so that comparing the two is a real check:
   supported beam (both spectra);
 - :func:`fryba_midspan_deflection` -- Fryba's modal series for a constant force crossing a
   simply supported Euler-Bernoulli beam (damped or not), including free vibration after exit;
-- :func:`beam_report` -- runs both against the core and returns one row per check.
+- :func:`beam_report` -- runs both against the core and returns one row per check;
+- :func:`bounce_reference` -- the two-mass bounce model of one car on rigid track (car body
+  on its air springs, both bogies on their running tires), frequencies and damping ratios;
+- :func:`vehicle_report` -- hand statics of the train's static tire loads and the bounce
+  reference against the core's natural modes;
+- :func:`coupled_report` -- one car crawling over one flexible span: the peak mid-span
+  deflection against the static influence line of its running tires' loads;
+- :func:`report` -- all three, the rows ``monorail verify`` prints.
 """
 
+import tomllib
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as _np
 import numpy.typing as _npt
@@ -20,9 +29,13 @@ from monorail.beam import Section, Span, moving_force
 __all__ = [
     "CheckRow",
     "beam_report",
+    "bounce_reference",
     "chongqing_section",
+    "coupled_report",
     "fryba_midspan_deflection",
+    "report",
     "timoshenko_frequencies",
+    "vehicle_report",
 ]
 
 
@@ -188,3 +201,160 @@ def beam_report(integrators: tuple[str, ...] = ("zhai", "newmark")) -> list[Chec
                 )
             )
     return rows
+
+
+def _train_preset() -> dict[str, Any]:
+    from monorail import preset_text
+
+    return tomllib.loads(preset_text("train", "chongqing-line2"))
+
+
+def bounce_reference(car_type: str, load_case: str = "AW0") -> dict[str, tuple[float, float]]:
+    """Return the bounce modes of one car of the embedded train on rigid track, by hand.
+
+    Fore/aft and left/right symmetry leave the car body's bounce coupled only to both bogies
+    bouncing in phase: ``M = diag(m_c, 2 m_b)``, the four air springs ``K_s = 4 k_s`` between
+    them and the eight running tires ``K_t = 8 k_t`` under the bogies, likewise the dampers
+    ``C_s = 4 c_s`` and ``C_t = 8 c_t``. Each mode's damping ratio is the modal one,
+    ``phi' C phi / (2 omega phi' M phi)``.
+
+    Parameters
+    ----------
+    car_type : str
+        ``"head"`` or ``"intermediate"``.
+    load_case : str
+        ``"AW0"``, ``"AW2"`` or ``"AW3"``.
+
+    Returns
+    -------
+    dict
+        ``{"car_body": (f, zeta), "bogies": (f, zeta)}`` with f in Hz.
+    """
+    p = _train_preset()
+    car = p["car"][car_type][load_case]
+    tire = p["running_tire"]
+    m_c, m_b = car["mass"], p["bogie"]["mass"]
+    k_s, c_s = (
+        4 * car["air_spring_vertical_stiffness"],
+        4 * p["suspension"]["air_spring_vertical_damping"],
+    )
+    k_t, c_t = 8 * tire["radial_stiffness"], 8 * tire["radial_damping"]
+    mass = _np.diag([m_c, 2 * m_b])
+    stiffness = _np.array([[k_s, -k_s], [-k_s, k_s + k_t]])
+    damping = _np.array([[c_s, -c_s], [-c_s, c_s + c_t]])
+    # Generalized symmetric eigenproblem through M^{-1/2} K M^{-1/2}.
+    scale = 1 / _np.sqrt(_np.diag(mass))
+    w2, y = _np.linalg.eigh(stiffness * _np.outer(scale, scale))
+    out = []
+    for k in range(2):
+        phi = y[:, k] * scale
+        omega = float(_np.sqrt(w2[k]))
+        zeta = float(phi @ damping @ phi / (2 * omega * (phi @ mass @ phi)))
+        out.append((omega / (2 * _np.pi), zeta))
+    return {"car_body": out[0], "bogies": out[1]}
+
+
+def _row(check: str, reference: float, computed: float, tolerance: float) -> CheckRow:
+    return CheckRow(check, reference, computed, abs(computed / reference - 1), tolerance)
+
+
+def vehicle_report() -> list[CheckRow]:
+    """Check the train's statics and bounce modes against hand calculations.
+
+    A head and an intermediate car (AW0) on level rigid track: every running tire's static
+    force against ``(m_c / 2 + m_b) g / 4`` (the car body's weight shared by its two bogies,
+    each bogie's by its four running tires) and the weight they carry together; the car
+    body's and the bogies' bounce frequency and damping ratio against
+    :func:`bounce_reference` (the core's bogie bounce mode nearest it: the in-phase one; the
+    anti-phase one couples with the car body's pitch). Tolerance 1e-9: the same linear
+    algebra done twice, to rounding.
+    """
+    from monorail import Scenario, simulate, vehicle_modes
+
+    p = _train_preset()
+    s = Scenario.default().replace(
+        train={"cars": 2},
+        route={"n_spans": 1, "approach": 20.0},
+        alignment={"kind": "straight"},
+        irregularity={"enabled": False},
+        solver={"t_end": 1e-3},
+    )
+    g = s["solver"]["gravity"]
+    r = simulate(s)
+    modes = vehicle_modes(s)
+    rows: list[CheckRow] = []
+    weight = 0.0
+    for car in r.cars:
+        kind = p["car_types"][car]
+        m_c, m_b = p["car"][kind]["AW0"]["mass"], p["bogie"]["mass"]
+        weight += (m_c + 2 * m_b) * g
+        ref = (m_c / 2 + m_b) * g / 4
+        mine = [n for n in r.tires if n.startswith(f"{car}.") and ".running." in n]
+        running = [r.static_tire_forces[n] for n in mine]
+        worst = max(running, key=lambda f: abs(f / ref - 1))
+        rows.append(_row(f"{car} ({kind}) static running tire force, worst (N)", ref, worst, 1e-9))
+        bounce = bounce_reference(kind)
+        labels = list(modes["label"])
+        f = _np.asarray(modes["frequency"])
+        zeta = _np.asarray(modes["damping_ratio"])
+        body = labels.index(f"{car} car body bounce")
+        bogie = [i for i, lab in enumerate(labels) if lab.startswith(f"{car} bogie ")]
+        bogie = [i for i in bogie if labels[i].endswith(" bounce")]
+        nearest = min(bogie, key=lambda i: abs(f[i] - bounce["bogies"][0]))
+        for what, i, (f_ref, z_ref) in (
+            ("car body", body, bounce["car_body"]),
+            ("bogies in-phase", nearest, bounce["bogies"]),
+        ):
+            rows.append(_row(f"{car} {what} bounce frequency (Hz)", f_ref, float(f[i]), 1e-9))
+            rows.append(_row(f"{car} {what} bounce damping ratio", z_ref, float(zeta[i]), 1e-9))
+    total = sum(f for n, f in r.static_tire_forces.items() if ".running." in n)
+    rows.append(_row("train weight on the running tires (N)", weight, total, 1e-9))
+    return rows
+
+
+def coupled_report() -> list[CheckRow]:
+    """Check the coupled model: one car crawling over one flexible span.
+
+    The head car (AW0, smooth surfaces) at 10 km/h over one 22 m Euler-Bernoulli span with
+    10 modes: its peak mid-span deflection against the static influence line of its eight
+    running tires' static loads, ``P a (3 L^2 - 4 a^2) / (48 E I)`` per tire at its
+    distance ``a <= L / 2`` from the nearer support, summed at every sample. The speed
+    parameter ``v / (2 f_1 L) = 0.012`` leaves a dynamic increment of about 3e-4 and the modal
+    truncation 1e-6: tolerance 2e-3.
+    """
+    from monorail import Scenario, preset_text, simulate
+
+    beam = tomllib.loads(preset_text("beam", "chongqing-22m"))
+    length = beam["span_length"]
+    ei = beam["youngs_modulus"] * beam["width"] * beam["height"] ** 3 / 12
+    approach = 2.0
+    s = Scenario.default().replace(
+        train={"cars": 1, "speed_kmh": 10.0},
+        route={"n_spans": 1, "theory": "euler", "n_modes": 10, "approach": approach, "exit": 2.0},
+        alignment={"kind": "straight"},
+        irregularity={"enabled": False},
+        solver={"output_rate": 100.0},
+    )
+    r = simulate(s)
+
+    def influence(x: _npt.NDArray[_np.float64]) -> _npt.NDArray[_np.float64]:
+        a = _np.minimum(x, length - x)
+        on = (x >= 0) & (x <= length)
+        return _np.where(on, a * (3 * length**2 - 4 * a**2) / (48 * ei), 0.0)
+
+    running = [n for n in r.tires if ".running." in n]
+    static = sum(r.static_tire_forces[n] * influence(r.tire_station(n) - approach) for n in running)
+    peak = float(_np.max(r.channel("span1.midspan.deflection")))
+    return [
+        _row(
+            "one car crawling over a span: peak mid-span deflection (m)",
+            float(_np.max(static)),
+            peak,
+            2e-3,
+        )
+    ]
+
+
+def report() -> dict[str, list[CheckRow]]:
+    """Return every verification check, by part: ``beam``, ``vehicle`` and ``coupled``."""
+    return {"beam": beam_report(), "vehicle": vehicle_report(), "coupled": coupled_report()}

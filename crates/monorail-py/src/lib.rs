@@ -518,6 +518,14 @@ fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict
             .collect::<Vec<_>>()
             .into_pyarray(py),
     )?;
+    d.set_item(
+        "damping_ratio",
+        modes
+            .iter()
+            .map(|m| m.damping_ratio)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
     Ok(d)
 }
 

@@ -4,7 +4,10 @@
 //! body masses and inertias `M` (diagonal); suspension springs, radial tire springs and the
 //! geometric stiffness of the static loads `K` (symmetric). The velocity-dependent creep
 //! terms of the tires (cornering, longitudinal slip), which act like damping, are left out, as
-//! are all dampers: these are undamped natural frequencies.
+//! are all dampers: these are undamped natural frequencies. Each mode's damping ratio is the
+//! modal one of the suspension dampers and the tires' radial damping `C`,
+//! `zeta = phi' C phi / (2 omega phi' M phi)` for the undamped mode shape `phi` (exact when `C`
+//! is diagonal in the modes, the usual estimate otherwise; the creep terms are left out).
 
 use monorail_contact::BODY_DOF;
 use nalgebra::{DMatrix, SymmetricEigen};
@@ -24,6 +27,8 @@ pub struct VehicleMode {
     pub share: f64,
     /// Readable label, e.g. `"MCF car body bounce"`.
     pub label: String,
+    /// Modal damping ratio of the suspension dampers and the tires' radial damping.
+    pub damping_ratio: f64,
 }
 
 /// Every natural mode of the train on rigid track under `gravity` (m/s^2), ascending in
@@ -32,15 +37,16 @@ pub fn rigid_track_modes(train: &Train, gravity: f64) -> Result<Vec<VehicleMode>
     let n = train.n_dof();
     let m = train.mass_diagonal();
     let eq = train.static_equilibrium(gravity)?;
-    let (ks, _) = train.suspension_matrices();
+    let (ks, cs) = train.suspension_matrices();
     let k = ks + train.rigid_track_tire_stiffness() + train.static_load_stiffness(&eq);
+    let c = cs + tire_radial_damping(train);
     // M^{-1/2} K M^{-1/2}: symmetric, eigenvalues omega^2, eigenvectors in mass-scaled form.
     let a = DMatrix::from_fn(n, n, |i, j| k[(i, j)] / (m[i] * m[j]).sqrt());
     let a = (&a + a.transpose()) * 0.5;
     let eig = SymmetricEigen::new(a);
     let mut modes: Vec<VehicleMode> = (0..n)
-        .map(|c| {
-            let col = eig.eigenvectors.column(c);
+        .map(|cl| {
+            let col = eig.eigenvectors.column(cl);
             let total: f64 = col.iter().map(|x| x * x).sum();
             let (dof, share) = col
                 .iter()
@@ -56,14 +62,45 @@ pub fn rigid_track_modes(train: &Train, gravity: f64) -> Result<Vec<VehicleMode>
                     .replace(".bogie", " bogie "),
                 ["lateral", "bounce", "roll", "pitch", "yaw"][dof % BODY_DOF]
             );
+            // phi = M^{-1/2} y with |y| = 1, so phi' M phi = 1.
+            let omega = eig.eigenvalues[cl].max(0.0).sqrt();
+            let phi: Vec<f64> = (0..n).map(|i| col[i] / m[i].sqrt()).collect();
+            let modal_c: f64 = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| phi[i] * c[(i, j)] * phi[j])
+                .sum();
             VehicleMode {
-                frequency: eig.eigenvalues[c].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                frequency: omega / (2.0 * std::f64::consts::PI),
                 dominant,
                 share,
                 label,
+                damping_ratio: if omega > 0.0 {
+                    modal_c / (2.0 * omega * total)
+                } else {
+                    0.0
+                },
             }
         })
         .collect();
     modes.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
     Ok(modes)
+}
+
+/// Radial damping of every tire on rigid track, `sum c n' G' G n` over the tires (dense).
+fn tire_radial_damping(train: &Train) -> DMatrix<f64> {
+    let n = train.n_dof();
+    let mut c = DMatrix::zeros(n, n);
+    for t in train.tires() {
+        let g = monorail_contact::point_jacobian(t.offset);
+        let row: Vec<f64> = (0..BODY_DOF)
+            .map(|j| (0..3).map(|d| t.normal[d] * g[d][j]).sum())
+            .collect();
+        let o = t.body * BODY_DOF;
+        for a in 0..BODY_DOF {
+            for b in 0..BODY_DOF {
+                c[(o + a, o + b)] += t.params.radial_damping * row[a] * row[b];
+            }
+        }
+    }
+    c
 }

@@ -1,0 +1,247 @@
+"""What a run hands back and writes: optional channel groups, stations, sample rate,
+provenance, the compressed NetCDF file, the indices the table prints."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from datetime import UTC, datetime
+
+import numpy as np
+import pytest
+
+import monorail
+
+PRESET = tomllib.loads(monorail.preset_text("train", "chongqing-line2"))
+BEAM = tomllib.loads(monorail.preset_text("beam", "chongqing-22m"))
+
+
+def one_car(**sections: dict) -> monorail.Scenario:
+    """One head car over two spans at the default speed, short unless told otherwise."""
+    base = {
+        "train": {"cars": 1},
+        "route": {"n_spans": 2},
+        "solver": {"t_end": 2.0},
+    }
+    for name, fields in sections.items():
+        base[name] = {**base.get(name, {}), **fields}
+    return monorail.Scenario.default().replace(**base)
+
+
+@pytest.fixture(scope="module")
+def groups_run() -> monorail.Result:
+    # Straight, level rigid ground for the first 4 s (the span starts 60 m ahead), surfaces
+    # rough: the bodies move, the suspension works.
+    s = one_car(
+        route={"n_spans": 1, "approach": 60.0},
+        alignment={"kind": "straight"},
+        solver={"t_end": 4.0},
+        output={"channels": ["displacement", "roll", "suspension_force"]},
+    )
+    return monorail.simulate(s)
+
+
+def test_optional_channel_groups_are_off_by_default_and_named_when_on(groups_run) -> None:
+    assert monorail.Scenario.default()["output"] == {"channels": []}
+    r = groups_run
+    plain = monorail.simulate(r.scenario.replace(output={"channels": []}))
+    assert not [c for c in plain.channels if ".displacement." in c or ".roll." in c]
+    assert not [c for c in plain.channels if ".force." in c]
+    bodies = ["MCF.car_body", "MCF.bogie1", "MCF.bogie2"]
+    for b in bodies:
+        for what, unit in (("lateral", "m"), ("bounce", "m"), ("pitch", "rad"), ("yaw", "rad")):
+            assert r.units[f"{b}.displacement.{what}"] == unit
+        assert r.units[f"{b}.roll.relative"] == r.units[f"{b}.roll.total"] == "rad"
+    springs = [c for c in r.channels if ".air_spring." in c and c.endswith(".force.vertical")]
+    assert len(springs) == 4 and all(r.units[c] == "N" for c in springs)
+    # The groups come after the default channels and change none of them.
+    common = plain.channels
+    assert r.channels[: len(common)] == common
+    assert np.array_equal(r.data[: len(common)], plain.data)
+
+
+def test_suspension_forces_balance_the_car_body_in_bounce(groups_run) -> None:
+    # On straight level track the car body's vertical acceleration at its centre is moved only
+    # by the dynamic vertical forces of its air springs (the lateral dampers act sideways):
+    # m_c z'' = -sum F_z (the channels give the force on the bogie). Newton's law to the
+    # rounding of the recorded sums: 1e-9 of the peak.
+    r = groups_run
+    m_c = PRESET["car"]["head"]["AW0"]["mass"]
+    a = r.channel("MCF.car_body.acceleration.vertical")
+    f = sum(r.channel(c) for c in r.channels if c.endswith(".force.vertical"))
+    assert np.max(np.abs(a)) > 0.01  # the surfaces do excite the car
+    assert np.max(np.abs(m_c * a + f)) < 1e-9 * np.max(np.abs(m_c * a))
+    # The static part is removed: at rest (t = 0) every dynamic force is zero (the static
+    # equilibrium's solve leaves 1e-9 N of ~70 kN).
+    forces = [c for c in r.channels if ".force." in c and not c.endswith(".force")]
+    assert max(abs(r.channel(c)[0]) for c in forces) < 1e-6
+
+
+def test_displacements_start_at_the_rest_pose_and_roll_total_is_relative_plus_cant() -> None:
+    # On the default compound curve the rest pose rolls every body by the cant: the total
+    # roll minus the roll from the rest pose is the alignment's cant at the body's station.
+    s = one_car(
+        solver={"t_end": 9.0, "output_rate": 100.0},
+        output={"channels": ["roll", "displacement"]},
+    )
+    r = monorail.simulate(s)
+    cant = s.alignment().cant(r.car_station("MCF"))
+    assert np.max(np.abs(cant)) > 0.05  # the car is on the canted arc by the end
+    rest = r.channel("MCF.car_body.roll.total") - r.channel("MCF.car_body.roll.relative")
+    # Both are the core's double-precision cant at the same station: to rounding.
+    assert np.max(np.abs(rest - cant)) < 1e-12
+    # At t = 0 on the straight, every body rests in its rest pose.
+    for c in r.channels:
+        if ".displacement." in c:
+            assert abs(r.channel(c)[0]) < 1e-12, c
+
+
+def test_bad_output_groups_name_the_field() -> None:
+    with pytest.raises(ValueError, match=r"^output\.channels\[1\]: must be one of .*got \"x\""):
+        one_car(output={"channels": ["roll", "x"]})
+    with pytest.raises(ValueError, match=r"^output\.channels\[1\]: .*each at most once"):
+        one_car(output={"channels": ["roll", "roll"]})
+
+
+@pytest.mark.parametrize(("dt", "rate"), [(1e-4, 1000.0), (3e-4, 1000.0), (2.5e-4, 400.0)])
+def test_sample_rate_is_the_integer_recording_interval(dt: float, rate: float) -> None:
+    # Newmark: any dt (the larger ones are above Zhai's limit).
+    solver = {"dt": dt, "output_rate": rate, "t_end": 0.3, "integrator": "newmark"}
+    r = monorail.simulate(one_car(solver=solver))
+    k = round(1 / (rate * dt))
+    if abs(k * dt * rate - 1) < 1e-9:
+        # The interval gives the requested rate: reported as given, exactly.
+        assert r.sample_rate == rate
+    else:
+        assert r.sample_rate == pytest.approx(1 / (k * dt), rel=1e-15)
+    # Whatever the rate, the recorded times are spaced by 1 / rate (to their rounding).
+    assert np.allclose(np.diff(r.t), 1 / r.sample_rate, rtol=1e-9, atol=0)
+    assert r.indices()["settings"]["sample_rate_hz"] == r.sample_rate
+
+
+def test_tire_stations_follow_the_preset_geometry_on_level_track() -> None:
+    r = monorail.simulate(one_car(alignment={"kind": "straight"}, solver={"t_end": 0.5}))
+    geo = PRESET["geometry"]
+    car = r.car_station("MCF")
+    assert np.allclose(np.diff(car), r.speed / r.sample_rate, rtol=1e-9)
+    assert np.allclose(r.station() + r.car_offsets["MCF"], car)
+    for bogie, sign in (("bogie1", 1), ("bogie2", -1)):
+        for pos, x in (("front_left", 1), ("rear_right", -1)):
+            gap = r.tire_station(f"MCF.{bogie}.running.{pos}") - car
+            ref = sign * geo["bogie_half_spacing"] + x * geo["running_tire_x"]
+            assert np.allclose(gap, ref, atol=1e-9), (bogie, pos)
+
+
+def test_the_front_tire_station_is_where_the_core_puts_it_on_a_grade() -> None:
+    # On a 6 % grade (the default compound's after SCP) the core places tires at horizontal
+    # stations; the quasi-static mid-span deflection becomes non-zero at the sample where the
+    # first running tire has passed the span's start, wherever tire_station puts it.
+    s = one_car(
+        route={"n_spans": 1, "approach": 30.0},
+        alignment={"kind": "custom", "elements": [{"type": "tangent", "length": 200.0}]}
+        | {"initial_grade_percent": 6.0},
+        irregularity={"enabled": False},
+        solver={"t_end": 3.5},
+    )
+    r = monorail.simulate(s)
+    running = [n for n in r.tires if ".running." in n]
+    front = np.max([r.tire_station(n) for n in running], axis=0)
+    loaded = r.channel("span1.midspan.static_deflection") > 0
+    on = front > s["route"]["approach"]
+    assert loaded.any() and not loaded.all()
+    assert np.array_equal(loaded, on)
+    # Against a level-track placement the graded stations are shorter by cos(atan 0.06).
+    level = r.car_station("MCF") + 4.8 + 0.75
+    gap = r.tire_station("MCF.bogie1.running.front_left") - r.car_station("MCF")
+    assert np.allclose(gap, (level - r.car_station("MCF")) * np.cos(np.arctan(0.06)), rtol=1e-9)
+
+
+def test_netcdf_is_compressed_float32_chunked_with_stations_and_provenance(
+    tmp_path, groups_run
+) -> None:
+    import h5py
+    import xarray as xr
+
+    r = groups_run
+    p = tmp_path / "r.nc"
+    before = datetime.now(UTC).replace(microsecond=0)
+    r.to_netcdf(p)
+    ds = xr.open_dataset(p)
+    mem = r.to_xarray()
+    for name in ("tire_force", "car_body_acceleration_vertical", "suspension_force", "body_roll"):
+        assert ds[name].dtype == np.float32, name
+        # float32 keeps 24 bits: relative rounding 2^-24 = 6e-8, within 1.2e-7 of each value.
+        np.testing.assert_allclose(ds[name].values, mem[name].values, rtol=1.2e-7, atol=0)
+        assert ds[name].attrs["units"] == mem[name].attrs["units"]
+    assert ds["time"].dtype == np.float64 and ds["station"].dtype == np.float64
+    np.testing.assert_allclose(ds["tire_station"].values, mem["tire_station"].values, rtol=1.2e-7)
+    # Plotting against the line: each tire's station rides along its force.
+    sel = ds["tire_force"].sel(tire="MCF.bogie1.running.front_left")
+    assert "tire_station" in sel.coords
+    with h5py.File(p) as f:
+        v = f["tire_force"]
+        assert v.compression == "gzip" and v.shuffle
+        assert v.chunks[0] == len(r.tires) and v.chunks[1] <= 4096
+    # Provenance: version, the scenario as TOML (it reads back as the same scenario), seed
+    # and the date it was made.
+    assert ds.attrs["version"] == monorail.__version__
+    assert ds.attrs["sample_rate"] == r.sample_rate
+    back = tmp_path / "back.toml"
+    back.write_text(ds.attrs["scenario_toml"])
+    assert monorail.Scenario.from_toml(back) == r.scenario
+    assert ds.attrs["seed"] == r.scenario["irregularity"]["seed"]
+    created = datetime.fromisoformat(ds.attrs["created"])
+    assert before.timestamp() - 3600 < created.timestamp() <= datetime.now(UTC).timestamp()
+    ind = r.indices()
+    assert ind["provenance"]["created"] == ds.attrs["created"]
+    assert ind["provenance"]["scenario_toml"] == ds.attrs["scenario_toml"]
+    json.dumps(ind)  # all of it serializes
+    ds.close()
+
+
+def test_beam_amplification_only_over_spans_the_train_fully_crossed() -> None:
+    # One car over three 22 m spans, stopped when its rear has left span 1 but not span 2.
+    approach = 10.0
+    s = one_car(route={"n_spans": 3, "approach": approach}, solver={"t_end": 5.0})
+    r = monorail.simulate(s)
+    ind = r.indices()["beam"]
+    length = BEAM["span_length"]
+    rear = min(r.tire_station(n)[-1] for n in r.tires if ".running." in n)
+    front = max(r.tire_station(n)[-1] for n in r.tires if ".running." in n)
+    crossed = [k for k in (1, 2, 3) if rear > approach + k * length]
+    assert crossed == [1] and front > approach + length  # the geometry of this test
+    assert [k for k, v in ind["spans"].items() if v["fully_crossed"]] == crossed
+    assert ind["dynamic_amplification_spans"] == crossed
+    assert ind["dynamic_amplification"] == ind["spans"][1]["dynamic_amplification"]
+    table = r.summary()
+    assert "over the 1 spans the train fully crossed (spans 1-1)" in table
+
+
+def test_the_table_has_a_header_every_index_with_units_and_names_lost_wheels() -> None:
+    # One car at the default speed loses a stabilizing wheel's contact on the curve.
+    s = one_car(solver={"t_end": 8.0})
+    r = monorail.simulate(s)
+    ind = r.indices()
+    table = r.summary()
+    lines = table.splitlines()
+    assert lines[0].startswith("train: 1 cars of chongqing-line2 (AW0) at 40 km/h")
+    assert "min radius" in lines[1] and "grade +0.00 % to" in lines[1]
+    assert lines[2].startswith("solver: zhai, dt = 0.0001 s")
+    rows = {line.split(" (")[0]: line for line in lines if " (" in line and ")  " in line}
+    from monorail.results import _SUMMARY_ROWS
+
+    keys = {key for _, key, _, _ in _SUMMARY_ROWS}
+    car = ind["cars"]["MCF"]
+    scalar = {k for k, v in car.items() if not isinstance(v, list | bool)}
+    assert scalar == keys  # every scalar index of the JSON has its row
+    for label, key, unit, _ in _SUMMARY_ROWS:
+        assert f"{label} ({unit})" in rows[label], label
+    dlf = rows["running tire dynamic load factor"].split()[-1]
+    assert float(dlf) == pytest.approx(car["running_tire_dynamic_load_factor"], abs=5e-4)
+    wk = rows["ISO 2631 vertical Wk RMS"].split()[-1]
+    assert float(wk) == pytest.approx(car["iso2631_vertical_wk"], abs=5e-4)
+    lost = car["contact_loss_tires"]
+    assert lost, "this scenario is chosen for a contact loss"
+    assert {e["tire"] for e in ind["events"] if e["lost"]} == set(lost)
+    for tire in lost:
+        assert tire.removeprefix("MCF.") in table
