@@ -717,10 +717,20 @@ def test_cli_without_a_command_prints_its_help():
 
 def test_package_namespace_holds_only_the_public_api():
     # Helper imports of the package and of the submodules it re-exports stay private.
+    import importlib
+
     helpers = {"np", "npt", "Callable", "annotations"}
     for module in (monorail, beam, monorail.evaluation, monorail.track, monorail.verification):
         public = {n for n in dir(module) if not n.startswith("_")}
         assert not public & helpers, (module.__name__, public & helpers)
+    # Every submodule shows only its __all__ (no json, Path, Any, dataclass, np ...) in dir(),
+    # and each name it lists exists.
+    submodules = ("beam", "cli", "evaluation", "plot", "results", "scenario", "template", "track")
+    for name in (*submodules, "verification"):
+        module = importlib.import_module(f"monorail.{name}")
+        public = {n for n in dir(module) if not n.startswith("_")}
+        assert public == set(module.__all__), (name, public ^ set(module.__all__))
+        assert all(hasattr(module, n) for n in module.__all__), name
     # Everything else public at the top level is in __all__ or one of the package's modules.
     public = {n for n in dir(monorail) if not n.startswith("_")}
     modules = {n for n in public if getattr(monorail, n).__name__ == f"monorail.{n}"}

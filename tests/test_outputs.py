@@ -236,6 +236,14 @@ def test_the_table_has_a_header_every_index_with_units_and_names_lost_wheels() -
     assert scalar == keys  # every scalar index of the JSON has its row
     for label, key, unit, _ in _SUMMARY_ROWS:
         assert f"{label} ({unit})" in rows[label], label
+        cell = rows[label].split()[-1]  # this car's value, as printed
+        value = car[key]
+        if isinstance(value, str):
+            assert cell == value, label
+        else:
+            # Printed to 3 decimals at most (1 in kN): within half a unit of the last digit.
+            shown = float(cell) * (1e3 if unit == "kN" else 1.0)
+            assert abs(shown - value) <= 0.5 * (100.0 if unit == "kN" else 0.01), label
     dlf = rows["running tire dynamic load factor"].split()[-1]
     assert float(dlf) == pytest.approx(car["running_tire_dynamic_load_factor"], abs=5e-4)
     wk = rows["ISO 2631 vertical Wk RMS"].split()[-1]

@@ -201,3 +201,8 @@ def zhai_critical_omega_h(damping_ratio: float, psi: float = 0.5, phi: float = 0
         The critical ``omega * dt`` (2 for an undamped mode with the default parameters).
     """
     return _native.zhai_critical_omega_h(damping_ratio, psi, phi)
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

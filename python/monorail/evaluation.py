@@ -157,3 +157,8 @@ def acceleration_indices(
 def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -> float | None:
     """Return ``max(response) / max(reference)``; None when the reference never exceeds 0."""
     return _native.dynamic_amplification(_array(response), _array(reference))
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

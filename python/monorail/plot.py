@@ -274,3 +274,8 @@ def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = Non
     _mark_stations(ax, pts, float(stations.max() - stations.min()))
     ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and superelevation")
     return ax
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

@@ -613,3 +613,8 @@ class Result:
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

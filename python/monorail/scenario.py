@@ -101,3 +101,8 @@ class Scenario:
 
     def __repr__(self) -> str:
         return f"Scenario({self._data!r})"
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

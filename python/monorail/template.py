@@ -141,3 +141,8 @@ def commented_toml(scenario: Scenario | None = None) -> str:
                 out += ["", f"[irregularity.{surface}]"]
                 out += _fields(data[section][surface], FIELD_DOCS["irregularity.surface"])
     return "\n".join(out) + "\n"
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

@@ -208,3 +208,8 @@ class Alignment:
     def points(self) -> dict[str, float]:
         """Named stations (m): ZH, HY, YH, HZ and the slope-changing point SCP."""
         return dict(self._native.points())
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

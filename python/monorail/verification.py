@@ -358,3 +358,8 @@ def coupled_report() -> list[CheckRow]:
 def report() -> dict[str, list[CheckRow]]:
     """Return every verification check, by part: ``beam``, ``vehicle`` and ``coupled``."""
     return {"beam": beam_report(), "vehicle": vehicle_report(), "coupled": coupled_report()}
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})
