@@ -32,6 +32,17 @@ def test_default_run_json_outputs_and_init_round_trip(tmp_path) -> None:
     for name in ["indices.json", "result.nc", "car_body_accelerations.png", "alignment_plan.png"]:
         assert (out / name).stat().st_size > 0, name
     assert json.loads((out / "indices.json").read_text()) == ind
+    # The default run's NetCDF file is shareable: compressed to at most 15 MB, with the
+    # stations and the provenance of the indices.
+    import xarray as xr
+
+    nc = out / "result.nc"
+    assert nc.stat().st_size <= 15e6, nc.stat().st_size
+    with xr.open_dataset(nc) as ds:
+        assert ds.attrs["sample_rate"] == 1000.0
+        assert ds.attrs["created"] == ind["provenance"]["created"]
+        assert ds.attrs["version"] == ind["provenance"]["version"] == monorail.__version__
+        assert ds["tire_station"].shape == (120, ds.sizes["time"])
     # `init` writes the default, commented; running that file gives the same indices, to the
     # bit (same seed, same model).
     f = tmp_path / "scenario.toml"
@@ -65,11 +76,72 @@ def test_a_bad_scenario_exits_2_naming_the_field(tmp_path) -> None:
     assert p.returncode == 2 and "no such file" in p.stderr
 
 
-def test_presets_and_modes_list_what_they_say() -> None:
+def test_presets_print_a_description_and_key_numbers() -> None:
+    import tomllib
+
+    from monorail.verification import timoshenko_frequencies
+
     p = cli("presets")
-    assert p.returncode == 0 and "chongqing-line2" in p.stdout and "chongqing-22m" in p.stdout
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    for kind, names in monorail.presets().items():
+        for name in names:
+            data = tomllib.loads(monorail.preset_text(kind, name))
+            i = next(k for k, line in enumerate(lines) if line.strip().startswith(f"{name}:"))
+            assert data["description"].split(": ")[0] in lines[i]
+            numbers = lines[i + 1]
+            if kind == "beam":
+                # The first vertical frequency, against the Timoshenko frequency equation.
+                section = monorail.beam.Section.rectangle(
+                    data["width"],
+                    data["height"],
+                    data["youngs_modulus"],
+                    data["poisson"],
+                    data["density"],
+                    data["damping_ratio"],
+                )
+                f1 = timoshenko_frequencies(section, data["span_length"], 1)[0][0]
+                assert f"first vertical bending {f1:.3f} Hz" in numbers, numbers
+                assert f"{data['span_length']:g} m span" in numbers
+            else:
+                tare = sum(
+                    data["car"][data["car_types"][c]]["AW0"]["mass"] + 2 * data["bogie"]["mass"]
+                    for c in data["formation"]
+                )
+                assert f"{len(data['formation'])} cars" in numbers
+                assert f"AW0 {tare / 1e3:.1f} t" in numbers, numbers
+
+
+def test_modes_group_identical_cars_and_show_damping() -> None:
     p = cli("modes")
-    assert p.returncode == 0 and "car body bounce" in p.stdout
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    # Six cars of two types: two groups of 15 modes each, not 90 rows.
+    assert "2 identical head cars: MCF, MCR" in out
+    assert "4 identical intermediate cars: M1, M2, M3, M4" in out
+    rows = [line for line in out.splitlines() if line.strip()[:1].isdigit() and "%" in line]
+    assert len(rows) == 30
+    # The printed damping of the head car's body bounce is the API's.
+    m = monorail.vehicle_modes(monorail.Scenario.default())
+    k = m["label"].index("MCF car body bounce")
+    bounce = next(line for line in rows if line.endswith("car body bounce"))
+    assert f"{100 * m['damping_ratio'][k]:6.1f} %" in bounce
+    assert f"{m['frequency'][k]:8.3f}" in bounce
+
+
+def test_modes_group_cars_by_their_type(tmp_path) -> None:
+    # Give M1 the head car's type (its masses, inertias and length): it joins the head cars'
+    # group, and the intermediate group shrinks to three.
+    text = monorail.preset_text("train", "chongqing-line2")
+    assert 'M1 = "intermediate"' in text
+    f = tmp_path / "train.toml"
+    f.write_text(text.replace('M1 = "intermediate"', 'M1 = "head"'))
+    s = tmp_path / "s.toml"
+    s.write_text(f'[train]\npreset_file = "{f}"\n')
+    p = cli("modes", str(s))
+    assert p.returncode == 0, p.stderr
+    assert "3 identical head cars: MCF, M1, MCR" in p.stdout
+    assert "3 identical intermediate cars: M2, M3, M4" in p.stdout
 
 
 def test_the_init_template_documents_every_field() -> None:
@@ -78,7 +150,7 @@ def test_the_init_template_documents_every_field() -> None:
     from monorail.template import FIELD_DOCS
 
     data = monorail.Scenario.default().to_dict()
-    for section in ("train", "route", "alignment", "solver"):
+    for section in ("train", "route", "alignment", "solver", "output"):
         assert set(FIELD_DOCS[section]) == set(data[section]), section
     surfaces = {"running", "guide", "stabilizing"}
     assert set(FIELD_DOCS["irregularity"]) == set(data["irregularity"]) - surfaces

@@ -262,3 +262,29 @@ def test_lateral_moving_force_matches_fryba_series_with_lateral_stiffness(integr
     static = 50e3 * 22.0**3 / (48 * s.youngs_modulus * s.inertia_lateral)
     # Same tolerance argument as the vertical case (omega_max dt = 0.01).
     assert np.max(np.abs(res.midspan_deflection - ref)) < 1e-4 * static
+
+
+def test_vehicle_and_coupled_checks_pass_against_their_references() -> None:
+    from monorail.verification import coupled_report, report, vehicle_report
+
+    rows = vehicle_report() + coupled_report()
+    assert rows and all(r.passed for r in rows), [r for r in rows if not r.passed]
+    checks = " ".join(r.check for r in rows)
+    for what in ("static running tire force", "bounce frequency", "damping ratio", "crawling"):
+        assert what in checks, what
+    assert set(report()) == {"beam", "vehicle", "coupled"}
+
+
+def test_the_bounce_reference_tells_load_cases_and_car_types_apart() -> None:
+    # The 1e-9 tolerance of the bounce checks is discriminating: the reference of another load
+    # case, or of the other car type, misses the core's AW0 head-car modes by far more.
+    import monorail
+    from monorail.verification import bounce_reference
+
+    m = monorail.vehicle_modes(monorail.Scenario.default().replace(train={"cars": 1}))
+    core = m["frequency"][m["label"].index("MCF car body bounce")]
+    assert abs(bounce_reference("head")["car_body"][0] / core - 1) < 1e-9
+    for other in (bounce_reference("head", "AW2"), bounce_reference("intermediate")):
+        assert abs(other["car_body"][0] / core - 1) > 1e-3
+    # A damping ratio in a plausible band for an air-sprung car body (10 to 30 %).
+    assert 0.1 < bounce_reference("head")["car_body"][1] < 0.3

@@ -207,27 +207,34 @@ def _modes(args: argparse.Namespace) -> int:
 
     scenario = _scenario(args.scenario)
     m = vehicle_modes(scenario)
-    preset = scenario["train"]["preset"]
     import tomllib
 
     from monorail import preset_text
 
-    car_types = (
-        tomllib.loads(preset_text("train", preset))["car_types"]
-        if scenario["train"]["preset_file"] is None
-        else {}
+    train = scenario["train"]
+    text = (
+        preset_text("train", train["preset"])
+        if train["preset_file"] is None
+        else Path(train["preset_file"]).read_text(encoding="utf-8")
     )
+    car_types: dict[str, str] = tomllib.loads(text).get("car_types", {})
     # Group the cars whose modes are the same (same type, same numbers) and list them once.
     by_car: dict[str, list[tuple[float, float, str]]] = {}
     for f, z, label in zip(m["frequency"], m["damping_ratio"], m["label"], strict=True):
         car, rest = label.split(" ", 1)
         by_car.setdefault(car, []).append((float(f), float(z), rest))
+    order = list(car_types)
+    cars_in_order = sorted(by_car, key=lambda c: order.index(c) if c in order else len(order))
     groups: list[tuple[list[str], list[tuple[float, float, str]]]] = []
-    for car, modes in by_car.items():
+    for car in cars_in_order:
+        modes = by_car[car]
         for cars, ref in groups:
+            # Same type and the same frequencies and damping (to 1e-9): the same modes. The
+            # labels are not compared: which bogie names a near-degenerate in-phase /
+            # anti-phase pair is decided by round-off.
             same_type = car_types.get(car) == car_types.get(cars[0])
             close = len(ref) == len(modes) and all(
-                abs(a[0] - b[0]) <= 1e-9 * max(a[0], 1.0) and a[2] == b[2]
+                abs(a[0] - b[0]) <= 1e-9 * max(a[0], 1.0) and abs(a[1] - b[1]) <= 1e-9
                 for a, b in zip(ref, modes, strict=True)
             )
             if same_type and close:
@@ -237,15 +244,16 @@ def _modes(args: argparse.Namespace) -> int:
             groups.append(([car], modes))
     print(f"monorail {__version__}: natural modes of the train on rigid track")
     for cars, modes in groups:
-        kind = car_types.get(cars[0], "car")
-        count = f"{len(cars)} identical {kind} cars" if len(cars) > 1 else f"1 {kind} car"
+        kind = f"{car_types[cars[0]]} " if cars[0] in car_types else ""
+        count = f"{len(cars)} identical {kind}cars" if len(cars) > 1 else f"1 {kind}car"
         print(f"\n{count}: {', '.join(cars)}")
         print(f"{'mode':>4}  {'f (Hz)':>8}  {'damping':>8}  label")
         for i, (f, z, label) in enumerate(modes, start=1):
             print(f"{i:>4}  {f:8.3f}  {100 * z:6.1f} %  {label}")
     print(
         "\n(damping: modal ratio of the dampers and the tires' radial damping; the tires' "
-        "creep forces, which damp as well, are left out)"
+        "creep forces, which damp as well, are left out. Labels name the dominant coordinate; "
+        "which bogie names a near-degenerate pair is decided by round-off)"
     )
     return 0
 
