@@ -52,7 +52,10 @@ def test_default_run_json_outputs_and_init_round_trip(tmp_path) -> None:
     assert monorail.Scenario.from_toml(f) == monorail.Scenario.default()
     p = cli("run", str(f), "--json", "--quiet")
     assert p.returncode == 0, p.stderr
-    assert json.loads(p.stdout) == ind
+    again = json.loads(p.stdout)
+    # Only the date of the provenance differs (the same scenario, TOML, seed and version).
+    assert again["provenance"].pop("created") and ind["provenance"].pop("created")
+    assert again == ind
     # The table form, and an existing file is not overwritten without --force.
     short = f.read_text().replace("# t_end = ...", "t_end = 1.0")
     short = short.replace("# cars = ...", "cars = 1")

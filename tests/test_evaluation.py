@@ -112,7 +112,11 @@ def test_indices_have_the_fixed_keys_and_sane_values() -> None:
     )
     assert car["running_tire_force_max"] == pytest.approx(f.max())
     assert car["running_tire_dynamic_load_factor"] >= 1.0
-    assert ind["beam"]["dynamic_amplification"] > 0.9
+    # 4 s is too short for the car to leave span 1: per span the ratio is there, but the
+    # overall one (over fully crossed spans only) is None.
+    assert ind["beam"]["spans"][1]["dynamic_amplification"] > 0.9
+    assert not ind["beam"]["spans"][1]["fully_crossed"]
+    assert ind["beam"]["dynamic_amplification"] is None
     assert ind["settings"]["sperling_segment_s"] == 5.0
     # A low-pass lowers the peaks and is reported.
     low = r.indices(lowpass_hz=5.0)
@@ -142,8 +146,8 @@ def test_to_xarray_round_trips_through_netcdf(tmp_path) -> None:
     assert set(ds.dims) == {"time", "car", "position", "tire", "span"}
     assert ds["tire_force"].attrs["units"] == "N"
     path = tmp_path / "run.nc"
-    r.to_netcdf(path)
-    back = xr.open_dataset(path, engine="scipy")
+    r.to_netcdf(path, float32=False)  # double precision: the file holds the record bit for bit
+    back = xr.open_dataset(path)
     name = "MCF.bogie1.guide.front_left"
     assert np.array_equal(back["tire_force"].sel(tire=name).values, r.channel(f"{name}.force"))
     assert np.array_equal(back["time"].values, r.t)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import textwrap
 import tomllib
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -425,7 +426,9 @@ class Result:
                 counts = ", ".join(
                     f"{t[len(c) + 1 :]} ({sum(e.tire == t for e in lost)}x)" for t in tires
                 )
-                lines.append(f"contact lost on {c}: {counts}")
+                lines += textwrap.wrap(
+                    f"contact lost on {c}: {counts}", width=100, subsequent_indent="    "
+                )
         if not lost:
             lines.append("contact lost: no tire")
         b = ind["beam"]
