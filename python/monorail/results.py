@@ -119,7 +119,10 @@ class Result:
         ``"MCF.car_body.acceleration.vertical"``, ``"MCF.bogie1.guide.front_left.force"``,
         ``"span3.midspan.deflection"`` (deflection and its acceleration positive downward;
         ``.lateral_deflection`` of the shear centre positive to the left, m; ``.torsion``, the
-        section's roll about the beam axis, rad, positive raising the left side).
+        section's roll about the beam axis, rad, positive raising the left side); with the
+        ``[output]`` groups also ``"MCF.bogie1.displacement.bounce"``,
+        ``"MCF.car_body.roll.total"``, ``"MCF.bogie1.air_spring.left.force.vertical"``
+        (docs/scenario.md, ``[output]``).
     units : dict of str to str
         SI unit of every channel.
     data : ndarray
