@@ -151,9 +151,10 @@ def test_the_front_tire_station_is_where_the_core_puts_it_on_a_grade() -> None:
     assert loaded.any() and not loaded.all()
     assert np.array_equal(loaded, on)
     # Against a level-track placement the graded stations are shorter by cos(atan 0.06).
-    level = r.car_station("MCF") + 4.8 + 0.75
+    geo = PRESET["geometry"]
+    level = geo["bogie_half_spacing"] + geo["running_tire_x"]
     gap = r.tire_station("MCF.bogie1.running.front_left") - r.car_station("MCF")
-    assert np.allclose(gap, (level - r.car_station("MCF")) * np.cos(np.arctan(0.06)), rtol=1e-9)
+    assert np.allclose(gap, level * np.cos(np.arctan(0.06)), rtol=1e-9)
 
 
 def test_netcdf_is_compressed_float32_chunked_with_stations_and_provenance(
