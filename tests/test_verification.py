@@ -270,7 +270,7 @@ def test_vehicle_and_coupled_checks_pass_against_their_references() -> None:
     rows = vehicle_report() + coupled_report()
     assert rows and all(r.passed for r in rows), [r for r in rows if not r.passed]
     checks = " ".join(r.check for r in rows)
-    for what in ("static running tire force", "bounce frequency", "damping ratio", "crawling"):
+    for what in ("static running tire force", "bounce frequency", "damping ratio", "FRF", "crawl"):
         assert what in checks, what
     assert set(report()) == {"beam", "vehicle", "coupled"}
 
@@ -288,3 +288,14 @@ def test_the_bounce_reference_tells_load_cases_and_car_types_apart() -> None:
         assert abs(other["car_body"][0] / core - 1) > 1e-3
     # A damping ratio in a plausible band for an air-sprung car body (10 to 30 %).
     assert 0.1 < bounce_reference("head")["car_body"][1] < 0.3
+
+
+def test_the_frequency_response_check_resolves_the_bounce_resonance() -> None:
+    # Off and on the car body's bounce resonance (1.14 Hz) the response differs by far more
+    # than the check's 2 % tolerance, and the run follows the reference at each frequency.
+    from monorail.verification import frequency_response_check
+
+    rows = [frequency_response_check(f) for f in (1.0, 1.14, 1.3)]
+    assert all(r.passed for r in rows), rows
+    peak = rows[1].reference
+    assert rows[0].reference < 0.8 * peak and rows[2].reference < 0.8 * peak

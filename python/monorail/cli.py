@@ -270,7 +270,10 @@ def _verify(args: argparse.Namespace) -> int:
         print(f"monorail {__version__}: verification against independent references")
         titles = {
             "beam": "track beam: closed forms (Timoshenko frequency equation, Fryba's series)",
-            "vehicle": "vehicle: hand statics and the two-mass bounce model",
+            "vehicle": (
+                "vehicle: hand statics, the two-mass bounce model, a vertical-plane frequency "
+                "response"
+            ),
             "coupled": "coupled: one car crawling over a span, static influence line",
         }
         for part, part_rows in parts.items():

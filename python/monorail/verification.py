@@ -10,8 +10,10 @@ core, so that comparing the two is a real check:
 - :func:`beam_report` -- runs both against the core and returns one row per check;
 - :func:`bounce_reference` -- the two-mass bounce model of one car on rigid track (car body
   on its air springs, both bogies on their running tires), frequencies and damping ratios;
-- :func:`vehicle_report` -- hand statics of the train's static tire loads and the bounce
-  reference against the core's natural modes;
+- :func:`vehicle_report` -- hand statics of the train's static tire loads, the bounce
+  reference against the core's natural modes, and :func:`frequency_response_check`: the car
+  body's response to one harmonic of the running surface against the frequency response of a
+  vertical-plane model built by hand;
 - :func:`coupled_report` -- one car crawling over one flexible span: the peak mid-span
   deflection against the static influence line of its running tires' loads;
 - :func:`report` -- all three, the rows ``monorail verify`` prints.
@@ -32,6 +34,7 @@ __all__ = [
     "bounce_reference",
     "chongqing_section",
     "coupled_report",
+    "frequency_response_check",
     "fryba_midspan_deflection",
     "report",
     "timoshenko_frequencies",
@@ -309,7 +312,195 @@ def vehicle_report() -> list[CheckRow]:
             rows.append(_row(f"{car} {what} bounce damping ratio", z_ref, float(zeta[i]), 1e-9))
     total = sum(f for n, f in r.static_tire_forces.items() if ".running." in n)
     rows.append(_row("train weight on the running tires (N)", weight, total, 1e-9))
+    rows.append(frequency_response_check())
     return rows
+
+
+# The frequency-response check: one car on rigid ground over one running-surface harmonic.
+_FRF_SPEED = 10.0  # m/s
+_FRF_AMPLITUDE = 2.0e-3  # m: far from lifting a tire
+_FRF_SEED = 7
+_FRF_DX = 0.05  # m, the profile grid
+_FRF_TAPER = 10.0  # m
+_FRF_BAND = 1.0e-4  # relative half-width of the one-bin PSD table
+_MASK64 = (1 << 64) - 1
+
+
+def _profile_seed(seed: int, stream: int) -> int:
+    """Return the seed of irregularity profile ``stream`` (``3 * surface + part``) of ``seed``.
+
+    The core's SplitMix64 derivation: stream 0 is the running surface's common profile.
+    """
+    z = (seed ^ (stream * 0x9E37_79B9_7F4A_7C15)) & _MASK64
+    z = ((z ^ (z >> 30)) * 0xBF58_476D_1CE4_E5B9) & _MASK64
+    z = ((z ^ (z >> 27)) * 0x94D0_49BB_1331_11EB) & _MASK64
+    return z ^ (z >> 31)
+
+
+def _vertical_plane(
+    load_case: str, gravity: float, speed: float
+) -> tuple[_npt.NDArray[_np.float64], ...]:
+    """Return ``M, K, C`` and the axles of the head car's vertical-plane model, by hand.
+
+    Coordinates ``(z_c, theta_c, z_1, theta_1, z_2, theta_2)``; a point ``(r_x, r_z)`` of a
+    body moves by ``u_z = z - r_x theta``, ``u_x = r_z theta``. Air springs (vertical and
+    longitudinal, left and right lumped), running axles (radial spring-dampers), the running
+    tires' longitudinal creep (a pitch damper ``K_x h_b^2 / v``), the side wheels' vertical
+    creep ``-K_alpha (u_z' / v + theta_b)`` (a damper and a circulatory pitch-to-bounce
+    stiffness) and the static loads' geometric stiffness on the pitches. The axles are rows
+    ``(d u_z / d q, offset from the train's front, k, c)``, stacked.
+    """
+    p = _train_preset()
+    car = p["car"][p["car_types"][p["formation"][0]]]
+    body = car[load_case]
+    geo, bogie, sus = p["geometry"], p["bogie"], p["suspension"]
+    run, guide, stab = p["running_tire"], p["guide_wheel"], p["stabilizing_wheel"]
+    lc, hb, hc, hs = (
+        geo["bogie_half_spacing"],
+        geo["bogie_cg_height"],
+        body["cg_height"],
+        geo["air_spring_height"],
+    )
+    lf, lg = geo["running_tire_x"], geo["guide_wheel_x"]
+    mc, mb = body["mass"], bogie["mass"]
+    n = 6
+    mass = _np.diag(
+        [mc, body["pitch_inertia"], mb, bogie["pitch_inertia"], mb, bogie["pitch_inertia"]]
+    )
+    stiffness, damping = _np.zeros((n, n)), _np.zeros((n, n))
+
+    def vertical(b: int, rx: float) -> _npt.NDArray[_np.float64]:
+        row = _np.zeros(n)
+        row[2 * b], row[2 * b + 1] = 1.0, -rx
+        return row
+
+    def longitudinal(b: int, rz: float) -> _npt.NDArray[_np.float64]:
+        row = _np.zeros(n)
+        row[2 * b + 1] = rz
+        return row
+
+    f_spring = mc * gravity / 4.0
+    f_tire = (mb + mc / 2.0) * gravity / 4.0
+    axles = []
+    for b, xb in ((1, lc), (2, -lc)):
+        jz = vertical(0, xb) - vertical(b, 0.0)
+        jx = longitudinal(0, hs - hc) - longitudinal(b, hs - hb)
+        for j, k, c in (
+            (jz, body["air_spring_vertical_stiffness"], sus["air_spring_vertical_damping"]),
+            (
+                jx,
+                sus["air_spring_longitudinal_stiffness"],
+                sus["air_spring_longitudinal_damping"],
+            ),
+        ):
+            stiffness += 2.0 * k * _np.outer(j, j)
+            damping += 2.0 * c * _np.outer(j, j)
+        k_run, c_run = 2.0 * run["radial_stiffness"], 2.0 * run["radial_damping"]
+        for x in (lf, -lf):
+            row = vertical(b, x)
+            stiffness += k_run * _np.outer(row, row)
+            damping += c_run * _np.outer(row, row)
+            axles.append((row, -0.5 * car["length"] + xb + x, k_run, c_run))
+            creep = longitudinal(b, -hb)
+            damping += 2.0 * run["longitudinal_stiffness"] / speed * _np.outer(creep, creep)
+        pitch = _np.zeros(n)
+        pitch[2 * b + 1] = 1.0
+        for x, k_alpha in (
+            (lg, guide["cornering_stiffness"]),
+            (-lg, guide["cornering_stiffness"]),
+            (0.0, stab["cornering_stiffness"]),
+        ):
+            row = vertical(b, x)
+            damping += 2 * k_alpha / speed * _np.outer(row, row)
+            stiffness += 2 * k_alpha * _np.outer(row, pitch)  # circulatory (non-symmetric)
+        stiffness[1, 1] += 2.0 * f_spring * (hs - hc)
+        stiffness[2 * b + 1, 2 * b + 1] += 2.0 * (-f_spring) * (hs - hb) + 4.0 * f_tire * (-hb)
+    return mass, stiffness, damping, axles
+
+
+def frequency_response_check(frequency: float = 1.14) -> CheckRow:
+    """Check the head car's body bounce acceleration over one harmonic against its FRF.
+
+    One car (AW0, 36 km/h) on rigid, straight, level ground over a running-surface profile
+    of a single harmonic near ``frequency`` (a one-bin PSD table, one harmonic; guide and
+    stabilizing surfaces smooth). The profile is synthesized again from the scenario's seed
+    and fitted; the reference is ``-omega^2 Z`` of ``(K - omega^2 M + i omega C) Z = F`` of
+    :func:`_vertical_plane`, each axle excited with its own delay and the grid's
+    interpolation ``sinc^2(Omega dx / 2)``; the run's steady state (after the taper and eight
+    time constants of the slowest mode) is fitted at the excitation frequency over 12
+    periods. Tolerance 2 % (measured about 2e-5; the budget: Zhai's discretisation at
+    omega dt <= 0.02, the decayed transient 3e-4, the fit).
+    """
+    from monorail import Scenario, simulate
+    from monorail.track import irregularity, psd_table
+
+    v, dt, gravity = _FRF_SPEED, 5.0e-4, 9.81
+    omega0 = 2.0 * _np.pi * frequency / v
+    lo, hi = omega0 * (1 - _FRF_BAND), omega0 * (1 + _FRF_BAND)
+    g = _FRF_AMPLITUDE**2 / (2.0 * (hi - lo))
+    mass, stiffness, damping, axles = _vertical_plane("AW0", gravity, v)
+    n = len(mass)
+    m_inv = _np.linalg.inv(mass)
+    state = _np.block([[_np.zeros((n, n)), _np.eye(n)], [-m_inv @ stiffness, -m_inv @ damping]])
+    settle = 8.0 / float(-_np.linalg.eigvals(state).real.max())
+    t_fit = (_FRF_TAPER - min(x for _, x, _, _ in axles)) / v + settle
+    periods = 12
+    t_end = t_fit + (periods + 1) / (frequency * (1.0 - _FRF_BAND))
+
+    # The profile the run reads: fit one sinusoid to its synthesis from the derived seed.
+    s, r = irregularity(
+        psd_table([lo, hi], [g, g]), v * t_end + 10.0, _FRF_DX, _profile_seed(_FRF_SEED, 0), 1
+    )
+    # Refine the wavenumber (jittered inside its bin) by a few Gauss-Newton steps.
+    w = 0.5 * (lo + hi)
+    for _ in range(20):
+        basis = _np.column_stack([_np.cos(w * s), _np.sin(w * s)])
+        (a, b), *_ = _np.linalg.lstsq(basis, r, rcond=None)
+        jac = -a * s * _np.sin(w * s) + b * s * _np.cos(w * s)
+        res = r - basis @ [a, b]
+        w += float(jac @ res / (jac @ jac))
+    amplitude, phase = float(_np.hypot(a, b)), float(_np.arctan2(-b, a))
+
+    scenario = Scenario.from_dict(
+        {
+            "train": {"cars": 1, "speed_kmh": v * 3.6, "load_case": "AW0"},
+            "route": {"approach": 5000.0, "n_spans": 1, "n_modes": 1, "theory": "euler"},
+            "alignment": {"kind": "straight"},
+            "irregularity": {
+                "seed": _FRF_SEED,
+                "dx": _FRF_DX,
+                "harmonics": 1,
+                "taper_length": _FRF_TAPER,
+                "running": {"psd": "table", "table": [[lo, g], [hi, g]]},
+                "guide": {"enabled": False},
+                "stabilizing": {"enabled": False},
+            },
+            "solver": {"dt": dt, "output_rate": 500.0, "t_end": t_end, "gravity": gravity},
+        }
+    )
+    result = simulate(scenario)
+    omega = v * w
+    grid = _np.sinc(w * _FRF_DX / (2.0 * _np.pi)) ** 2
+    force = _np.zeros(n, dtype=complex)
+    for row, x, k, c in axles:
+        force += row * (k + 1j * omega * c) * amplitude * grid * _np.exp(1j * (w * x + phase))
+    dynamic = stiffness - omega**2 * mass + 1j * omega * damping
+    expected = complex(-(omega**2) * _np.linalg.solve(dynamic, force)[0])
+
+    t = result.t
+    acc = result.channel(f"{result.cars[0]}.car_body.acceleration.vertical")
+    window = (t >= t_fit) & (t <= t_fit + periods * 2.0 * _np.pi / omega)
+    fit = _np.column_stack([_np.cos(omega * t), _np.sin(omega * t), _np.ones_like(t)])[window]
+    coef, *_ = _np.linalg.lstsq(fit, acc[window], rcond=None)
+    measured = complex(coef[0], -coef[1])
+    return CheckRow(
+        # Magnitudes shown; the error is that of the complex amplitude (phase included).
+        f"head car body bounce acceleration at {frequency:g} Hz vs FRF (m/s^2)",
+        abs(expected),
+        abs(measured),
+        abs(measured - expected) / abs(expected),
+        0.02,
+    )
 
 
 def coupled_report() -> list[CheckRow]:
