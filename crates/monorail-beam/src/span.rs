@@ -159,6 +159,38 @@ pub struct SectionMotion {
     pub w_rotation: f64,
 }
 
+impl SectionMotion {
+    /// The motion of the section's point `y` to the left of the symmetry plane and `h` above
+    /// the shear-centre axis, the section moving rigidly: its displacement `(u, v - h phi,
+    /// w + y phi)` and the slopes of its lateral and vertical displacement `(0, v' - h phi',
+    /// w' + y phi')`. The same map as [`Span::for_each_point_entry`] at `(y, h)`, summed.
+    #[inline]
+    pub fn at_point(&self, y: f64, h: f64) -> ([f64; 3], [f64; 3]) {
+        (
+            [self.u, self.v - h * self.phi, self.w + y * self.phi],
+            [
+                0.0,
+                self.v_slope - h * self.phi_slope,
+                self.w_slope + y * self.phi_slope,
+            ],
+        )
+    }
+}
+
+impl PointLoad {
+    /// Add a force `f` (span axes) acting at the section's point `y` to the left of the
+    /// symmetry plane and `h` above the shear-centre axis: its components, and its torque
+    /// about the shear-centre axis `y f_z - h f_y`. The transpose of
+    /// [`SectionMotion::at_point`].
+    #[inline]
+    pub fn add_force_at_point(&mut self, f: [f64; 3], y: f64, h: f64) {
+        self.fx += f[0];
+        self.fy += f[1];
+        self.fz += f[2];
+        self.torque += y * f[2] - h * f[1];
+    }
+}
+
 /// One non-zero of the map from a span's coordinates to the motion of a point of the section
 /// ([`Span::for_each_point_entry`]): the value multiplies the coordinate it is visited with.
 ///
@@ -190,6 +222,9 @@ pub struct Span {
     n_dof: usize,
     /// `k_n = n pi / L` for n = 1..N, so the point map divides nothing per call.
     wavenumbers: Vec<f64>,
+    /// Vertical modal flexibility `1/K_n` of each mode n (`1/(E I k^4)`, plus `1/(kappa G A
+    /// k^2)` for Timoshenko), for the quasi-static deflection.
+    static_flexibility: Vec<f64>,
 }
 
 impl Span {
@@ -220,8 +255,22 @@ impl Span {
             modes: Vec::with_capacity(6 * n_modes),
             n_dof: 0,
             wavenumbers: Vec::new(),
+            static_flexibility: Vec::new(),
         };
         span.wavenumbers = (1..=n_modes).map(|n| span.wavenumber(n)).collect();
+        let ei = section.youngs_modulus * section.inertia_vertical;
+        let kga = section.shear_rigidity();
+        span.static_flexibility = span
+            .wavenumbers
+            .iter()
+            .map(|&k| {
+                let mut flex = 1.0 / (ei * k.powi(4));
+                if theory == Theory::Timoshenko {
+                    flex += 1.0 / (kga * k * k);
+                }
+                flex
+            })
+            .collect();
         span.build_blocks();
         Ok(span)
     }
@@ -526,34 +575,56 @@ impl Span {
         Ok(f)
     }
 
-    /// Highest circular frequency of the span (rad/s) and its damping ratio.
     /// Quasi-static vertical deflection (m, along the load) at `x_obs` under a vertical force
     /// `p` (N) at `x_load`, from the modes kept: `sum_n (2/L) sin(k x_load) sin(k x_obs) p /
     /// K_n` with the modal flexibility `1/K_n = 1/(E I k^4)` (+ `1/(kappa G A k^2)` for
     /// Timoshenko). The reference of dynamic amplification: the same truncation as the run.
     pub fn static_vertical_deflection(&self, x_load: f64, p: f64, x_obs: f64) -> f64 {
-        let s = self.section();
-        let ei = s.youngs_modulus * s.inertia_vertical;
-        let kga = s.shear_rigidity();
         let l = self.length();
-        (1..=self.n_modes())
-            .map(|n| {
-                let k = self.wavenumber(n);
-                let mut flex = 1.0 / (ei * k.powi(4));
-                if self.theory() == Theory::Timoshenko {
-                    flex += 1.0 / (kga * k * k);
-                }
-                2.0 / l * (k * x_load).sin() * (k * x_obs).sin() * p * flex
-            })
-            .sum()
+        // sin(n theta) for both stations by the Chebyshev recurrence (modes.rs): two sin/cos
+        // pairs for all N modes, no allocation.
+        let (ta, tb) = (
+            std::f64::consts::PI * x_load / l,
+            std::f64::consts::PI * x_obs / l,
+        );
+        let (sa1, ca1) = ta.sin_cos();
+        let (sb1, cb1) = tb.sin_cos();
+        let (mut sa, mut sa_prev, mut sb, mut sb_prev) = (sa1, 0.0, sb1, 0.0);
+        let mut w = 0.0;
+        for &flex in &self.static_flexibility {
+            w += flex * sa * sb;
+            (sa, sa_prev) = (2.0 * ca1 * sa - sa_prev, sa);
+            (sb, sb_prev) = (2.0 * cb1 * sb - sb_prev, sb);
+        }
+        2.0 / l * p * w
     }
 
+    /// Highest circular frequency of the span (rad/s) and its damping ratio.
     pub fn highest_mode(&self) -> (f64, f64) {
         self.modes
             .iter()
             .map(|m| (m.omega, m.damping_ratio))
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap_or((0.0, 0.0))
+    }
+
+    /// Visit every block of the span's modal matrices as `(offset, dim, mass, damping,
+    /// stiffness)`, each matrix `dim x dim` row-major, in ascending order of offset. The
+    /// blocks are independent and their damping is modal: an integrator may advance each
+    /// exactly.
+    pub fn for_each_block(&self, mut visit: impl FnMut(usize, usize, &[f64], &[f64], &[f64])) {
+        let mut blocks: Vec<&Block> = self.blocks.iter().collect();
+        blocks.sort_by_key(|b| b.offset);
+        for b in blocks {
+            let n = b.dim * b.dim;
+            visit(
+                b.offset,
+                b.dim,
+                &b.mass[..n],
+                &b.damping[..n],
+                &b.stiffness[..n],
+            );
+        }
     }
 
     /// `f = -K q - C q_dot` for this span's coordinates (overwrites `f`).
@@ -635,6 +706,31 @@ impl Span {
         }
     }
 
+    /// Visit every mode n of the span with its coordinates and its shape values at the station
+    /// where `shapes` were evaluated ([`ModeTerms`]): the one place that knows which
+    /// coordinate each shape multiplies. The point map, the section motion and the point load
+    /// are all built on it (this is inlined; no allocation, no division).
+    #[inline(always)]
+    pub fn for_each_mode(&self, shapes: &ModeShapes, mut visit: impl FnMut(&ModeTerms)) {
+        let timoshenko = self.theory == Theory::Timoshenko;
+        for n in 1..=self.n_modes {
+            let lateral = self.lateral_dof(n);
+            let vertical = self.vertical_dof(n);
+            let cn = shapes.cos[n - 1];
+            visit(&ModeTerms {
+                u: self.longitudinal_dof(n),
+                v: lateral,
+                w: vertical,
+                phi: self.torsion_dof(n),
+                rotations: timoshenko.then_some((lateral + 1, vertical + 1)),
+                sl: shapes.longitudinal[n - 1],
+                sn: shapes.sin[n - 1],
+                cn,
+                kc: self.wavenumbers[n - 1] * cn,
+            });
+        }
+    }
+
     /// Visit every entry of the map from this span's coordinates to the motion of a point of
     /// the section at the station where `shapes` were evaluated: the point lies `y` to the
     /// left of the beam's symmetry plane and `h` above the shear-centre axis. `visit(k, e)`
@@ -647,10 +743,9 @@ impl Span {
     /// Twist:         Phi_n k C_n
     /// ```
     ///
-    /// The one place that knows which coordinate each shape multiplies: the section motion,
-    /// the point load and the train's tire map are all built on it. Entries come mode by mode
-    /// in a fixed order; a caller matching on the kind (this is inlined) pays only for the
-    /// kinds it keeps. No allocation, no division.
+    /// Built on [`Span::for_each_mode`]; the train's dense tire map uses it. Entries come mode
+    /// by mode in a fixed order; a caller matching on the kind (this is inlined) pays only for
+    /// the kinds it keeps.
     #[inline(always)]
     pub fn for_each_point_entry(
         &self,
@@ -660,58 +755,58 @@ impl Span {
         mut visit: impl FnMut(usize, PointEntry),
     ) {
         use PointEntry::{Displacement, Rotation, Slope, Twist};
-        let timoshenko = self.theory == Theory::Timoshenko;
-        for n in 1..=self.n_modes {
-            let (sn, cn, sl) = (
-                shapes.sin[n - 1],
-                shapes.cos[n - 1],
-                shapes.longitudinal[n - 1],
-            );
-            let kc = self.wavenumbers[n - 1] * cn;
-            let (iu, iv, iw, ip) = (
-                self.longitudinal_dof(n),
-                self.lateral_dof(n),
-                self.vertical_dof(n),
-                self.torsion_dof(n),
-            );
-            visit(iu, Displacement(0, sl));
-            visit(iv, Displacement(1, sn));
-            visit(iv, Slope(1, kc));
-            visit(iw, Displacement(2, sn));
-            visit(iw, Slope(2, kc));
+        self.for_each_mode(shapes, |m| {
+            let (sn, kc) = (m.sn, m.kc);
+            visit(m.u, Displacement(0, m.sl));
+            visit(m.v, Displacement(1, sn));
+            visit(m.v, Slope(1, kc));
+            visit(m.w, Displacement(2, sn));
+            visit(m.w, Slope(2, kc));
             // The roll about the shear-centre axis moves the point by (0, -h, y) phi.
-            visit(ip, Displacement(1, -h * sn));
-            visit(ip, Displacement(2, y * sn));
-            visit(ip, Slope(1, -h * kc));
-            visit(ip, Slope(2, y * kc));
-            visit(ip, Rotation(0, sn));
-            visit(ip, Twist(kc));
-            if timoshenko {
-                visit(self.lateral_dof(n) + 1, Rotation(2, cn));
-                visit(self.vertical_dof(n) + 1, Rotation(1, -cn));
-            } else {
-                visit(iv, Rotation(2, kc));
-                visit(iw, Rotation(1, -kc));
+            visit(m.phi, Displacement(1, -h * sn));
+            visit(m.phi, Displacement(2, y * sn));
+            visit(m.phi, Slope(1, -h * kc));
+            visit(m.phi, Slope(2, y * kc));
+            visit(m.phi, Rotation(0, sn));
+            visit(m.phi, Twist(kc));
+            match m.rotations {
+                Some((theta, psi)) => {
+                    visit(theta, Rotation(2, m.cn));
+                    visit(psi, Rotation(1, -m.cn));
+                }
+                None => {
+                    visit(m.v, Rotation(2, kc));
+                    visit(m.w, Rotation(1, -kc));
+                }
             }
-        }
+        });
     }
 
     /// Section motion at the station where `shapes` were evaluated (for this span): the point
-    /// map of [`Span::for_each_point_entry`] on the shear-centre axis.
+    /// map of [`Span::for_each_point_entry`] on the shear-centre axis, summed mode by mode.
     #[inline]
     pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
         let mut m = SectionMotion::default();
-        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
-            PointEntry::Displacement(0, v) => m.u += v * q[k],
-            PointEntry::Displacement(1, v) => m.v += v * q[k],
-            PointEntry::Displacement(_, v) => m.w += v * q[k],
-            PointEntry::Slope(1, v) => m.v_slope += v * q[k],
-            PointEntry::Slope(_, v) => m.w_slope += v * q[k],
-            PointEntry::Rotation(0, v) => m.phi += v * q[k],
-            // Slope sense: psi = -theta_y.
-            PointEntry::Rotation(1, v) => m.w_rotation -= v * q[k],
-            PointEntry::Rotation(_, v) => m.v_rotation += v * q[k],
-            PointEntry::Twist(v) => m.phi_slope += v * q[k],
+        self.for_each_mode(shapes, |t| {
+            let (v, w, phi) = (q[t.v], q[t.w], q[t.phi]);
+            m.u += t.sl * q[t.u];
+            m.v += t.sn * v;
+            m.w += t.sn * w;
+            m.phi += t.sn * phi;
+            m.v_slope += t.kc * v;
+            m.w_slope += t.kc * w;
+            m.phi_slope += t.kc * phi;
+            // Slope sense: the rotation about y is -psi (Euler: -w').
+            match t.rotations {
+                Some((theta, psi)) => {
+                    m.v_rotation += t.cn * q[theta];
+                    m.w_rotation += t.cn * q[psi];
+                }
+                None => {
+                    m.v_rotation += t.kc * v;
+                    m.w_rotation += t.kc * w;
+                }
+            }
         });
         m
     }
@@ -724,16 +819,41 @@ impl Span {
     /// (minus the rotation about y) and `moment_lateral` on `theta`.
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
-        self.for_each_point_entry(shapes, 0.0, 0.0, |k, e| match e {
-            PointEntry::Displacement(0, v) => f[k] += load.fx * v,
-            PointEntry::Displacement(1, v) => f[k] += load.fy * v,
-            PointEntry::Displacement(_, v) => f[k] += load.fz * v,
-            PointEntry::Rotation(0, v) => f[k] += load.torque * v,
-            PointEntry::Rotation(1, v) => f[k] -= load.moment_vertical * v,
-            PointEntry::Rotation(_, v) => f[k] += load.moment_lateral * v,
-            PointEntry::Slope(..) | PointEntry::Twist(_) => {}
+        self.for_each_mode(shapes, |t| {
+            f[t.u] += load.fx * t.sl;
+            f[t.v] += load.fy * t.sn;
+            f[t.w] += load.fz * t.sn;
+            f[t.phi] += load.torque * t.sn;
+            match t.rotations {
+                Some((theta, psi)) => {
+                    f[theta] += load.moment_lateral * t.cn;
+                    f[psi] += load.moment_vertical * t.cn;
+                }
+                None => {
+                    f[t.v] += load.moment_lateral * t.kc;
+                    f[t.w] += load.moment_vertical * t.kc;
+                }
+            }
         });
     }
+}
+
+/// Mode n of a span at one station ([`Span::for_each_mode`]): the local indices of its
+/// coordinates and its shape values.
+#[derive(Debug, Clone, Copy)]
+pub struct ModeTerms {
+    /// `U_n`, `V_n`, `W_n`, `Phi_n`.
+    pub u: usize,
+    pub v: usize,
+    pub w: usize,
+    pub phi: usize,
+    /// Timoshenko: the section rotations `(Theta_n, Psi_n)`; Euler: none (the slopes).
+    pub rotations: Option<(usize, usize)>,
+    /// `sin((2n - 1) pi x / (2 L))`, `sin(n pi x / L)`, `cos(n pi x / L)`, `k_n cos(n pi x / L)`.
+    pub sl: f64,
+    pub sn: f64,
+    pub cn: f64,
+    pub kc: f64,
 }
 
 /// Undamped eigenpairs of a block (ascending, mass-normalised) and its modal damping matrix
@@ -963,6 +1083,49 @@ mod tests {
                 assert!(
                     close(work_modal, work_physical),
                     "{theory:?}: {work_modal} vs {work_physical}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_point_motion_and_load_of_the_section_are_the_point_map_summed() {
+        // SectionMotion::at_point and PointLoad::add_force_at_point against the point map at
+        // (y, h) applied entry by entry: the same sums in another order, so equal to rounding
+        // (1e-12 relative to the terms' scale).
+        let base = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+            let span = Span::new(22.0, base, theory, 7).unwrap();
+            let q: Vec<f64> = (0..span.n_dof()).map(|k| (k as f64 * 0.37).sin()).collect();
+            let mut shapes = ModeShapes::new(7);
+            shapes.evaluate(22.0, 6.3);
+            let (y, h) = (-0.42, 1.1);
+            let (mut disp, mut slope) = ([0.0; 3], [0.0; 3]);
+            span.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                PointEntry::Displacement(d, v) => disp[d] += v * q[k],
+                PointEntry::Slope(d, v) => slope[d] += v * q[k],
+                _ => {}
+            });
+            let (d2, s2) = span.section_motion(&shapes, &q).at_point(y, h);
+            for d in 0..3 {
+                assert!((disp[d] - d2[d]).abs() < 1e-12, "{theory:?} disp {d}");
+                assert!((slope[d] - s2[d]).abs() < 1e-12, "{theory:?} slope {d}");
+            }
+            let force = [3.0, -2.0, 5.0];
+            let mut by_map = vec![0.0; span.n_dof()];
+            span.for_each_point_entry(&shapes, y, h, |k, e| {
+                if let PointEntry::Displacement(d, v) = e {
+                    by_map[k] += v * force[d];
+                }
+            });
+            let mut load = PointLoad::default();
+            load.add_force_at_point(force, y, h);
+            let mut by_load = vec![0.0; span.n_dof()];
+            span.add_point_load(&shapes, &load, &mut by_load);
+            for k in 0..span.n_dof() {
+                assert!(
+                    (by_map[k] - by_load[k]).abs() < 1e-12,
+                    "{theory:?} load {k}"
                 );
             }
         }

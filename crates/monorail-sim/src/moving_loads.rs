@@ -2,7 +2,9 @@
 //! moving-force benchmark (Fryba) and the beam kernel the train model builds on.
 
 use monorail_beam::{ModeShapes, PointLoad, Route};
-use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
+use monorail_integrate::{
+    LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
+};
 
 /// A load at station `s0 + speed t`, with components in the span axes.
 #[derive(Debug, Clone, Copy)]
@@ -34,6 +36,19 @@ impl MovingLoads {
         &self.route
     }
 
+    /// Add the generalized forces of every load on the route at time `t` into `f`.
+    fn add_loads(&mut self, t: f64, f: &mut [f64]) {
+        for load in &self.loads {
+            let s = load.initial_station + self.speed * t;
+            if let Some((i, x)) = self.route.locate(s) {
+                let span = &self.route.spans()[i];
+                let o = self.route.dof_offset(i);
+                self.shapes.evaluate(span.length(), x);
+                span.add_point_load(&self.shapes, &load.load, &mut f[o..o + span.n_dof()]);
+            }
+        }
+    }
+
     /// Station of load `j` at time `t`.
     pub fn load_station(&self, j: usize, t: f64) -> f64 {
         self.loads[j].initial_station + self.speed * t
@@ -47,28 +62,37 @@ impl SecondOrderSystem for MovingLoads {
 
     fn force(&mut self, t: f64, q: &[f64], q_dot: &[f64], f: &mut [f64]) {
         self.route.internal_force(q, q_dot, f);
-        for load in &self.loads {
-            let s = load.initial_station + self.speed * t;
-            if let Some((i, x)) = self.route.locate(s) {
-                let span = &self.route.spans()[i];
-                let o = self.route.dof_offset(i);
-                self.shapes.evaluate(span.length(), x);
-                span.add_point_load(&self.shapes, &load.load, &mut f[o..o + span.n_dof()]);
-            }
-        }
+        self.add_loads(t, f);
+    }
+
+    fn coupling_rates(&mut self, t: f64, _q: &[f64], _q_dot: &[f64], out: &mut [f64]) -> bool {
+        // Every coordinate is in a linear block: the loads are the coupling force.
+        out.fill(0.0);
+        self.add_loads(t, out);
+        true
     }
 
     fn solve_mass(&self, rhs: &mut [f64]) {
         self.route.solve_mass(rhs);
     }
 
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         self.route
             .highest_modes()
             .into_iter()
             .enumerate()
-            .map(|(i, (w, xi))| (w, xi, format!("the highest mode kept on span {}", i + 1)))
+            .map(|(i, (w, xi))| {
+                StiffMode::of_linear_blocks(
+                    w,
+                    xi,
+                    format!("the highest mode kept on span {}", i + 1),
+                )
+            })
             .collect()
+    }
+
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        crate::route_linear_blocks(&self.route, 0)
     }
 
     fn dof_name(&self, dof: usize) -> String {
