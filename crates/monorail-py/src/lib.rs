@@ -454,7 +454,10 @@ fn simulate<'py>(
     }
     d.set_item("car_offsets", cars)?;
     d.set_item("front_station", rec.front_station)?;
+    d.set_item("tire_offsets", rec.tire_offsets)?;
     d.set_item("speed", rec.speed)?;
+    d.set_item("sample_rate", rec.sample_rate)?;
+    d.set_item("step", rec.step)?;
     Ok(d)
 }
 
@@ -513,6 +516,14 @@ fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict
         modes
             .iter()
             .map(|m| m.share)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "damping_ratio",
+        modes
+            .iter()
+            .map(|m| m.damping_ratio)
             .collect::<Vec<_>>()
             .into_pyarray(py),
     )?;

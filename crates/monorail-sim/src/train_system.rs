@@ -526,6 +526,12 @@ impl TrainOnRoute {
         }
     }
 
+    /// The rest pose of body `b` on the track at time `t`: `(y, z, roll, pitch, yaw)` (m, rad),
+    /// the coordinates a body would have resting at its station (elevation, cant, grade).
+    pub fn rest_pose(&self, b: usize, t: f64) -> [f64; BODY_DOF] {
+        self.rest_of(b, t).q
+    }
+
     /// Curvature of the plan at body `b`'s station at time `t` (1/m) and its rate along the
     /// station (1/m^2).
     pub fn body_curvature(&self, b: usize, t: f64) -> (f64, f64) {
