@@ -791,31 +791,54 @@ impl Span {
     /// map of [`Span::for_each_point_entry`] on the shear-centre axis, summed mode by mode.
     #[inline]
     pub fn section_motion(&self, shapes: &ModeShapes, q: &[f64]) -> SectionMotion {
-        let mut m = SectionMotion::default();
-        // A plain loop over the modes (not a visitor) so that the sums stay in registers.
-        for n in 1..=self.n_modes {
-            let t = self.mode_terms(shapes, n);
-            let (v, w, phi) = (q[t.v], q[t.w], q[t.phi]);
-            m.u += t.sl * q[t.u];
-            m.v += t.sn * v;
-            m.w += t.sn * w;
-            m.phi += t.sn * phi;
-            m.v_slope += t.kc * v;
-            m.w_slope += t.kc * w;
-            m.phi_slope += t.kc * phi;
-            // Slope sense: the rotation about y is -psi (Euler: -w').
-            match t.rotations {
-                Some((theta, psi)) => {
-                    m.v_rotation += t.cn * q[theta];
-                    m.w_rotation += t.cn * q[psi];
-                }
-                None => {
-                    m.v_rotation += t.kc * v;
-                    m.w_rotation += t.kc * w;
+        self.section_motions(shapes, [q])[0]
+    }
+
+    /// [`Span::section_motion`] of several coordinate vectors at once (e.g. `q` and `q'`), in
+    /// one pass over the modes: the coordinates are read block by block in their layout
+    /// ([`Span::mode_terms`] names the same places), so the sums stay in registers.
+    #[inline]
+    pub fn section_motions<const K: usize>(
+        &self,
+        shapes: &ModeShapes,
+        xs: [&[f64]; K],
+    ) -> [SectionMotion; K] {
+        let n = self.n_modes;
+        let (vd, ld) = (self.vertical_dim(), self.lateral_dim());
+        let timoshenko = self.theory == Theory::Timoshenko;
+        let mut out = [SectionMotion::default(); K];
+        for (m, x) in out.iter_mut().zip(xs) {
+            let vertical = x[..n * vd].chunks_exact(vd);
+            let lateral = x[n * vd..n * (vd + ld)].chunks_exact(ld);
+            let longitudinal = &x[n * (vd + ld)..n * (vd + ld + 1)];
+            let terms = shapes.sin[..n]
+                .iter()
+                .zip(&shapes.cos[..n])
+                .zip(&shapes.longitudinal[..n])
+                .zip(&self.wavenumbers);
+            for ((((&sn, &cn), &sl), &k), ((wv, lat), &u)) in
+                terms.zip(vertical.zip(lateral).zip(longitudinal))
+            {
+                let kc = k * cn;
+                let (w, v, phi) = (wv[0], lat[0], lat[ld - 1]);
+                m.u += sl * u;
+                m.v += sn * v;
+                m.w += sn * w;
+                m.phi += sn * phi;
+                m.v_slope += kc * v;
+                m.w_slope += kc * w;
+                m.phi_slope += kc * phi;
+                // Slope sense: the rotation about y is -psi (Euler: -w').
+                if timoshenko {
+                    m.v_rotation += cn * lat[1];
+                    m.w_rotation += cn * wv[1];
+                } else {
+                    m.v_rotation += kc * v;
+                    m.w_rotation += kc * w;
                 }
             }
         }
-        m
+        out
     }
 
     /// Add the generalized forces of `load` (at the station of `shapes`) into `f`.
@@ -826,21 +849,33 @@ impl Span {
     /// (minus the rotation about y) and `moment_lateral` on `theta`.
     #[inline]
     pub fn add_point_load(&self, shapes: &ModeShapes, load: &PointLoad, f: &mut [f64]) {
-        for n in 1..=self.n_modes {
-            let t = self.mode_terms(shapes, n);
-            f[t.u] += load.fx * t.sl;
-            f[t.v] += load.fy * t.sn;
-            f[t.w] += load.fz * t.sn;
-            f[t.phi] += load.torque * t.sn;
-            match t.rotations {
-                Some((theta, psi)) => {
-                    f[theta] += load.moment_lateral * t.cn;
-                    f[psi] += load.moment_vertical * t.cn;
-                }
-                None => {
-                    f[t.v] += load.moment_lateral * t.kc;
-                    f[t.w] += load.moment_vertical * t.kc;
-                }
+        let n = self.n_modes;
+        let (vd, ld) = (self.vertical_dim(), self.lateral_dim());
+        let timoshenko = self.theory == Theory::Timoshenko;
+        let (vertical, rest) = f[..n * (vd + ld + 1)].split_at_mut(n * vd);
+        let (lateral, longitudinal) = rest.split_at_mut(n * ld);
+        let terms = shapes.sin[..n]
+            .iter()
+            .zip(&shapes.cos[..n])
+            .zip(&shapes.longitudinal[..n])
+            .zip(&self.wavenumbers);
+        for ((((&sn, &cn), &sl), &k), ((wv, lat), u)) in terms.zip(
+            vertical
+                .chunks_exact_mut(vd)
+                .zip(lateral.chunks_exact_mut(ld))
+                .zip(longitudinal.iter_mut()),
+        ) {
+            *u += load.fx * sl;
+            lat[0] += load.fy * sn;
+            wv[0] += load.fz * sn;
+            lat[ld - 1] += load.torque * sn;
+            if timoshenko {
+                lat[1] += load.moment_lateral * cn;
+                wv[1] += load.moment_vertical * cn;
+            } else {
+                let kc = k * cn;
+                lat[0] += load.moment_lateral * kc;
+                wv[0] += load.moment_vertical * kc;
             }
         }
     }
@@ -1119,14 +1154,48 @@ mod tests {
                 assert!((disp[d] - d2[d]).abs() < 1e-12, "{theory:?} disp {d}");
                 assert!((slope[d] - s2[d]).abs() < 1e-12, "{theory:?} slope {d}");
             }
-            let force = [3.0, -2.0, 5.0];
-            let mut by_map = vec![0.0; span.n_dof()];
-            span.for_each_point_entry(&shapes, y, h, |k, e| {
-                if let PointEntry::Displacement(d, v) = e {
-                    by_map[k] += v * force[d];
-                }
+            // Every field of the section motion (rotations and twist too) on the axis.
+            let mut m = SectionMotion::default();
+            span.for_each_point_entry(&shapes, 0.0, 0.0, |k, e| match e {
+                PointEntry::Displacement(0, v) => m.u += v * q[k],
+                PointEntry::Displacement(1, v) => m.v += v * q[k],
+                PointEntry::Displacement(_, v) => m.w += v * q[k],
+                PointEntry::Slope(1, v) => m.v_slope += v * q[k],
+                PointEntry::Slope(_, v) => m.w_slope += v * q[k],
+                PointEntry::Rotation(0, v) => m.phi += v * q[k],
+                PointEntry::Rotation(1, v) => m.w_rotation -= v * q[k],
+                PointEntry::Rotation(_, v) => m.v_rotation += v * q[k],
+                PointEntry::Twist(v) => m.phi_slope += v * q[k],
             });
-            let mut load = PointLoad::default();
+            let fast = span.section_motion(&shapes, &q);
+            let pairs = [
+                (m.u, fast.u),
+                (m.v, fast.v),
+                (m.w, fast.w),
+                (m.phi, fast.phi),
+                (m.phi_slope, fast.phi_slope),
+                (m.v_slope, fast.v_slope),
+                (m.w_slope, fast.w_slope),
+                (m.v_rotation, fast.v_rotation),
+                (m.w_rotation, fast.w_rotation),
+            ];
+            for (i, (a, b)) in pairs.into_iter().enumerate() {
+                assert!((a - b).abs() < 1e-12, "{theory:?} section motion field {i}");
+            }
+            let force = [3.0, -2.0, 5.0];
+            let (mv, ml) = (0.7, -1.3);
+            let mut by_map = vec![0.0; span.n_dof()];
+            span.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                PointEntry::Displacement(d, v) => by_map[k] += v * force[d],
+                PointEntry::Rotation(1, v) => by_map[k] -= mv * v,
+                PointEntry::Rotation(2, v) => by_map[k] += ml * v,
+                _ => {}
+            });
+            let mut load = PointLoad {
+                moment_vertical: mv,
+                moment_lateral: ml,
+                ..PointLoad::default()
+            };
             load.add_force_at_point(force, y, h);
             let mut by_load = vec![0.0; span.n_dof()];
             span.add_point_load(&shapes, &load, &mut by_load);

@@ -119,12 +119,13 @@ pub fn friction_limited(
     moment: f64,
     longitudinal: f64,
 ) -> (f64, f64, f64, f64) {
-    let demand = side.hypot(longitudinal);
     let limit = p.friction * radial.max(0.0);
-    if demand <= limit {
+    let demand2 = side * side + longitudinal * longitudinal;
+    // Compared squared: the square root only when the limit binds.
+    if demand2 <= limit * limit {
         return (side, moment, longitudinal, 1.0);
     }
-    let scale = limit / demand;
+    let scale = limit / demand2.sqrt();
     (side * scale, moment * scale, longitudinal * scale, scale)
 }
 

@@ -114,6 +114,8 @@ pub struct Implicit {
     pattern_key: Option<u64>,
     q_new: Vec<f64>,
     a_new: Vec<f64>,
+    /// Acceleration of the step before the current one (for the predictor).
+    a_prev: Vec<f64>,
     v_new: Vec<f64>,
     q_mid: Vec<f64>,
     v_mid: Vec<f64>,
@@ -139,6 +141,7 @@ impl Implicit {
     ) -> Result<Self, IntegrateError> {
         let state = State::start(system, dt, t0, q0, v0)?;
         let n = state.q.len();
+        let a_prev = state.a.clone();
         let blocks = system.linear_blocks();
         let partition = (newton.partitioned_jacobian && !system.is_linear() && !blocks.is_empty())
             .then(|| {
@@ -159,6 +162,7 @@ impl Implicit {
             pattern_key: None,
             q_new: vec![0.0; n],
             a_new: vec![0.0; n],
+            a_prev,
             v_new: vec![0.0; n],
             q_mid: vec![0.0; n],
             v_mid: vec![0.0; n],
@@ -201,10 +205,19 @@ impl Implicit {
         let t_mid = t_new - af * h;
         let (cm, cc, ck) = ((1.0 - am) * a0, (1.0 - af) * a1, 1.0 - af);
 
-        // Predictor: constant acceleration.
+        // Predictor: the Taylor series to third order with the jerk from the last two
+        // accelerations (constant acceleration on the first step), which leaves the Newton
+        // iteration an initial error of order h^4 instead of h^3.
+        let (c2, c3) = (0.5 * h * h, h * h / 6.0);
+        let started = self.state.step > 0;
         for i in 0..self.q_new.len() {
             let s = &self.state;
-            self.q_new[i] = s.q[i] + h * s.v[i] + 0.5 * h * h * s.a[i];
+            let jerk_h = if started {
+                s.a[i] - self.a_prev[i]
+            } else {
+                0.0
+            };
+            self.q_new[i] = s.q[i] + h * s.v[i] + c2 * s.a[i] + c3 * jerk_h;
         }
         let linear = system.is_linear();
         let constant = system.tangent_is_constant();
@@ -264,6 +277,7 @@ impl Implicit {
         let s = &mut self.state;
         s.q.copy_from_slice(&self.q_new);
         s.v.copy_from_slice(&self.v_new);
+        std::mem::swap(&mut self.a_prev, &mut s.a);
         s.a.copy_from_slice(&self.a_new);
         s.step += 1;
         s.t = t_new;
@@ -283,6 +297,43 @@ impl Implicit {
         }
     }
 
+    /// The pattern of `system` at `t` (within partitions for a partitioned Jacobian) and a
+    /// new symbolic analysis when it differs from the last one.
+    fn analyse<S: TangentSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        t: f64,
+    ) -> Result<(), IntegrateError> {
+        self.pattern.clear();
+        system.pattern(t, &mut self.pattern);
+        if let Some(p) = &self.partition {
+            self.pattern.retain(|&(r, c)| p[r] == p[c]);
+        }
+        self.pattern.sort_unstable();
+        self.pattern.dedup();
+        if self.lu.is_none() || self.pattern != self.analysed {
+            let lu = SparseLu::new(system.n_dof(), &self.pattern)
+                .map_err(|message| IntegrateError::LinearSolver { t, message })?;
+            self.lu = Some(lu);
+            std::mem::swap(&mut self.analysed, &mut self.pattern);
+        }
+        Ok(())
+    }
+
+    /// Fill the matrix with `cm M + cc C_t + ck K_t` at the iterate.
+    fn assemble<S: TangentSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        t: f64,
+        cm: f64,
+        cc: f64,
+        ck: f64,
+    ) {
+        let lu = self.lu.as_mut().expect("analysed before");
+        let mut asm = lu.partitioned_assembler(self.partition.as_deref());
+        system.tangent(t, &self.q_mid, &self.v_mid, cm, cc, ck, &mut asm);
+    }
+
     fn refactor<S: TangentSystem + ?Sized>(
         &mut self,
         system: &mut S,
@@ -292,29 +343,20 @@ impl Implicit {
         ck: f64,
     ) -> Result<(), IntegrateError> {
         let key = system.pattern_key(t);
-        if self.pattern_key != Some(key) || self.lu.is_none() {
-            self.pattern.clear();
-            system.pattern(t, &mut self.pattern);
-            if let Some(p) = &self.partition {
-                self.pattern.retain(|&(r, c)| p[r] == p[c]);
-            }
-            self.pattern.sort_unstable();
-            self.pattern.dedup();
-            // A new symbolic analysis only when the (kept) pattern really changed: with a
-            // partitioned Jacobian a contact moving between blocks leaves it as it was.
-            if self.lu.is_none() || self.pattern != self.analysed {
-                let lu = SparseLu::new(system.n_dof(), &self.pattern)
-                    .map_err(|message| IntegrateError::LinearSolver { t, message })?;
-                self.lu = Some(lu);
-                std::mem::swap(&mut self.analysed, &mut self.pattern);
-            }
-            self.pattern_key = Some(key);
+        // A partitioned Jacobian keeps only entries within the blocks and within the rest,
+        // which do not depend on where the coupling acts: its pattern is kept when the key
+        // changes, and rebuilt only if an assembly actually falls outside it.
+        let keep = self.partition.is_some() && self.lu.is_some();
+        if (self.pattern_key != Some(key) && !keep) || self.lu.is_none() {
+            self.analyse(system, t)?;
+        }
+        self.pattern_key = Some(key);
+        self.assemble(system, t, cm, cc, ck);
+        if self.lu.as_ref().is_some_and(SparseLu::has_missing_entry) && keep {
+            self.analyse(system, t)?;
+            self.assemble(system, t, cm, cc, ck);
         }
         let lu = self.lu.as_mut().expect("built above");
-        {
-            let mut asm = lu.partitioned_assembler(self.partition.as_deref());
-            system.tangent(t, &self.q_mid, &self.v_mid, cm, cc, ck, &mut asm);
-        }
         lu.factorize()
             .map_err(|message| IntegrateError::LinearSolver { t, message })?;
         Ok(())

@@ -153,6 +153,11 @@ impl SparseLu {
             .map_or(0.0, |k| self.values[lo + k])
     }
 
+    /// Whether the last assembly added a non-zero outside the pattern.
+    pub fn has_missing_entry(&self) -> bool {
+        self.missing.is_some()
+    }
+
     /// Number of stored entries.
     pub fn nnz(&self) -> usize {
         self.values.len()

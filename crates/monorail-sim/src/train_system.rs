@@ -1185,11 +1185,8 @@ impl TrainOnRoute {
         }
         let o = self.model.n_vehicle + self.model.route.dof_offset(span);
         let r = o..o + sp.n_dof();
-        self.station_motion = Some((
-            (span, x),
-            sp.section_motion(&self.shapes, &q[r.clone()]),
-            sp.section_motion(&self.shapes, &v[r]),
-        ));
+        let [mq, mv] = sp.section_motions(&self.shapes, [&q[r.clone()], &v[r]]);
+        self.station_motion = Some(((span, x), mq, mv));
     }
 
     /// Add the load gathered at one contact station onto its span (`f` the whole system's

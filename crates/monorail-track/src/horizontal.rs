@@ -5,6 +5,7 @@
 //! tangent straight into an arc) is an error naming the station unless explicitly allowed.
 //! Beyond both ends the alignment continues as a tangent along its end heading.
 
+use monorail_contact::sin_cos;
 use std::collections::BTreeMap;
 
 use crate::error::{TrackError, positive};
@@ -118,6 +119,23 @@ const GL_W: [f64; 8] = [
     0.101_228_536_290_376_26,
 ];
 
+// Gauss-Legendre, 4 points on [-1, 1]: for a piece turning by at most SHORT_TURN its error on
+// the heading integral is about 3e-7 l (2 turn)^8, below 1e-14 relative (the 8-point rule
+// otherwise, on sub-pieces of at most 0.25 rad).
+const GL4_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GL4_W: [f64; 4] = [
+    0.347_854_845_137_453_8,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_8,
+];
+const SHORT_TURN: f64 = 0.05;
+
 impl Segment {
     #[inline]
     fn curvature(&self, u: f64) -> f64 {
@@ -188,11 +206,21 @@ impl Segment {
 fn heading_integral(h0: f64, k0: f64, k1: f64, l: f64) -> (f64, f64) {
     if k1 == 0.0 {
         let half = 0.5 * k0 * l;
-        let (sn, cs) = (h0 + half).sin_cos();
+        let (sn, cs) = sin_cos(h0 + half);
         let f = l * sinc(half);
         return (f * cs, f * sn);
     }
     let turn = (k0 * l).abs() + (0.5 * k1 * l * l).abs();
+    if turn <= SHORT_TURN {
+        let (mut x, mut y) = (0.0, 0.0);
+        for (xi, wi) in GL4_X.iter().zip(&GL4_W) {
+            let u = 0.5 * l * (1.0 + xi);
+            let (sn, cs) = sin_cos(h0 + k0 * u + 0.5 * k1 * u * u);
+            x += 0.5 * l * wi * cs;
+            y += 0.5 * l * wi * sn;
+        }
+        return (x, y);
+    }
     let n = ((turn / 0.25).ceil() as usize).max(1);
     let h = l / n as f64;
     let (mut x, mut y) = (0.0, 0.0);
@@ -200,7 +228,7 @@ fn heading_integral(h0: f64, k0: f64, k1: f64, l: f64) -> (f64, f64) {
         let a = j as f64 * h;
         for (xi, wi) in GL_X.iter().zip(&GL_W) {
             let u = a + 0.5 * h * (1.0 + xi);
-            let (sn, cs) = (h0 + k0 * u + 0.5 * k1 * u * u).sin_cos();
+            let (sn, cs) = sin_cos(h0 + k0 * u + 0.5 * k1 * u * u);
             x += 0.5 * h * wi * cs;
             y += 0.5 * h * wi * sn;
         }
@@ -470,7 +498,7 @@ impl HorizontalAlignment {
             p = e;
         }
         let (ka, kb) = (self.curvature(s_a), self.curvature(s_b));
-        let (sn, cs) = h.sin_cos();
+        let (sn, cs) = sin_cos(h);
         Relative {
             chord: x,
             offset: y,

@@ -326,22 +326,36 @@ pub fn synthesize(
         amplitude.push(settings.scale * (2.0 * psd.eval(w) * d_omega).sqrt());
         phase.push(2.0 * std::f64::consts::PI * uniform(&mut rng));
     }
-    // Each harmonic by the angle-addition recurrence along the grid (one sin/cos per harmonic).
+    // Each harmonic by the angle-addition recurrence along the grid (one sin/cos per harmonic),
+    // eight harmonics at a time: along the grid the eight rotations are independent (no chain
+    // of dependent multiplications), and they and the eight products vectorise.
+    const LANES: usize = 8;
     let mut values = vec![0.0; n_samples];
-    for k in 0..omega.len() {
-        let (a, w) = (amplitude[k], omega[k]);
-        let (ds, dc) = (w * dx).sin_cos();
-        let (mut s, mut c) = (w * start + phase[k]).sin_cos();
+    let anchor = |k: usize, j: usize| (omega[k] * (start + j as f64 * dx) + phase[k]).sin_cos();
+    for first in (0..omega.len()).step_by(LANES) {
+        let lanes = (omega.len() - first).min(LANES);
+        // Unused lanes have zero amplitude and a fixed rotation.
+        let (mut a, mut c, mut sn) = ([0.0; LANES], [1.0; LANES], [0.0; LANES]);
+        let (mut dc, mut ds) = ([1.0; LANES], [0.0; LANES]);
+        for l in 0..lanes {
+            let k = first + l;
+            a[l] = amplitude[k];
+            (ds[l], dc[l]) = (omega[k] * dx).sin_cos();
+            (sn[l], c[l]) = anchor(k, 0);
+        }
         for (j, v) in values.iter_mut().enumerate() {
-            *v += a * c;
-            let c_next = c * dc - s * ds;
-            s = s * dc + c * ds;
-            c = c_next;
+            let p: [f64; LANES] = std::array::from_fn(|l| a[l] * c[l]);
+            *v += ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+            for l in 0..LANES {
+                let c_next = c[l] * dc[l] - sn[l] * ds[l];
+                sn[l] = sn[l] * dc[l] + c[l] * ds[l];
+                c[l] = c_next;
+            }
             // Re-anchor every 4096 samples so rounding cannot accumulate.
             if j % 4096 == 4095 {
-                let (s2, c2) = (w * (start + (j + 1) as f64 * dx) + phase[k]).sin_cos();
-                s = s2;
-                c = c2;
+                for l in 0..lanes {
+                    (sn[l], c[l]) = anchor(first + l, j + 1);
+                }
             }
         }
     }
