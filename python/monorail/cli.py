@@ -1,26 +1,31 @@
 """The ``monorail`` command.
 
-- ``monorail run [SCENARIO.toml] [--out DIR] [--json] [--quiet]``: run a scenario (the
-  embedded default, the paper's compound case, when none is given) and print its indices;
+- ``monorail run [SCENARIO.toml] [--out DIR [--force]] [--json] [--quiet]``: run a scenario
+  (the embedded default, the paper's compound case, when none is given) and print its
+  indices; ``--out`` is checked before the run and existing results there are replaced only
+  with ``--force``;
 - ``monorail init FILE.toml``: write the default scenario, every field commented;
 - ``monorail presets``: list the embedded presets;
 - ``monorail modes [SCENARIO.toml]``: the vehicle's natural frequencies on rigid track;
 - ``monorail verify [--json]``: the beam verification report against closed forms.
 
-A user mistake (a bad field, a missing file) prints one line and exits with code 2; a run
-that fails numerically exits with code 1; Ctrl-C exits with code 130.
+A user mistake (a bad field, a missing file) prints one line and exits with code 2, before
+anything runs; a run that fails numerically exits with code 1; Ctrl-C exits with code 130.
+Output files are written atomically: never a truncated file under its final name.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from monorail import __version__
+from monorail._files import atomic_write, check_output_dir
 
 __all__ = ["main"]
 
@@ -35,8 +40,8 @@ def _scenario(path: str | None) -> Any:
     if path is None:
         return Scenario.default()
     p = Path(path)
-    if not p.is_file():
-        raise _UserError(f"scenario: no such file: {path}")
+    if not p.exists():
+        raise _UserError(f"scenario: no such file: {path:.80}")
     return Scenario.from_toml(p)
 
 
@@ -70,6 +75,22 @@ class _Progress:
             sys.stderr.flush()
 
 
+#: The files ``run --out`` writes (the two alignment plots only with a scenario).
+_OUTPUTS = (
+    "indices.json",
+    "result.nc",
+    "car_body_accelerations.png",
+    "running_tire_forces.png",
+    "guide_wheel_forces.png",
+    "stabilizing_wheel_forces.png",
+    "beam_deflection.png",
+    "spectrum_vertical.png",
+    "spectrum_lateral.png",
+    "alignment_plan.png",
+    "alignment_profile.png",
+)
+
+
 def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path]:
     import matplotlib
 
@@ -80,11 +101,12 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
 
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    p = out / "indices.json"
-    p.write_text(json.dumps(indices, indent=2), encoding="utf-8")
-    written.append(p)
+    text = json.dumps(indices, indent=2)
+    written.append(
+        atomic_write(out / "indices.json", lambda t: t.write_text(text, encoding="utf-8"))
+    )
     p = out / "result.nc"
-    result.to_netcdf(p)
+    result.to_netcdf(p)  # atomic
     written.append(p)
     car = result.cars[0]
     figures = {
@@ -105,10 +127,12 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
     for name, draw in figures.items():
         fig, ax = plt.subplots(figsize=(9, 4.5), constrained_layout=True)
         draw(ax)
-        p = out / name
-        fig.savefig(p, dpi=100)
-        plt.close(fig)
-        written.append(p)
+        try:
+            written.append(
+                atomic_write(out / name, lambda t, f=fig: f.savefig(t, dpi=100, format="png"))
+            )
+        finally:
+            plt.close(fig)
     return written
 
 
@@ -116,6 +140,8 @@ def _run(args: argparse.Namespace) -> int:
     from monorail import simulate
 
     scenario = _scenario(args.scenario)
+    if args.out is not None:  # refused now rather than after the run
+        check_output_dir(Path(args.out), _OUTPUTS, args.force)
     progress = _Progress(not args.quiet)
     try:
         result = simulate(scenario, progress=progress)
@@ -139,9 +165,10 @@ def _init(args: argparse.Namespace) -> int:
     from monorail.template import commented_toml
 
     p = Path(args.file)
-    if p.exists() and not args.force:
+    if os.path.lexists(p) and not args.force:
         raise _UserError(f"file: {args.file} exists (use --force to overwrite)")
-    p.write_text(commented_toml(), encoding="utf-8")
+    text = commented_toml()
+    atomic_write(p, lambda t: t.write_text(text, encoding="utf-8"))
     print(f"wrote the default scenario to {args.file}; run it with: monorail run {args.file}")
     return 0
 
@@ -197,6 +224,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="DIR", help="write indices, NetCDF and PNG plots here")
     run.add_argument("--json", action="store_true", help="print the indices as JSON")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--force", action="store_true", help="replace existing results in --out")
     run.set_defaults(handler=_run)
     init = sub.add_parser("init", help="write the default scenario, commented")
     init.add_argument("file", help="TOML file to write")
@@ -233,6 +261,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("monorail: interrupted", file=sys.stderr)
         return 130
+    except Exception as err:  # a bug: still one line, no traceback
+        print(f"monorail: internal error: {type(err).__name__}: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -29,8 +29,20 @@ FloatArray = _npt.NDArray[_np.float64]
 Direction = Literal["vertical", "lateral"]
 
 
-def _array(x: _npt.ArrayLike) -> FloatArray:
-    return _np.ascontiguousarray(_np.asarray(x, dtype=float).ravel())
+def _array(x: _npt.ArrayLike, name: str) -> FloatArray:
+    """Return ``x`` as a contiguous 1-D float array; refuse complex and multi-dimensional input.
+
+    A record is one channel over time: a 2-D array would be flattened into one meaningless
+    signal and a complex one would lose its imaginary part, so both are errors naming ``name``.
+    """
+    a = _np.asarray(x)
+    if _np.iscomplexobj(a):
+        raise ValueError(f"{name}: must be real, got a complex array")
+    if a.ndim != 1:
+        raise ValueError(f"{name}: must be a 1-D array, got shape {a.shape}")
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"{name}: must be numbers, got dtype {a.dtype}")
+    return _np.ascontiguousarray(a, dtype=float)
 
 
 def sperling_segments(
@@ -70,7 +82,7 @@ def sperling_segments(
         One index per segment.
     """
     args = (sample_rate, direction, method, segment, band[0], band[1], window)
-    _, segments, _ = _native.sperling(_array(acceleration), *args)
+    _, segments, _ = _native.sperling(_array(acceleration, "acceleration"), *args)
     return _np.asarray(segments)
 
 
@@ -109,7 +121,9 @@ def iso2631_weighted_rms(
 
     ``"Wk"`` for vertical, ``"Wd"`` for horizontal acceleration; the mean is removed first.
     """
-    return float(_native.iso2631_weighted_rms(_array(acceleration), sample_rate, weighting))
+    return float(_native.iso2631_weighted_rms(
+            _array(acceleration, "acceleration"), sample_rate, weighting
+        ))
 
 
 def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray:
@@ -125,7 +139,7 @@ def lowpass(signal: _npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatA
     applied to the spectrum of the signal extended by its mirror image; the first and last
     ``2 / cutoff`` seconds carry end effects.
     """
-    return _native.lowpass(_array(signal), sample_rate, cutoff)
+    return _native.lowpass(_array(signal, "signal"), sample_rate, cutoff)
 
 
 def amplitude_spectrum(
@@ -134,7 +148,7 @@ def amplitude_spectrum(
     window: Literal["rectangular", "hann"] = "rectangular",
 ) -> tuple[FloatArray, FloatArray]:
     """Return the single-sided amplitude spectrum ``(f in Hz, peak amplitude)``, mean removed."""
-    return _native.amplitude_spectrum(_array(signal), sample_rate, window)
+    return _native.amplitude_spectrum(_array(signal, "signal"), sample_rate, window)
 
 
 def tire_indices(force: _npt.ArrayLike, static_force: float) -> dict[str, float]:
@@ -143,7 +157,7 @@ def tire_indices(force: _npt.ArrayLike, static_force: float) -> dict[str, float]
     ``max`` and ``min`` (N), ``dynamic_load_factor`` (max / static) and ``unloading``
     ((static - min) / static).
     """
-    mx, mn, dlf, unl = _native.tire_indices(_array(force), static_force)
+    mx, mn, dlf, unl = _native.tire_indices(_array(force, "force"), static_force)
     return {"max": mx, "min": mn, "dynamic_load_factor": dlf, "unloading": unl}
 
 
@@ -151,9 +165,13 @@ def acceleration_indices(
     acceleration: _npt.ArrayLike, sample_rate: float, cutoff: float | None = None
 ) -> tuple[float, float]:
     """Return the peak magnitude and RMS of an acceleration, optionally low-passed first."""
-    return _native.acceleration_indices(_array(acceleration), sample_rate, cutoff)
+    return _native.acceleration_indices(
+        _array(acceleration, "acceleration"), sample_rate, cutoff
+    )
 
 
 def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -> float | None:
     """Return ``max(response) / max(reference)``; None when the reference never exceeds 0."""
-    return _native.dynamic_amplification(_array(response), _array(reference))
+    return _native.dynamic_amplification(
+        _array(response, "response"), _array(reference, "reference")
+    )

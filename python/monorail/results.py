@@ -368,8 +368,15 @@ class Result:
         return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
     def to_netcdf(self, path: str | Path) -> None:
-        """Write :meth:`to_xarray` to a NetCDF file (NetCDF-3 through SciPy)."""
-        self.to_xarray().to_netcdf(path, engine="scipy")
+        """Write :meth:`to_xarray` to a NetCDF file (NetCDF-3 through SciPy).
+
+        The file is written atomically: to a temporary file in the same directory, renamed
+        into place when complete, so ``path`` never holds a partial file.
+        """
+        from monorail._files import atomic_write
+
+        dataset = self.to_xarray()
+        atomic_write(Path(path), lambda tmp: dataset.to_netcdf(tmp, engine="scipy"))
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"

@@ -10,8 +10,13 @@ from __future__ import annotations
 
 import copy
 import json
+import math
+import os
+import stat
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+import numpy as _np
 
 from monorail import _native
 
@@ -19,6 +24,69 @@ if TYPE_CHECKING:
     from monorail.track import Alignment
 
 __all__ = ["Scenario"]
+
+#: Largest scenario file read (bytes), as the core's limit for preset files.
+_MAX_FILE_BYTES = 1 << 20
+
+
+def _read_text_file(path: str | Path, field: str = "scenario") -> str:
+    """Return the text of a regular UTF-8 file of at most 1 MB.
+
+    FIFOs, devices and directories are refused before they are read (a FIFO would block,
+    ``/dev/zero`` never ends); errors are :class:`ValueError` naming ``field``.
+    """
+    shown = repr(str(path))
+    shown = shown if len(shown) <= 80 else shown[:77] + "..."
+    try:
+        info = os.stat(path)
+    except OSError as err:
+        raise ValueError(f"{field}: cannot read {shown} ({err.strerror})") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise ValueError(f"{field}: must be a regular file, got {shown}")
+    if info.st_size > _MAX_FILE_BYTES:
+        raise ValueError(f"{field}: must be at most 1 MB, got {shown} of {info.st_size} bytes")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(_MAX_FILE_BYTES + 1)
+    except OSError as err:
+        raise ValueError(f"{field}: cannot read {shown} ({err.strerror})") from None
+    if len(data) > _MAX_FILE_BYTES:
+        raise ValueError(f"{field}: must be at most 1 MB, got {shown} of more")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ValueError(f"{field}: must be UTF-8 text, got {shown}") from None
+
+
+def _plain(value: Any, path: str) -> Any:
+    """Return ``value`` as plain JSON data, refusing what JSON cannot carry, by field path.
+
+    NumPy scalars become Python numbers; NaN and infinities are refused here (JSON has no
+    spelling for them) with the field's path.
+    """
+    where = path or "scenario"
+    if isinstance(value, _np.generic):
+        value = value.item()
+    if isinstance(value, bool | str) or value is None:
+        return value
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{where}: must be a finite number, got {value!r}")
+        return value
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise ValueError(f"{where}: keys must be strings, got {k!r:.80}")
+            out[k] = _plain(v, f"{path}.{k}" if path else k)
+        return out
+    if isinstance(value, list | tuple):
+        return [_plain(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    raise ValueError(
+        f"{where}: must be a number, string, boolean, list or dict, got {type(value).__name__}"
+    )
 
 
 class Scenario:
@@ -32,7 +100,9 @@ class Scenario:
     __slots__ = ("_data",)
 
     def __init__(self, data: dict[str, Any]) -> None:
-        self._data = json.loads(_native.scenario_validate(json.dumps(data)))
+        if not isinstance(data, dict):
+            raise ValueError(f"scenario: must be a dict of sections, got {type(data).__name__}")
+        self._data = json.loads(_native.scenario_validate(json.dumps(_plain(data, ""))))
 
     @classmethod
     def default(cls) -> Scenario:
@@ -45,8 +115,11 @@ class Scenario:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Scenario:
-        """Read a TOML scenario file; missing fields take their defaults."""
-        text = Path(path).read_text(encoding="utf-8")
+        """Read a TOML scenario file; missing fields take their defaults.
+
+        Only a regular UTF-8 file of at most 1 MB is read.
+        """
+        text = _read_text_file(path)
         return cls(json.loads(_native.scenario_from_toml(text)))
 
     @classmethod
@@ -75,6 +148,8 @@ class Scenario:
         for name, fields in sections.items():
             if name not in data:
                 raise ValueError(f"{name}: must be one of {sorted(data)}, got {name!r}")
+            if not isinstance(fields, dict):
+                raise ValueError(f"{name}: must be a dict of fields, got {type(fields).__name__}")
             data[name].update(fields)
         return Scenario(data)
 

@@ -20,6 +20,24 @@ __all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
 
 FloatArray = _npt.NDArray[_np.float64]
 
+#: Farthest station an alignment is evaluated at (m).
+_MAX_STATION = 1e7
+
+
+def _real(x: _npt.ArrayLike, name: str) -> _npt.NDArray[_np.float64]:
+    """Return ``x`` as a float array; refuse complex values and NaN."""
+    a = _np.asarray(x)
+    if _np.iscomplexobj(a):
+        raise ValueError(f"{name}: must be real, got a complex array")
+    try:
+        a = a.astype(float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be numbers, got dtype {a.dtype}") from None
+    if _np.isnan(a).any():
+        i = int(_np.flatnonzero(_np.isnan(a.ravel()))[0])
+        raise ValueError(f"{name}: must not be NaN, got NaN at index {i}")
+    return a
+
 
 class Psd:
     """A one-sided irregularity PSD, SI: ``G(Omega)`` in m^2/(rad/m), Omega in rad/m."""
@@ -39,10 +57,11 @@ class Psd:
         """The preset name, or ``"table"``."""
         return self._native.name
 
-    def __call__(self, omega: _npt.ArrayLike) -> FloatArray:
-        """Evaluate G at ``omega`` (rad/m), array in, array out."""
-        w = _np.atleast_1d(_np.asarray(omega, dtype=float))
-        return self._native.evaluate(w.ravel().tolist()).reshape(w.shape)
+    def __call__(self, omega: _npt.ArrayLike) -> FloatArray | float:
+        """Evaluate G at ``omega`` (rad/m): array in, array out; scalar in, float out."""
+        w = _real(omega, "omega")
+        g = self._native.evaluate(_np.atleast_1d(w).ravel().tolist())
+        return float(g[0]) if w.ndim == 0 else g.reshape(w.shape)
 
     def __repr__(self) -> str:
         return repr(self._native)
@@ -177,28 +196,40 @@ class Alignment:
 
     @staticmethod
     def _stations(s: _npt.ArrayLike) -> tuple[list[float], tuple[int, ...]]:
-        a = _np.asarray(s, dtype=float)
+        """Return stations as a list and their shape; refuse NaN, infinities and far stations.
+
+        A station has a meaning only on the line: NaN has none, and beyond 1e7 m from its
+        start (a hundred times the longest alignment) none either.
+        """
+        a = _real(s, "s")
+        if not (_np.abs(a) <= _MAX_STATION).all():
+            bad = a.ravel()[~(_np.abs(a.ravel()) <= _MAX_STATION)][0]
+            raise ValueError(f"s: must be stations within +-1e7 m, got {bad}")
         return _np.atleast_1d(a).ravel().tolist(), a.shape
 
-    def curvature(self, s: _npt.ArrayLike) -> FloatArray:
-        """Horizontal curvature (1/m) at stations ``s``."""
-        v, shape = self._stations(s)
-        return self._native.curvature(v).reshape(shape)
+    @staticmethod
+    def _out(values: FloatArray, shape: tuple[int, ...]) -> FloatArray | float:
+        return float(values[0]) if shape == () else values.reshape(shape)
 
-    def cant(self, s: _npt.ArrayLike) -> FloatArray:
-        """Cant (rad) at stations ``s``."""
+    def curvature(self, s: _npt.ArrayLike) -> FloatArray | float:
+        """Horizontal curvature (1/m) at stations ``s`` (scalar in, float out)."""
         v, shape = self._stations(s)
-        return self._native.cant(v).reshape(shape)
+        return self._out(self._native.curvature(v), shape)
 
-    def elevation(self, s: _npt.ArrayLike) -> FloatArray:
-        """Elevation (m) of the running surface at stations ``s``."""
+    def cant(self, s: _npt.ArrayLike) -> FloatArray | float:
+        """Cant (rad) at stations ``s`` (scalar in, float out)."""
         v, shape = self._stations(s)
-        return self._native.elevation(v).reshape(shape)
+        return self._out(self._native.cant(v), shape)
 
-    def grade(self, s: _npt.ArrayLike) -> FloatArray:
-        """Grade (rise over run) at stations ``s``."""
+    def elevation(self, s: _npt.ArrayLike) -> FloatArray | float:
+        """Elevation (m) of the running surface at stations ``s`` (scalar in, float out)."""
         v, shape = self._stations(s)
-        return self._native.grade(v).reshape(shape)
+        return self._out(self._native.elevation(v), shape)
+
+    def grade(self, s: _npt.ArrayLike) -> FloatArray | float:
+        """Grade (rise over run) at stations ``s`` (scalar in, float out)."""
+        v, shape = self._stations(s)
+        return self._out(self._native.grade(v), shape)
 
     def plan(self, s: _npt.ArrayLike) -> FloatArray:
         """Plan coordinates, shape ``(..., 3)``: x (m), y (m), heading (rad)."""

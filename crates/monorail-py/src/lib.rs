@@ -30,11 +30,57 @@ impl<E: Into<SimError>> From<E> for PySimError {
 
 impl From<PySimError> for PyErr {
     fn from(e: PySimError) -> PyErr {
+        let message = one_line(&e.0.to_string());
         if e.0.is_input_error() {
-            PyValueError::new_err(e.0.to_string())
+            PyValueError::new_err(message)
         } else {
-            SimulationError::new_err(e.0.to_string())
+            SimulationError::new_err(message)
         }
+    }
+}
+
+/// A message on one line of at most 1000 characters.
+fn one_line(message: &str) -> String {
+    let line: String = message
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if line.chars().count() <= 1000 {
+        line
+    } else {
+        format!("{}...", line.chars().take(997).collect::<String>())
+    }
+}
+
+/// Run `f`, turning a panic of the core into `monorail.SimulationError` (a bug, reported in
+/// one line) instead of letting it cross into Python.
+fn no_panic<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        Err(SimulationError::new_err(one_line(&format!(
+            "internal error (please report it with the scenario): {what}"
+        ))))
+    })
+}
+
+/// A cancel hook for the core's long loops: checks for Ctrl-C (and other signals) with the
+/// GIL re-attached; the first exception is kept in `pending` and every later call cancels.
+fn signal_hook(pending: &mut Option<PyErr>) -> impl FnMut() -> bool + '_ {
+    move || {
+        if pending.is_some() {
+            return true;
+        }
+        Python::attach(|py| match py.check_signals() {
+            Ok(()) => false,
+            Err(e) => {
+                *pending = Some(e);
+                true
+            }
+        })
     }
 }
 
@@ -296,9 +342,11 @@ fn moving_force<'py>(
     let m = method(integrator)?;
     let d: Direction = parse(direction)?;
     let s = span.inner.clone();
-    let rec = py
-        .detach(move || monorail_sim::moving_force(&s, d, force, speed, dt, m, t_end))
-        .map_err(PySimError::from)?;
+    let rec = no_panic(|| {
+        Ok(py
+            .detach(move || monorail_sim::moving_force(&s, d, force, speed, dt, m, t_end))
+            .map_err(PySimError::from)?)
+    })?;
     arrays(
         py,
         vec![
@@ -327,11 +375,15 @@ fn moving_sprung_mass<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = method(integrator)?;
     let s = span.inner.clone();
-    let rec = py
-        .detach(move || {
-            monorail_sim::moving_sprung_mass(&s, mass, stiffness, speed, dt, damping, m, gravity)
-        })
-        .map_err(PySimError::from)?;
+    let rec = no_panic(|| {
+        Ok(py
+            .detach(move || {
+                monorail_sim::moving_sprung_mass(
+                    &s, mass, stiffness, speed, dt, damping, m, gravity,
+                )
+            })
+            .map_err(PySimError::from)?)
+    })?;
     arrays(
         py,
         vec![
@@ -356,8 +408,8 @@ fn zhai_critical_omega_h(damping_ratio: f64, psi: f64, phi: f64) -> PyResult<f64
     Ok(monorail_integrate::zhai::critical_omega_h(p, damping_ratio))
 }
 
-fn scenario_from_json(text: &str) -> Result<monorail_sim::Scenario, PySimError> {
-    Ok(monorail_sim::Scenario::from_json(text)?)
+fn scenario_from_json(text: &str) -> PyResult<monorail_sim::Scenario> {
+    no_panic(|| Ok(monorail_sim::Scenario::from_json(text).map_err(PySimError::from)?))
 }
 
 /// The default scenario as JSON.
@@ -369,9 +421,11 @@ fn scenario_default() -> String {
 /// Parse and validate a TOML scenario; returns it as JSON with every default filled in.
 #[pyfunction]
 fn scenario_from_toml(text: &str) -> PyResult<String> {
-    Ok(monorail_sim::Scenario::from_toml(text)
-        .map_err(PySimError::from)?
-        .to_json())
+    no_panic(|| {
+        Ok(monorail_sim::Scenario::from_toml(text)
+            .map_err(PySimError::from)?
+            .to_json())
+    })
 }
 
 /// Validate a JSON scenario; returns it as JSON with every default filled in.
@@ -383,9 +437,8 @@ fn scenario_validate(text: &str) -> PyResult<String> {
 /// The alignment (plan and profile) a JSON scenario describes.
 #[pyfunction]
 fn scenario_alignment(text: &str) -> PyResult<PyAlignment> {
-    let (plan, profile) = scenario_from_json(text)?
-        .plan_and_profile()
-        .map_err(PySimError::from)?;
+    let scenario = scenario_from_json(text)?;
+    let (plan, profile) = no_panic(|| Ok(scenario.plan_and_profile().map_err(PySimError::from)?))?;
     Ok(PyAlignment { plan, profile })
 }
 
@@ -403,12 +456,23 @@ fn simulate<'py>(
     text: &str,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    no_panic(|| simulate_inner(py, text, progress))
+}
+
+fn simulate_inner<'py>(
+    py: Python<'py>,
+    text: &str,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
     let scenario = scenario_from_json(text)?;
     // The hook re-attaches to call `progress(fraction)` and to check for Ctrl-C; an
-    // exception from either stops the run and is raised here.
+    // exception from either stops the run and is raised here (and every later call stops).
     let mut pending: Option<PyErr> = None;
     let rec = py.detach(|| {
         let mut hook = |fraction: f64| -> bool {
+            if pending.is_some() {
+                return false;
+            }
             Python::attach(|py| {
                 let result = py.check_signals().and_then(|_| match &progress {
                     Some(cb) => cb.call1(py, (fraction,)).map(|_| ()),
@@ -487,8 +551,17 @@ fn preset_text(kind: &str, name: &str) -> PyResult<String> {
 /// coordinates and their kinetic-energy shares.
 #[pyfunction]
 fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+    no_panic(|| vehicle_modes_inner(py, text))
+}
+
+fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
     let scenario = scenario_from_json(text)?;
-    let built = scenario.build().map_err(PySimError::from)?;
+    let mut pending: Option<PyErr> = None;
+    let built = py.detach(|| scenario.build_cancellable(&mut signal_hook(&mut pending)));
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    let built = built.map_err(PySimError::from)?;
     let modes = monorail_vehicle::rigid_track_modes(&built.train, built.gravity)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let d = PyDict::new(py);
@@ -615,9 +688,29 @@ fn irregularity<'py>(
         jitter,
         scale,
     };
-    let prof = py
-        .detach(move || monorail_track::synthesize(&p, 0.0, length, dx, seed, settings))
-        .map_err(track_err)?;
+    let mut pending: Option<PyErr> = None;
+    let prof = no_panic(|| {
+        py.detach(|| {
+            monorail_track::synthesize_cancellable(
+                &p,
+                0.0,
+                length,
+                dx,
+                seed,
+                settings,
+                &mut signal_hook(&mut pending),
+            )
+        })
+        .map_err(track_err)
+    })?;
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    let Some(prof) = prof else {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "irregularity synthesis cancelled",
+        ));
+    };
     let s: Vec<f64> = (0..prof.values.len())
         .map(|i| prof.start + i as f64 * prof.dx)
         .collect();

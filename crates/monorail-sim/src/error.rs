@@ -16,6 +16,9 @@ pub enum SimError {
     /// The caller stopped the run (e.g. Ctrl-C) at simulated time `t`.
     #[error("run cancelled at t = {t:.3} s")]
     Cancelled { t: f64 },
+    /// An input that does not fit the scenario schema (unknown key, wrong type).
+    #[error("{field}: {reason}")]
+    Schema { field: String, reason: String },
     /// A simulation input outside its range.
     #[error("{field}: must be {allowed}, got {got}")]
     InvalidParameter {
@@ -44,7 +47,7 @@ impl SimError {
         Self::InvalidParameter {
             field: field.to_owned(),
             allowed: allowed.to_owned(),
-            got: got.to_string(),
+            got: monorail_track::echo(&got.to_string()),
         }
     }
 
@@ -55,6 +58,7 @@ impl SimError {
             self,
             Self::Beam(BeamError::InvalidParameter { .. })
                 | Self::InvalidParameter { .. }
+                | Self::Schema { .. }
                 | Self::Vehicle(_)
                 | Self::Integrate(
                     IntegrateError::InvalidParameter { .. }

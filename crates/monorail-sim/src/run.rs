@@ -79,13 +79,14 @@ pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
     simulate_with_progress(scenario, &mut |_| true)
 }
 
-/// [`simulate`], calling `progress(fraction done)` about a hundred times over the run; the
-/// run stops with [`SimError::Cancelled`] when it returns `false`.
+/// [`simulate`], calling `progress(fraction done)` about a hundred times over the run and at
+/// least every 0.1 s of work (also while the irregularities are synthesized, with fraction
+/// 0); the run stops with [`SimError::Cancelled`] when it returns `false`.
 pub fn simulate_with_progress(
     scenario: &Scenario,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
-    let b = scenario.build()?;
+    let b = scenario.build_cancellable(&mut || !progress(0.0))?;
     let b_gravity = b.gravity;
     let eq = b
         .train
@@ -97,10 +98,24 @@ pub fn simulate_with_progress(
         shear_centre_depth: b.shear_centre_depth,
     };
     let mut system = TrainOnRoute::new(b.train, b.route, b.track, &eq, opts)?;
-    let n_steps = (b.t_end / b.dt).ceil() as usize;
-    let n_samples = n_steps / b.record_every + 1;
+    // Sizes in checked arithmetic: a step count that does not fit, or a product that would
+    // wrap, is refused naming the field (validation bounds both well before).
+    let steps = (b.t_end / b.dt).ceil();
+    if !(steps.is_finite() && steps >= 0.0 && steps <= crate::scenario::MAX_STEPS) {
+        return Err(SimError::invalid(
+            "solver.dt",
+            "large enough for at most 5e7 steps over solver.t_end",
+            b.dt,
+        ));
+    }
+    let n_steps = steps as usize;
+    let n_samples = n_steps / b.record_every.max(1) + 1;
     let (channels, units, sources) = channel_list(&system);
-    if channels.len().saturating_mul(n_samples) > 400_000_000 {
+    if !channels
+        .len()
+        .checked_mul(n_samples)
+        .is_some_and(|n| n <= 400_000_000)
+    {
         return Err(SimError::invalid(
             "solver.output_rate",
             "low enough for at most 4e8 recorded values",
@@ -146,8 +161,13 @@ pub fn simulate_with_progress(
     let beam0 = system.beam_offset();
     let mut sample = 0;
     let report_every = (n_steps / 100).max(1);
+    let mut last_report = std::time::Instant::now();
+    let report_interval = std::time::Duration::from_millis(100);
     for step in 0..=n_steps {
-        if step % report_every == 0 && !progress(step as f64 / n_steps.max(1) as f64) {
+        if (step % report_every == 0 || last_report.elapsed() >= report_interval) && {
+            last_report = std::time::Instant::now();
+            !progress(step as f64 / n_steps.max(1) as f64)
+        } {
             return Err(SimError::Cancelled {
                 t: step as f64 * b.dt,
             });

@@ -318,9 +318,92 @@ impl Default for SurfaceSection {
     }
 }
 
-/// `[irregularity]`: beam-surface irregularities, seeded.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A `[irregularity.<surface>]` table as written: `psd` absent means the surface's own
+/// preset, so a partial table keeps the defaults of its own surface.
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+struct RawSurfaceSection {
+    enabled: bool,
+    psd: Option<String>,
+    table: Vec<[f64; 2]>,
+    scale: f64,
+    independent: f64,
+    wavelength_min: f64,
+    wavelength_max: f64,
+    unit: String,
+    two_sided: bool,
+}
+
+impl Default for RawSurfaceSection {
+    fn default() -> Self {
+        let d = SurfaceSection::default();
+        Self {
+            enabled: d.enabled,
+            psd: None,
+            table: d.table,
+            scale: d.scale,
+            independent: d.independent,
+            wavelength_min: d.wavelength_min,
+            wavelength_max: d.wavelength_max,
+            unit: d.unit,
+            two_sided: d.two_sided,
+        }
+    }
+}
+
+impl RawSurfaceSection {
+    fn on(self, surface: &str) -> SurfaceSection {
+        SurfaceSection {
+            enabled: self.enabled,
+            psd: self.psd.unwrap_or_else(|| surface.into()),
+            table: self.table,
+            scale: self.scale,
+            independent: self.independent,
+            wavelength_min: self.wavelength_min,
+            wavelength_max: self.wavelength_max,
+            unit: self.unit,
+            two_sided: self.two_sided,
+        }
+    }
+}
+
+/// `[irregularity]` as written (see [`RawSurfaceSection`]).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawIrregularitySection {
+    enabled: Option<bool>,
+    seed: Option<u64>,
+    dx: Option<f64>,
+    harmonics: Option<usize>,
+    taper_length: Option<f64>,
+    running: Option<RawSurfaceSection>,
+    guide: Option<RawSurfaceSection>,
+    stabilizing: Option<RawSurfaceSection>,
+}
+
+impl From<RawIrregularitySection> for IrregularitySection {
+    fn from(r: RawIrregularitySection) -> Self {
+        let d = Self::default();
+        let surface = |raw: Option<RawSurfaceSection>, own: SurfaceSection, name: &str| {
+            raw.map_or(own, |raw| raw.on(name))
+        };
+        Self {
+            enabled: r.enabled.unwrap_or(d.enabled),
+            seed: r.seed.unwrap_or(d.seed),
+            dx: r.dx.unwrap_or(d.dx),
+            harmonics: r.harmonics.unwrap_or(d.harmonics),
+            taper_length: r.taper_length.unwrap_or(d.taper_length),
+            running: surface(r.running, d.running, "running"),
+            guide: surface(r.guide, d.guide, "guide"),
+            stabilizing: surface(r.stabilizing, d.stabilizing, "stabilizing"),
+        }
+    }
+}
+
+/// `[irregularity]`: beam-surface irregularities, seeded. A partial surface table keeps the
+/// defaults of its own surface (its own PSD preset).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "RawIrregularitySection")]
 pub struct IrregularitySection {
     pub enabled: bool,
     /// Seed of every profile, in [0, 2^63).
@@ -389,16 +472,250 @@ fn check(
     }
 }
 
+/// Largest scenario or preset file read (bytes).
+pub const MAX_FILE_BYTES: usize = 1 << 20;
+
+/// Bounds of the run's size (docs/user-guide.md, Validation): at most 5e7 time steps, 1e4 s
+/// of simulated time and 2e9 harmonic evaluations of irregularity synthesis.
+pub const MAX_STEPS: f64 = 5e7;
+pub const MAX_T_END: f64 = 1e4;
+pub const MAX_SYNTHESIS: f64 = 2e9;
+/// The shortest record the comfort indices resolve (s): their band, 0.5-40 Hz, needs a line
+/// spacing below 39.5 Hz and eight samples; 0.1 s leaves margin for both.
+pub const MIN_T_END: f64 = 0.1;
+/// The lowest recording rate the comfort indices accept (Hz): twice the band's 40 Hz.
+pub const MIN_OUTPUT_RATE: f64 = 80.0;
+const MIN_DT: f64 = 1e-7;
+const MIN_GRAVITY: f64 = 1.0;
+const MIN_DX: f64 = 1e-4;
+const MAX_SPAN: f64 = 100.0;
+const MAX_LENGTH: f64 = monorail_track::MAX_LENGTH;
+const MIN_VERTICAL_RADIUS: f64 = 10.0;
+const MAX_VERTICAL_RADIUS: f64 = 1e6;
+const MAX_ITEMS: usize = 1000;
+
+/// Refuse subnormal numbers anywhere in the scenario (`path` names the field).
+fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), SimError> {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64()
+                && x != 0.0
+                && x.abs() < f64::MIN_POSITIVE
+                && n.is_f64()
+            {
+                return Err(SimError::invalid(
+                    path,
+                    "0 or of magnitude >= 2.2e-308 (not subnormal)",
+                    x,
+                ));
+            }
+            Ok(())
+        }
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| no_subnormals(x, &format!("{path}[{i}]"))),
+        Value::Object(m) => m.iter().try_for_each(|(k, x)| {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            no_subnormals(x, &p)
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The text of a regular file of at most [`MAX_FILE_BYTES`]; FIFOs, devices and directories
+/// are refused without being opened for reading (a FIFO would block, `/dev/zero` never ends).
+pub fn read_regular_file(path: &str) -> Result<String, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| format!("{path:?} ({e})"))?;
+    if !meta.is_file() {
+        return Err(format!("{path:?} (not a regular file)"));
+    }
+    if meta.len() > MAX_FILE_BYTES as u64 {
+        return Err(format!("{path:?} ({} bytes)", meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| format!("{path:?} ({e})"))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("{path:?} ({e})"))?;
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(format!("{path:?} (more than {MAX_FILE_BYTES} bytes)"));
+    }
+    String::from_utf8(bytes).map_err(|_| format!("{path:?} (not UTF-8 text)"))
+}
+
+/// A TOML error's message without its echo of the document.
+fn toml_message(e: &toml::de::Error) -> String {
+    let m = e.message().trim();
+    m.lines().next().unwrap_or(m).to_owned()
+}
+
+/// "line L, column C" of a TOML error in `text`.
+fn toml_place(e: &toml::de::Error, text: &str) -> String {
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}")
+        }
+        None => "unknown position".into(),
+    }
+}
+
+/// A serde_json error without its " at line L column C" (of our own serialization).
+fn strip_position(e: &serde_json::Error) -> String {
+    let m = e.to_string();
+    match m.rfind(" at line ") {
+        Some(i) => m[..i].to_owned(),
+        None => m,
+    }
+}
+
+/// The first field of `doc` that does not deserialize, with serde's reason: each path is
+/// tried alone (every other field at its default), from the sections down to the leaves and
+/// array items.
+fn locate(doc: &serde_json::Value) -> Option<SimError> {
+    use serde_json::Value;
+    fn fails(path: &[PathStep], leaf: &Value) -> Option<String> {
+        let mut v = leaf.clone();
+        for step in path.iter().rev() {
+            v = match step {
+                PathStep::Key(k) => {
+                    let mut m = serde_json::Map::new();
+                    m.insert(k.clone(), v);
+                    Value::Object(m)
+                }
+                PathStep::Index(_) => Value::Array(vec![v]),
+            };
+        }
+        Scenario::deserialize(&v).err().map(|e| e.to_string())
+    }
+    fn name(path: &[PathStep]) -> String {
+        let mut out = String::new();
+        for step in path {
+            match step {
+                PathStep::Key(k) if out.is_empty() => out.push_str(k),
+                PathStep::Key(k) => {
+                    out.push('.');
+                    out.push_str(k);
+                }
+                PathStep::Index(i) => out.push_str(&format!("[{i}]")),
+            }
+        }
+        out
+    }
+    // A child is the culprit when it fails alone, unless what fails is a missing sibling
+    // (removed to try the child alone); with no culprit the parent itself is reported.
+    fn walk(path: &mut Vec<PathStep>, v: &Value, reason: &str) -> SimError {
+        let sibling_missing = |r: &str| match v {
+            Value::Object(m) => r
+                .split_once("missing field `")
+                .and_then(|(_, rest)| rest.split_once('`'))
+                .is_some_and(|(missing, _)| m.contains_key(missing)),
+            _ => false,
+        };
+        let children: Vec<(PathStep, &Value)> = match v {
+            Value::Object(m) if !m.keys().any(|k| k.starts_with("$__")) => m
+                .iter()
+                .map(|(k, c)| (PathStep::Key(k.clone()), c))
+                .collect(),
+            Value::Array(a) if !path.is_empty() => a
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (PathStep::Index(i), c))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (step, child) in children {
+            path.push(step);
+            if let Some(r) = fails(path, child).filter(|r| !sibling_missing(r)) {
+                return walk(path, child, &r);
+            }
+            path.pop();
+        }
+        SimError::Schema {
+            field: if path.is_empty() {
+                "scenario".into()
+            } else {
+                name(path)
+            },
+            reason: short(reason),
+        }
+    }
+    if !doc.is_object() {
+        return Some(SimError::invalid(
+            "scenario",
+            "a table of sections",
+            doc.to_string(),
+        ));
+    }
+    let reason = Scenario::deserialize(doc).err()?.to_string();
+    Some(walk(&mut Vec::new(), doc, &reason))
+}
+
+/// A reason on one line and at most 300 characters (serde lists every expected key), any
+/// quoted input in it cut to 60 characters.
+fn short(reason: &str) -> String {
+    let first = reason.lines().next().unwrap_or("").trim();
+    let mut line = String::with_capacity(first.len().min(400));
+    for (i, part) in first.split('"').enumerate() {
+        if i > 0 {
+            line.push('"');
+        }
+        if i % 2 == 1 && part.chars().count() > 60 {
+            line.extend(part.chars().take(57));
+            line.push_str("...");
+        } else {
+            line.push_str(part);
+        }
+    }
+    if line.chars().count() <= 300 {
+        line
+    } else {
+        format!("{}...", line.chars().take(297).collect::<String>())
+    }
+}
+
+enum PathStep {
+    Key(String),
+    Index(usize),
+}
+
 impl Scenario {
-    /// Parse TOML; unknown keys are errors.
+    /// Parse TOML; unknown keys are errors. Every error is one line naming the field path.
     pub fn from_toml(text: &str) -> Result<Self, SimError> {
-        let s: Self = toml::from_str(text).map_err(|e| {
+        check(
+            text.len() <= MAX_FILE_BYTES,
+            "scenario",
+            "at most 1 MB of TOML",
+            format!("{} bytes", text.len()),
+        )?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
             SimError::invalid(
                 "scenario",
-                "valid TOML of the scenario schema",
-                e.to_string().trim(),
+                "valid TOML",
+                format!("{} ({})", toml_message(&e), toml_place(&e, text)),
             )
         })?;
+        let value = toml::Value::Table(table);
+        let s = match Self::deserialize(value.clone()) {
+            Ok(s) => s,
+            Err(e) => {
+                // Find the field on a JSON copy of the document (NaN and datetimes aside, the
+                // same tree), deserializing one path at a time.
+                let json = serde_json::to_value(&value).unwrap_or(serde_json::Value::Null);
+                return Err(locate(&json).unwrap_or_else(|| {
+                    SimError::invalid("scenario", "a scenario of the schema", e.message())
+                }));
+            }
+        };
         s.validate()?;
         Ok(s)
     }
@@ -408,10 +725,20 @@ impl Scenario {
         toml::to_string(self).expect("a scenario always serializes")
     }
 
-    /// Parse JSON (the Python dict form); unknown keys are errors.
+    /// Parse JSON (the Python dict form); unknown keys are errors. Every error is one line
+    /// naming the field path.
     pub fn from_json(text: &str) -> Result<Self, SimError> {
-        let s: Self = serde_json::from_str(text)
-            .map_err(|e| SimError::invalid("scenario", "a dict of the scenario schema", e))?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            SimError::invalid("scenario", "a dict of the scenario schema", strip_position(&e))
+        })?;
+        let s = match Self::deserialize(&value) {
+            Ok(s) => s,
+            Err(e) => {
+                return Err(locate(&value).unwrap_or_else(|| {
+                    SimError::invalid("scenario", "a dict of the scenario schema", e)
+                }));
+            }
+        };
         s.validate()?;
         Ok(s)
     }
@@ -421,8 +748,336 @@ impl Scenario {
         serde_json::to_string(self).expect("a scenario always serializes")
     }
 
-    /// Check every field; errors name the field path and the allowed range.
+    /// Check every field; errors name the field path and the allowed range. The scalar
+    /// ranges come first (so a derived check never blames another field), then what the
+    /// fields build, then the size of the run.
     pub fn validate(&self) -> Result<(), SimError> {
+        self.validate_ranges()?;
+        self.validate_model()?;
+        self.validate_work()?;
+        Ok(())
+    }
+
+    /// The range of every scalar field, independent of the others; no subnormal numbers.
+    fn validate_ranges(&self) -> Result<(), SimError> {
+        no_subnormals(&serde_json::to_value(self).unwrap_or_default(), "")?;
+        let s = &self.solver;
+        Method::from_name(&s.integrator).map_err(|_| {
+            SimError::invalid(
+                "solver.integrator",
+                "one of \"zhai\", \"newmark\", \"generalized_alpha\"",
+                format!("{:?}", s.integrator),
+            )
+        })?;
+        check(
+            s.dt.is_finite() && s.dt > 0.0 && s.dt <= 0.01,
+            "solver.dt",
+            "> 0 and <= 0.01 (s)",
+            s.dt,
+        )?;
+        check(s.dt >= MIN_DT, "solver.dt", ">= 1e-7 (s)", s.dt)?;
+        check(
+            s.output_rate.is_finite()
+                && s.output_rate > 0.0
+                && s.output_rate <= 1.0 / s.dt * (1.0 + 1e-9),
+            "solver.output_rate",
+            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / s.dt),
+            s.output_rate,
+        )?;
+        check(
+            s.output_rate >= MIN_OUTPUT_RATE,
+            "solver.output_rate",
+            ">= 80 (Hz; the comfort indices' band reaches 40 Hz)",
+            s.output_rate,
+        )?;
+        check(
+            s.gravity.is_finite() && (MIN_GRAVITY..=20.0).contains(&s.gravity),
+            "solver.gravity",
+            "in [1, 20] (m/s^2; the train rests on its tires and the tire indices are relative \
+             to their static forces)",
+            s.gravity,
+        )?;
+        if let Some(te) = s.t_end {
+            check(
+                te.is_finite() && te > 0.0 && te <= MAX_T_END,
+                "solver.t_end",
+                "> 0 and <= 1e4 (s)",
+                te,
+            )?;
+        }
+        let t = &self.train;
+        check(
+            t.speed_kmh.is_finite() && t.speed_kmh > 0.0 && t.speed_kmh <= 200.0,
+            "train.speed_kmh",
+            "> 0 and <= 200",
+            t.speed_kmh,
+        )?;
+        let r = &self.route;
+        check(
+            (1..=1000).contains(&r.n_spans),
+            "route.n_spans",
+            "in [1, 1000]",
+            r.n_spans,
+        )?;
+        check(
+            (1..=Span::MAX_MODES).contains(&r.n_modes),
+            "route.n_modes",
+            &format!("in [1, {}]", Span::MAX_MODES),
+            r.n_modes,
+        )?;
+        if let Some(l) = r.span_length {
+            check(
+                l.is_finite() && l <= MAX_SPAN,
+                "route.span_length",
+                "<= 100 (m)",
+                l,
+            )?;
+        }
+        for (field, v) in [("route.approach", r.approach), ("route.exit", r.exit)] {
+            check(
+                v.is_finite() && (0.0..=MAX_LENGTH).contains(&v),
+                field,
+                "in [0, 1e5] (m)",
+                v,
+            )?;
+        }
+        let a = &self.alignment;
+        if a.kind == "compound" {
+            for (field, v) in [
+                ("alignment.transition_length", a.transition_length),
+                ("alignment.arc_length", a.arc_length),
+                ("alignment.lead_tangent", a.lead_tangent),
+                ("alignment.exit_tangent", a.exit_tangent),
+            ] {
+                check(
+                    v.is_finite() && (0.01..=MAX_LENGTH).contains(&v),
+                    field,
+                    "finite and > 0, in [0.01, 1e5] (m)",
+                    v,
+                )?;
+            }
+            // The slope-changing point on the alignment: its station lead_tangent - D within
+            // [0, the alignment's length].
+            let total = a.lead_tangent + 2.0 * a.transition_length + a.arc_length + a.exit_tangent;
+            check(
+                a.offset_d.is_finite()
+                    && a.offset_d <= a.lead_tangent
+                    && a.offset_d >= a.lead_tangent - total,
+                "alignment.offset_d",
+                &format!(
+                    "in [{}, {}] (m; the slope-changing point on the alignment)",
+                    a.lead_tangent - total,
+                    a.lead_tangent
+                ),
+                a.offset_d,
+            )?;
+        }
+        check(
+            a.vertical_radius.is_finite() && a.vertical_radius > 0.0,
+            "alignment.vertical_radius",
+            "> 0 (m)",
+            a.vertical_radius,
+        )?;
+        check(
+            (MIN_VERTICAL_RADIUS..=MAX_VERTICAL_RADIUS).contains(&a.vertical_radius),
+            "alignment.vertical_radius",
+            "in [10, 1e6] (m)",
+            a.vertical_radius,
+        )?;
+        check(
+            a.elements.len() <= MAX_ITEMS,
+            "alignment.elements",
+            "at most 1000 elements",
+            a.elements.len(),
+        )?;
+        check(
+            a.slope_changes.len() <= MAX_ITEMS,
+            "alignment.slope_changes",
+            "at most 1000 slope changes",
+            a.slope_changes.len(),
+        )?;
+        for (i, c) in a.slope_changes.iter().enumerate() {
+            check(
+                c.station.is_finite() && c.station.abs() <= 1e6,
+                &format!("alignment.slope_changes[{i}].station"),
+                "in [-1e6, 1e6] (m)",
+                c.station,
+            )?;
+            if let Some(radius) = c.radius {
+                check(
+                    radius.is_finite()
+                        && (MIN_VERTICAL_RADIUS..=MAX_VERTICAL_RADIUS).contains(&radius),
+                    &format!("alignment.slope_changes[{i}].radius"),
+                    "in [10, 1e6] (m)",
+                    radius,
+                )?;
+            }
+        }
+        let ir = &self.irregularity;
+        if ir.enabled {
+            check(
+                (1..=100_000).contains(&ir.harmonics),
+                "irregularity.harmonics",
+                "in [1, 100000]",
+                ir.harmonics,
+            )?;
+            check(
+                ir.dx.is_finite() && ir.dx >= MIN_DX,
+                "irregularity.dx",
+                ">= 1e-4 (m)",
+                ir.dx,
+            )?;
+            check(
+                ir.taper_length.is_finite() && (0.01..=MAX_LENGTH).contains(&ir.taper_length),
+                "irregularity.taper_length",
+                "> 0, in [0.01, 1e5] (m)",
+                ir.taper_length,
+            )?;
+            for (name, sf) in [
+                ("running", &ir.running),
+                ("guide", &ir.guide),
+                ("stabilizing", &ir.stabilizing),
+            ] {
+                if !sf.enabled {
+                    continue;
+                }
+                let field = |f: &str| format!("irregularity.{name}.{f}");
+                check(
+                    sf.scale.is_finite() && (0.0..=100.0).contains(&sf.scale),
+                    &field("scale"),
+                    "in [0, 100]",
+                    sf.scale,
+                )?;
+                check(
+                    sf.independent.is_finite() && (0.0..=1.0).contains(&sf.independent),
+                    &field("independent"),
+                    "in [0, 1]",
+                    sf.independent,
+                )?;
+                if sf.psd != "table" {
+                    for (f, v) in [
+                        ("wavelength_min", sf.wavelength_min),
+                        ("wavelength_max", sf.wavelength_max),
+                    ] {
+                        check(
+                            v.is_finite() && (0.01..=1e4).contains(&v),
+                            &field(f),
+                            "in [0.01, 1e4] (m)",
+                            v,
+                        )?;
+                    }
+                }
+                check(
+                    sf.table.len() <= 10_000,
+                    &field("table"),
+                    "at most 10000 rows",
+                    sf.table.len(),
+                )?;
+                for (i, row) in sf.table.iter().enumerate() {
+                    check(
+                        row[0].is_finite() && (1e-4..=1e4).contains(&row[0]),
+                        &format!("irregularity.{name}.table[{i}][0]"),
+                        "in [1e-4, 1e4] (Omega, rad/m)",
+                        row[0],
+                    )?;
+                    check(
+                        row[1].is_finite() && (1e-30..=1.0).contains(&row[1]),
+                        &format!("irregularity.{name}.table[{i}][1]"),
+                        "in [1e-30, 1] (G, m^2/(rad/m))",
+                        row[1],
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The end time of the run (s): `solver.t_end`, or when the whole train has run
+    /// `route.exit` past the last span; and the train's length (m).
+    fn run_time_and_train_length(&self) -> Result<(f64, f64, bool), SimError> {
+        let cars = self.cars()?;
+        let train_length: f64 = cars.iter().map(|c| c.length).sum();
+        let beam = BeamPreset::embedded(&self.route.beam, "route.beam")?;
+        let r = &self.route;
+        let span = r.span_length.unwrap_or(beam.span_length);
+        let route_end = r.approach + r.n_spans as f64 * span;
+        let speed = self.train.speed_kmh / 3.6;
+        Ok(match self.solver.t_end {
+            Some(t) => (t, train_length, true),
+            None => ((route_end + r.exit + train_length) / speed, train_length, false),
+        })
+    }
+
+    /// The size of the run, bounded before anything starts: time steps, the irregularity
+    /// grid and its synthesis, and one Sperling segment of record.
+    fn validate_work(&self) -> Result<(), SimError> {
+        let (t_end, train_length, given) = self.run_time_and_train_length()?;
+        if !given {
+            check(
+                t_end <= MAX_T_END,
+                "solver.t_end",
+                &format!(
+                    "<= 1e4 (s) (the default, when the train has left the route at \
+                     train.speed_kmh = {} km/h; set solver.t_end or raise the speed)",
+                    self.train.speed_kmh
+                ),
+                t_end,
+            )?;
+        }
+        check(
+            t_end >= MIN_T_END,
+            "solver.t_end",
+            ">= 0.1 (s; the comfort indices need a record resolving their 0.5-40 Hz band)",
+            t_end,
+        )?;
+        let s = &self.solver;
+        let steps = (t_end / s.dt).ceil();
+        check(
+            steps <= MAX_STEPS,
+            "solver.dt",
+            &format!(
+                ">= t_end / 5e7 = {:.3e} s (at most 5e7 steps over t_end = {t_end} s)",
+                t_end / MAX_STEPS
+            ),
+            s.dt,
+        )?;
+        let ir = &self.irregularity;
+        let surfaces = [&ir.running, &ir.guide, &ir.stabilizing];
+        let profiles: f64 = surfaces
+            .iter()
+            .filter(|sf| ir.enabled && sf.enabled)
+            .map(|sf| if sf.independent > 0.0 { 3.0 } else { 1.0 })
+            .sum();
+        if profiles > 0.0 {
+            let speed = self.train.speed_kmh / 3.6;
+            let length = train_length + speed * t_end + 2.0;
+            let samples = (length / ir.dx).ceil() + 1.0;
+            check(
+                samples <= monorail_track::irregularity::MAX_SAMPLES as f64,
+                "irregularity.dx",
+                &format!(
+                    ">= {:.3e} m (at most 5e7 samples over the {length:.0} m the train runs)",
+                    length / monorail_track::irregularity::MAX_SAMPLES as f64
+                ),
+                ir.dx,
+            )?;
+            let work = profiles * ir.harmonics as f64 * samples;
+            check(
+                work <= MAX_SYNTHESIS,
+                "irregularity.harmonics",
+                &format!(
+                    "<= {} here (harmonics times {samples} samples times {profiles} profiles \
+                     <= 2e9; or raise irregularity.dx)",
+                    (MAX_SYNTHESIS / (profiles * samples)).floor()
+                ),
+                ir.harmonics,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// What the fields build: presets, vehicle, alignment and irregularity specs.
+    fn validate_model(&self) -> Result<(), SimError> {
         let t = &self.train;
         check(
             t.speed_kmh.is_finite() && t.speed_kmh > 0.0 && t.speed_kmh <= 200.0,
@@ -522,37 +1177,6 @@ impl Scenario {
             "> 0 (m)",
             ir.taper_length,
         )?;
-        let s = &self.solver;
-        Method::from_name(&s.integrator).map_err(|_| {
-            SimError::invalid(
-                "solver.integrator",
-                "one of \"zhai\", \"newmark\", \"generalized_alpha\"",
-                format!("{:?}", s.integrator),
-            )
-        })?;
-        check(
-            s.dt.is_finite() && s.dt > 0.0 && s.dt <= 0.01,
-            "solver.dt",
-            "> 0 and <= 0.01 (s)",
-            s.dt,
-        )?;
-        check(
-            s.output_rate.is_finite()
-                && s.output_rate > 0.0
-                && s.output_rate <= 1.0 / s.dt * (1.0 + 1e-9),
-            "solver.output_rate",
-            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / s.dt),
-            s.output_rate,
-        )?;
-        check(
-            s.gravity.is_finite() && (0.0..=20.0).contains(&s.gravity),
-            "solver.gravity",
-            "in [0, 20] (m/s^2)",
-            s.gravity,
-        )?;
-        if let Some(te) = s.t_end {
-            check(te.is_finite() && te > 0.0, "solver.t_end", "> 0 (s)", te)?;
-        }
         Ok(())
     }
 
@@ -560,11 +1184,23 @@ impl Scenario {
     pub fn train_preset(&self) -> Result<TrainPreset, SimError> {
         match &self.train.preset_file {
             Some(path) => {
-                let text = std::fs::read_to_string(path).map_err(|e| {
+                let field = "train.preset_file";
+                let text = read_regular_file(path).map_err(|why| {
+                    SimError::invalid(field, "a readable TOML file of at most 1 MB", why)
+                })?;
+                // Syntax and schema errors in one line, without the file's lines.
+                let table: toml::Table = toml::from_str(&text).map_err(|e| {
                     SimError::invalid(
-                        "train.preset_file",
-                        "a readable TOML file",
-                        format!("{path:?} ({e})"),
+                        field,
+                        "a train preset in TOML",
+                        format!("{path:?}: {} ({})", toml_message(&e), toml_place(&e, &text)),
+                    )
+                })?;
+                TrainPreset::deserialize(toml::Value::Table(table)).map_err(|e| {
+                    SimError::invalid(
+                        field,
+                        "a train preset of the preset schema",
+                        format!("{path:?}: {}", short(e.message())),
                     )
                 })?;
                 Ok(TrainPreset::from_toml(path, &text)?)
@@ -846,6 +1482,15 @@ impl Scenario {
 
     /// Validate and build the model.
     pub fn build(&self) -> Result<BuiltScenario, SimError> {
+        self.build_cancellable(&mut || false)
+    }
+
+    /// [`Scenario::build`], asking `cancel()` at least every 50 ms of irregularity synthesis
+    /// whether to stop ([`SimError::Cancelled`] at t = 0 when it said so).
+    pub fn build_cancellable(
+        &self,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<BuiltScenario, SimError> {
         self.validate()?;
         let train = Train::new(self.cars()?)?;
         let beam = BeamPreset::embedded(&self.route.beam, "route.beam")?;
@@ -873,8 +1518,10 @@ impl Scenario {
             taper_start: 0.0,
             taper_length: ir.taper_length,
         };
-        let irregularity = TrackIrregularity::generate(&self.surface_specs()?, grid, ir.seed)
-            .map_err(SimError::invalid_from)?;
+        let irregularity =
+            TrackIrregularity::generate_cancellable(&self.surface_specs()?, grid, ir.seed, cancel)
+                .map_err(SimError::invalid_from)?
+                .ok_or(SimError::Cancelled { t: 0.0 })?;
         let track = Arc::new(Track {
             plan,
             profile,
@@ -998,6 +1645,77 @@ mod tests {
         );
         // Irregularities off: the surface settings are not checked.
         Scenario::from_toml("[irregularity]\nenabled = false\ndx = 0.01\n").unwrap();
+    }
+
+    #[test]
+    fn a_partial_surface_table_keeps_its_own_surface_defaults() {
+        let s = Scenario::from_toml("[irregularity.guide]\nscale = 2\n").unwrap();
+        assert_eq!(s.irregularity.guide.psd, "guide");
+        assert_eq!(s.irregularity.guide.scale, 2.0);
+        assert_eq!(s.irregularity.stabilizing.psd, "stabilizing");
+        let s = Scenario::from_json(r#"{"irregularity": {"stabilizing": {"independent": 0.5}}}"#)
+            .unwrap();
+        assert_eq!(s.irregularity.stabilizing.psd, "stabilizing");
+        assert_eq!(s.irregularity.running, Scenario::default().irregularity.running);
+    }
+
+    #[test]
+    fn sizes_and_ranges_are_refused_before_the_run_naming_the_field() {
+        for (toml, field) in [
+            // The step count would saturate and the sample count wrap.
+            (
+                "[solver]\nt_end = 1e300\noutput_rate = 10000\n[irregularity]\nenabled = false\n",
+                "solver.t_end: ",
+            ),
+            ("[solver]\ndt = 1e-12\n", "solver.dt: "),
+            ("[solver]\ndt = 5e-324\n", "solver.dt: "),
+            ("[solver]\nt_end = 9000\ndt = 1e-4\n", "solver.dt: "),
+            ("[solver]\nt_end = 1e9\n", "solver.t_end: "),
+            ("[solver]\nt_end = 0.01\n", "solver.t_end: "),
+            ("[solver]\ngravity = 0\n", "solver.gravity: "),
+            ("[solver]\ngravity = nan\n", "solver.gravity: "),
+            ("[solver]\noutput_rate = 50\n", "solver.output_rate: "),
+            ("[train]\nspeed_kmh = 1e-3\n", "solver.t_end: "),
+            ("[alignment]\nlead_tangent = 1e9\n", "alignment.lead_tangent: "),
+            ("[alignment]\noffset_d = 1e308\n", "alignment.offset_d: "),
+            ("[alignment]\nvertical_radius = 1e308\n", "alignment.vertical_radius: "),
+            ("[route]\nspan_length = 1e308\n", "route.span_length: "),
+            ("[irregularity]\nharmonics = 100000\n", "irregularity.harmonics: "),
+            ("[irregularity]\ndx = 5e-324\n", "irregularity.dx: "),
+            ("[irregularity]\ndx = 1e-6\n", "irregularity.dx: "),
+            (
+                "[irregularity.running]\nwavelength_min = 1e-300\n",
+                "irregularity.running.wavelength_min: ",
+            ),
+            ("[train]\nspeed_kmh = \"fast\"\n", "train.speed_kmh: invalid type"),
+            ("[solver]\ncolour = 1\n", "solver.colour: unknown field"),
+            ("[solver\n", "scenario: must be valid TOML"),
+            (
+                "[alignment]\nkind = \"custom\"\nelements = [{type = \"arc\", length = 5}]\n",
+                "alignment.elements[0]: missing field `radius`",
+            ),
+        ] {
+            let e = err(toml);
+            assert!(e.starts_with(field), "{toml:?}: {e}");
+            assert!(!e.contains('\n') && e.len() < 400, "{e}");
+        }
+        // A huge value is echoed cut short.
+        let e = err(&format!("[train]\nload_case = \"{}\"\n", "x".repeat(1_000_000)));
+        assert!(e.starts_with("train.load_case: ") && e.len() < 300, "{}", e.len());
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_preset_file_must_be_a_small_regular_file() {
+        let e = err("[train]\npreset_file = \"/dev/zero\"\n");
+        assert!(e.starts_with("train.preset_file: ") && e.contains("not a regular file"));
+        let dir = std::env::temp_dir().join(format!("monorail-preset-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("notes.toml");
+        std::fs::write(&p, "secret line\n").unwrap();
+        let e = err(&format!("[train]\npreset_file = {:?}\n", p.to_str().unwrap()));
+        assert!(e.starts_with("train.preset_file: ") && !e.contains("secret"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! transitions, and a slope-changing point at distance D from the straight-slowing point ZH
 //! (paper's sign: D < 0 when the slope-changing point lies after ZH).
 
-use crate::error::{TrackError, positive};
+use crate::error::{MAX_LENGTH, TrackError, length_m, positive};
 use crate::horizontal::{CantRamp, Element, HorizontalAlignment};
 use crate::vertical::{SlopeChange, VerticalProfile};
 
@@ -46,10 +46,10 @@ pub fn balance_cant(speed: f64, curvature: f64, gravity: f64) -> f64 {
 
 /// Build the plan and profile of a compound spec, from station 0 at the lead tangent's start.
 pub fn compound(spec: &CompoundSpec) -> Result<(HorizontalAlignment, VerticalProfile), TrackError> {
-    let t = positive("alignment.transition_length", spec.transition_length)?;
-    let arc = positive("alignment.arc_length", spec.arc_length)?;
-    let lead = positive("alignment.lead_tangent", spec.lead_tangent)?;
-    let exit = positive("alignment.exit_tangent", spec.exit_tangent)?;
+    let t = length_m("alignment.transition_length", spec.transition_length)?;
+    let arc = length_m("alignment.arc_length", spec.arc_length)?;
+    let lead = length_m("alignment.lead_tangent", spec.lead_tangent)?;
+    let exit = length_m("alignment.exit_tangent", spec.exit_tangent)?;
     if !(spec.radius.is_finite() && spec.radius.abs() >= 10.0) {
         return Err(TrackError::invalid(
             "alignment.radius",
@@ -57,10 +57,10 @@ pub fn compound(spec: &CompoundSpec) -> Result<(HorizontalAlignment, VerticalPro
             spec.radius,
         ));
     }
-    if !spec.offset_d.is_finite() {
+    if !(spec.offset_d.is_finite() && spec.offset_d.abs() <= MAX_LENGTH) {
         return Err(TrackError::invalid(
             "alignment.offset_d",
-            "finite (m)",
+            "in [-1e5, 1e5] (m)",
             spec.offset_d,
         ));
     }

@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::error::{TrackError, positive};
+use crate::error::{TrackError, length_m};
 
 /// An element of the horizontal alignment, as the user specifies it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,7 +248,7 @@ impl HorizontalAlignment {
             let field = format!("alignment.elements[{i}]");
             let (length, k0, k1, c0, c1, ramp) = match *e {
                 Element::Tangent { length } => (
-                    positive(&format!("{field}.length"), length)?,
+                    length_m(&format!("{field}.length"), length)?,
                     0.0,
                     0.0,
                     0.0,
@@ -260,7 +260,7 @@ impl HorizontalAlignment {
                     radius,
                     cant,
                 } => {
-                    let length = positive(&format!("{field}.length"), length)?;
+                    let length = length_m(&format!("{field}.length"), length)?;
                     if !(radius.is_finite() && radius.abs() >= 1.0) {
                         return Err(TrackError::invalid(
                             &format!("{field}.radius"),
@@ -278,7 +278,7 @@ impl HorizontalAlignment {
                     (length, 1.0 / radius, 1.0 / radius, cant, cant, false)
                 }
                 Element::Clothoid { length } => {
-                    let length = positive(&format!("{field}.length"), length)?;
+                    let length = length_m(&format!("{field}.length"), length)?;
                     let before = if i == 0 {
                         (0.0, 0.0)
                     } else {

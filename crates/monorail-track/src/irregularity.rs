@@ -275,6 +275,41 @@ pub fn synthesize(
     seed: u64,
     settings: Synthesis,
 ) -> Result<Profile, TrackError> {
+    let never = &mut || false;
+    let p = synthesize_cancellable(psd, start, length, dx, seed, settings, never)?;
+    Ok(p.expect("never cancelled"))
+}
+
+/// Most grid samples a profile may have.
+pub const MAX_SAMPLES: usize = 50_000_000;
+
+/// Most harmonic evaluations (harmonics times samples) one profile may take (about 10 s).
+pub const MAX_WORK: f64 = 1e10;
+
+/// How often (at least) [`synthesize_cancellable`] asks whether to stop.
+pub const CHECK_INTERVAL: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// [`synthesize`], asking `cancel()` at least every [`CHECK_INTERVAL`] of work (and never
+/// more often) whether to stop; `Ok(None)` when it said so. The profile does not depend on
+/// when or how often `cancel` is asked.
+pub fn synthesize_cancellable(
+    psd: &Psd,
+    start: f64,
+    length: f64,
+    dx: f64,
+    seed: u64,
+    settings: Synthesis,
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Option<Profile>, TrackError> {
+    let mut last = std::time::Instant::now();
+    let mut stop = move || {
+        if last.elapsed() >= CHECK_INTERVAL {
+            last = std::time::Instant::now();
+            cancel()
+        } else {
+            false
+        }
+    };
     let length = positive("length", length)?;
     let dx = positive("dx", dx)?;
     let (lo, hi) = psd.band();
@@ -302,12 +337,23 @@ pub fn synthesize(
             settings.scale,
         ));
     }
-    let n_samples = (length / dx).ceil() as usize + 1;
-    if n_samples > 50_000_000 {
+    let cells = (length / dx).ceil();
+    if !(cells < MAX_SAMPLES as f64) {
         return Err(TrackError::invalid(
             "dx",
-            "large enough for at most 5e7 samples",
+            &format!("large enough for at most 5e7 samples over {length} m"),
             dx,
+        ));
+    }
+    let n_samples = cells as usize + 1;
+    if settings.harmonics as f64 * n_samples as f64 > MAX_WORK {
+        return Err(TrackError::invalid(
+            "harmonics",
+            &format!(
+                "at most {} for {n_samples} samples (harmonics times samples <= 1e10)",
+                (MAX_WORK / n_samples as f64).floor()
+            ),
+            settings.harmonics,
         ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -329,6 +375,9 @@ pub fn synthesize(
     // Each harmonic by the angle-addition recurrence along the grid (one sin/cos per harmonic).
     let mut values = vec![0.0; n_samples];
     for k in 0..omega.len() {
+        if stop() {
+            return Ok(None);
+        }
         let (a, w) = (amplitude[k], omega[k]);
         let (ds, dc) = (w * dx).sin_cos();
         let (mut s, mut c) = (w * start + phase[k]).sin_cos();
@@ -345,18 +394,44 @@ pub fn synthesize(
             }
         }
     }
-    Ok(Profile {
+    Ok(Some(Profile {
         start,
         dx,
         values,
         omega,
         amplitude,
-    })
+    }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn synthesis_stops_when_cancelled_and_does_not_depend_on_the_checks() {
+        let p = Psd::preset("running").unwrap();
+        let s = Synthesis::default();
+        let full = synthesize(&p, 0.0, 500.0, 0.05, 7, s).unwrap();
+        let mut calls = 0;
+        let asked = synthesize_cancellable(&p, 0.0, 500.0, 0.05, 7, s, &mut || {
+            calls += 1;
+            false
+        })
+        .unwrap()
+        .unwrap();
+        assert_eq!(asked, full); // bitwise: the checks change nothing
+        let big = Synthesis {
+            harmonics: 100_000,
+            ..s
+        };
+        let t = std::time::Instant::now();
+        let stopped = synthesize_cancellable(&p, 0.0, 4000.0, 0.05, 7, big, &mut || true);
+        assert!(stopped.unwrap().is_none());
+        // The first check comes after CHECK_INTERVAL (50 ms) of work: well under a second.
+        assert!(t.elapsed().as_secs_f64() < 1.0);
+        let e = synthesize(&p, 0.0, 1e6, 1e-4, 7, s).unwrap_err().to_string();
+        assert!(e.starts_with("dx: must be large enough"), "{e}");
+    }
 
     #[test]
     fn table1_presets_give_the_rms_stated_in_parameters_md() {

@@ -18,9 +18,9 @@ pub mod track;
 pub mod vertical;
 
 pub use compound::{CompoundSpec, balance_cant, compound};
-pub use error::TrackError;
+pub use error::{MAX_ECHO, MAX_LENGTH, TrackError, echo};
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint, PlanState, Relative};
-pub use irregularity::{Profile, Psd, Synthesis, synthesize};
+pub use irregularity::{Profile, Psd, Synthesis, synthesize, synthesize_cancellable};
 pub use surfaces::{Grid, Surface, SurfaceSpec, TrackIrregularity};
 pub use track::Track;
 pub use vertical::{SlopeChange, VerticalProfile};

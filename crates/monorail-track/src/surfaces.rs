@@ -10,7 +10,7 @@
 //! `sqrt(1 - f) r_c (+-) + sqrt(f) r_side`, so every side keeps the surface's PSD.
 
 use crate::error::{TrackError, positive};
-use crate::irregularity::{Profile, Psd, Synthesis, synthesize};
+use crate::irregularity::{Profile, Psd, Synthesis, synthesize_cancellable};
 
 /// A beam surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,6 +93,18 @@ impl TrackIrregularity {
         grid: Grid,
         seed: u64,
     ) -> Result<Self, TrackError> {
+        let never = &mut || false;
+        Ok(Self::generate_cancellable(specs, grid, seed, never)?.expect("never cancelled"))
+    }
+
+    /// [`TrackIrregularity::generate`], asking `cancel()` every 50 ms of synthesis whether to
+    /// stop (`Ok(None)` when it said so); the profiles do not depend on it.
+    pub fn generate_cancellable(
+        specs: &[Option<SurfaceSpec>; 3],
+        grid: Grid,
+        seed: u64,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<Option<Self>, TrackError> {
         positive("irregularity.taper_length", grid.taper_length)?;
         if !grid.taper_start.is_finite() {
             return Err(TrackError::invalid(
@@ -117,36 +129,49 @@ impl TrackIrregularity {
                 jitter: true,
                 scale: spec.scale,
             };
-            let make = |part: u64| -> Result<Profile, TrackError> {
-                let mut p = synthesize(
+            let mut make = |part: u64| -> Result<Option<Profile>, TrackError> {
+                let Some(mut p) = synthesize_cancellable(
                     &spec.psd,
                     grid.start,
                     grid.length,
                     grid.dx,
                     mix(seed, 3 * k as u64 + part),
                     settings,
+                    cancel,
                 )
-                .map_err(|e| e.within(&format!("irregularity.{name}")))?;
+                .map_err(|e| e.within(&format!("irregularity.{name}")))?
+                else {
+                    return Ok(None);
+                };
                 for (j, v) in p.values.iter_mut().enumerate() {
                     let s = p.start + j as f64 * p.dx;
                     let f = ((s - grid.taper_start) / grid.taper_length).clamp(0.0, 1.0);
                     *v *= 0.5 * (1.0 - (std::f64::consts::PI * f).cos());
                 }
-                Ok(p)
+                Ok(Some(p))
             };
             let sides = if spec.independent > 0.0 {
-                Some([make(1)?, make(2)?])
+                let Some(left) = make(1)? else {
+                    return Ok(None);
+                };
+                let Some(right) = make(2)? else {
+                    return Ok(None);
+                };
+                Some([left, right])
             } else {
                 None
             };
+            let Some(common) = make(0)? else {
+                return Ok(None);
+            };
             out.surfaces[k] = Some(SurfaceProfiles {
-                common: make(0)?,
+                common,
                 sides,
                 w_common: (1.0 - spec.independent).sqrt(),
                 w_side: spec.independent.sqrt(),
             });
         }
-        Ok(out)
+        Ok(Some(out))
     }
 
     /// Whether `surface` has a profile.
