@@ -683,6 +683,53 @@ fn short(reason: &str) -> String {
     }
 }
 
+/// Tables where the schema has tables: serde would also read a struct from a sequence of its
+/// fields in order, which no user means.
+fn tables_where_tables(doc: &serde_json::Value) -> Result<(), SimError> {
+    use serde_json::Value;
+    let table = |v: &Value, field: &str| -> Result<(), SimError> {
+        match v {
+            Value::Object(_) => Ok(()),
+            other => Err(SimError::Schema {
+                field: field.into(),
+                reason: short(&format!(
+                    "invalid type: {}, expected a table of fields",
+                    match other {
+                        Value::Array(_) => "sequence".to_owned(),
+                        _ => other.to_string(),
+                    }
+                )),
+            }),
+        }
+    };
+    let Value::Object(root) = doc else {
+        return Ok(()); // reported by `locate`
+    };
+    for (name, section) in root {
+        if !matches!(section, Value::Array(_)) {
+            continue; // other types are reported by `locate`
+        }
+        table(section, name)?;
+    }
+    if let Some(Value::Object(ir)) = root.get("irregularity") {
+        for name in ["running", "guide", "stabilizing"] {
+            if let Some(v @ Value::Array(_)) = ir.get(name) {
+                table(v, &format!("irregularity.{name}"))?;
+            }
+        }
+    }
+    if let Some(Value::Object(a)) = root.get("alignment")
+        && let Some(Value::Array(items)) = a.get("slope_changes")
+    {
+        for (i, v) in items.iter().enumerate() {
+            if let Value::Array(_) = v {
+                table(v, &format!("alignment.slope_changes[{i}]"))?;
+            }
+        }
+    }
+    Ok(())
+}
+
 enum PathStep {
     Key(String),
     Index(usize),
@@ -705,6 +752,7 @@ impl Scenario {
             )
         })?;
         let value = toml::Value::Table(table);
+        tables_where_tables(&serde_json::to_value(&value).unwrap_or(serde_json::Value::Null))?;
         let s = match Self::deserialize(value.clone()) {
             Ok(s) => s,
             Err(e) => {
@@ -731,6 +779,7 @@ impl Scenario {
         let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
             SimError::invalid("scenario", "a dict of the scenario schema", strip_position(&e))
         })?;
+        tables_where_tables(&value)?;
         let s = match Self::deserialize(&value) {
             Ok(s) => s,
             Err(e) => {

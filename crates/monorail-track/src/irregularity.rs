@@ -90,8 +90,19 @@ impl Psd {
         unit: &str,
         two_sided: bool,
     ) -> Result<Self, TrackError> {
-        let lmin = positive("wavelength_min", wavelength_min)?;
-        let lmax = positive("wavelength_max", wavelength_max)?;
+        let wavelength = |field: &str, v: f64| {
+            if v.is_finite() && (0.01..=1e4).contains(&v) {
+                Ok(v)
+            } else {
+                Err(TrackError::invalid(
+                    field,
+                    "finite and > 0, in [0.01, 1e4] (m)",
+                    v,
+                ))
+            }
+        };
+        let lmin = wavelength("wavelength_min", wavelength_min)?;
+        let lmax = wavelength("wavelength_max", wavelength_max)?;
         if lmax <= lmin {
             return Err(TrackError::invalid(
                 "wavelength_max",
