@@ -130,7 +130,10 @@ TOML_CASES: list[tuple[str, str]] = [
     ("[irregularity.running]\nwavelength_max = 1e300\n", "irregularity.running.wavelength_max"),
     ('[irregularity.running]\nunit = "mm2"\n', "irregularity.running.unit"),
     ('[irregularity.running]\npsd = "table"\ntable = [[1, 1e-6]]\n', "irregularity.running"),
-    ('[irregularity.running]\npsd = "table"\ntable = [[1, 2], [3]]\n', "irregularity.running.table"),
+    (
+        '[irregularity.running]\npsd = "table"\ntable = [[1, 2], [3]]\n',
+        "irregularity.running.table",
+    ),
     (
         '[irregularity.running]\npsd = "table"\ntable = [[1, 1e300], [2, 1e-6]]\n',
         "irregularity.running.table[0][1]",
@@ -179,9 +182,10 @@ def test_a_partial_surface_table_keeps_its_own_surface_defaults() -> None:
     assert s["irregularity"]["guide"]["psd"] == "guide"
     assert s["irregularity"]["guide"]["scale"] == 2.0
     d = monorail.Scenario.from_dict({"irregularity": {"stabilizing": {"enabled": True}}})
-    assert d["irregularity"]["stabilizing"] == monorail.Scenario.default()["irregularity"][
-        "stabilizing"
-    ]
+    assert (
+        d["irregularity"]["stabilizing"]
+        == monorail.Scenario.default()["irregularity"]["stabilizing"]
+    )
 
 
 # --- Python API corpus: (call, the field the error must name) -----------------------------
@@ -288,7 +292,9 @@ API_CASES: list[tuple[str, Callable[[Path], Any], str]] = [
 ]
 
 
-@pytest.mark.parametrize(("call", "field"), [c[1:] for c in API_CASES], ids=[c[0] for c in API_CASES])
+@pytest.mark.parametrize(
+    ("call", "field"), [c[1:] for c in API_CASES], ids=[c[0] for c in API_CASES]
+)
 def test_python_api_corpus_is_refused_in_one_line_naming_the_field(
     tmp_path: Path, call: Callable[[Path], Any], field: str
 ) -> None:

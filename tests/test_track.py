@@ -19,8 +19,8 @@ def test_psd_presets_are_si_and_know_their_band() -> None:
     lo, hi = p.band
     assert lo == pytest.approx(2 * np.pi / 100) and hi == pytest.approx(2 * np.pi / 0.5)
     # 0.0005 / (1 + 0.35^3) cm^2/(rad/m) at Omega = 1, times 1e-4 m^2/cm^2.
-    assert p(1.0)[0] == pytest.approx(1e-4 * 0.0005 / (1 + 0.35**3), rel=1e-14)
-    assert p(20.0)[0] == 0.0
+    assert p(1.0) == pytest.approx(1e-4 * 0.0005 / (1 + 0.35**3), rel=1e-14)
+    assert p(20.0) == 0.0
     with pytest.raises(ValueError, match="psd: must be one of"):
         track.psd("nowhere")
 

@@ -121,9 +121,9 @@ def iso2631_weighted_rms(
 
     ``"Wk"`` for vertical, ``"Wd"`` for horizontal acceleration; the mean is removed first.
     """
-    return float(_native.iso2631_weighted_rms(
-            _array(acceleration, "acceleration"), sample_rate, weighting
-        ))
+    return float(
+        _native.iso2631_weighted_rms(_array(acceleration, "acceleration"), sample_rate, weighting)
+    )
 
 
 def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray:
@@ -165,9 +165,7 @@ def acceleration_indices(
     acceleration: _npt.ArrayLike, sample_rate: float, cutoff: float | None = None
 ) -> tuple[float, float]:
     """Return the peak magnitude and RMS of an acceleration, optionally low-passed first."""
-    return _native.acceleration_indices(
-        _array(acceleration, "acceleration"), sample_rate, cutoff
-    )
+    return _native.acceleration_indices(_array(acceleration, "acceleration"), sample_rate, cutoff)
 
 
 def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -> float | None:

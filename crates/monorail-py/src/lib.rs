@@ -438,7 +438,8 @@ fn scenario_validate(text: &str) -> PyResult<String> {
 #[pyfunction]
 fn scenario_alignment(text: &str) -> PyResult<PyAlignment> {
     let scenario = scenario_from_json(text)?;
-    let (plan, profile) = no_panic(|| Ok(scenario.plan_and_profile().map_err(PySimError::from)?))?;
+    let (plan, profile) =
+        no_panic(|| Ok(scenario.plan_and_profile().map_err(PySimError::from)?))?;
     Ok(PyAlignment { plan, profile })
 }
 

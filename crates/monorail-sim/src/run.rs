@@ -101,7 +101,7 @@ pub fn simulate_with_progress(
     // Sizes in checked arithmetic: a step count that does not fit, or a product that would
     // wrap, is refused naming the field (validation bounds both well before).
     let steps = (b.t_end / b.dt).ceil();
-    if !(steps.is_finite() && steps >= 0.0 && steps <= crate::scenario::MAX_STEPS) {
+    if !(steps.is_finite() && (0.0..=crate::scenario::MAX_STEPS).contains(&steps)) {
         return Err(SimError::invalid(
             "solver.dt",
             "large enough for at most 5e7 steps over solver.t_end",
@@ -111,10 +111,10 @@ pub fn simulate_with_progress(
     let n_steps = steps as usize;
     let n_samples = n_steps / b.record_every.max(1) + 1;
     let (channels, units, sources) = channel_list(&system);
-    if !channels
+    if channels
         .len()
         .checked_mul(n_samples)
-        .is_some_and(|n| n <= 400_000_000)
+        .is_none_or(|n| n > 400_000_000)
     {
         return Err(SimError::invalid(
             "solver.output_rate",

@@ -777,7 +777,11 @@ impl Scenario {
     /// naming the field path.
     pub fn from_json(text: &str) -> Result<Self, SimError> {
         let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-            SimError::invalid("scenario", "a dict of the scenario schema", strip_position(&e))
+            SimError::invalid(
+                "scenario",
+                "a dict of the scenario schema",
+                strip_position(&e),
+            )
         })?;
         tables_where_tables(&value)?;
         let s = match Self::deserialize(&value) {
@@ -1053,7 +1057,11 @@ impl Scenario {
         let speed = self.train.speed_kmh / 3.6;
         Ok(match self.solver.t_end {
             Some(t) => (t, train_length, true),
-            None => ((route_end + r.exit + train_length) / speed, train_length, false),
+            None => (
+                (route_end + r.exit + train_length) / speed,
+                train_length,
+                false,
+            ),
         })
     }
 
@@ -1705,7 +1713,10 @@ mod tests {
         let s = Scenario::from_json(r#"{"irregularity": {"stabilizing": {"independent": 0.5}}}"#)
             .unwrap();
         assert_eq!(s.irregularity.stabilizing.psd, "stabilizing");
-        assert_eq!(s.irregularity.running, Scenario::default().irregularity.running);
+        assert_eq!(
+            s.irregularity.running,
+            Scenario::default().irregularity.running
+        );
     }
 
     #[test]
@@ -1725,18 +1736,30 @@ mod tests {
             ("[solver]\ngravity = nan\n", "solver.gravity: "),
             ("[solver]\noutput_rate = 50\n", "solver.output_rate: "),
             ("[train]\nspeed_kmh = 1e-3\n", "solver.t_end: "),
-            ("[alignment]\nlead_tangent = 1e9\n", "alignment.lead_tangent: "),
+            (
+                "[alignment]\nlead_tangent = 1e9\n",
+                "alignment.lead_tangent: ",
+            ),
             ("[alignment]\noffset_d = 1e308\n", "alignment.offset_d: "),
-            ("[alignment]\nvertical_radius = 1e308\n", "alignment.vertical_radius: "),
+            (
+                "[alignment]\nvertical_radius = 1e308\n",
+                "alignment.vertical_radius: ",
+            ),
             ("[route]\nspan_length = 1e308\n", "route.span_length: "),
-            ("[irregularity]\nharmonics = 100000\n", "irregularity.harmonics: "),
+            (
+                "[irregularity]\nharmonics = 100000\n",
+                "irregularity.harmonics: ",
+            ),
             ("[irregularity]\ndx = 5e-324\n", "irregularity.dx: "),
             ("[irregularity]\ndx = 1e-6\n", "irregularity.dx: "),
             (
                 "[irregularity.running]\nwavelength_min = 1e-300\n",
                 "irregularity.running.wavelength_min: ",
             ),
-            ("[train]\nspeed_kmh = \"fast\"\n", "train.speed_kmh: invalid type"),
+            (
+                "[train]\nspeed_kmh = \"fast\"\n",
+                "train.speed_kmh: invalid type",
+            ),
             ("[solver]\ncolour = 1\n", "solver.colour: unknown field"),
             ("[solver\n", "scenario: must be valid TOML"),
             (
@@ -1749,8 +1772,15 @@ mod tests {
             assert!(!e.contains('\n') && e.len() < 400, "{e}");
         }
         // A huge value is echoed cut short.
-        let e = err(&format!("[train]\nload_case = \"{}\"\n", "x".repeat(1_000_000)));
-        assert!(e.starts_with("train.load_case: ") && e.len() < 300, "{}", e.len());
+        let e = err(&format!(
+            "[train]\nload_case = \"{}\"\n",
+            "x".repeat(1_000_000)
+        ));
+        assert!(
+            e.starts_with("train.load_case: ") && e.len() < 300,
+            "{}",
+            e.len()
+        );
     }
 
     #[cfg(target_os = "linux")]
@@ -1762,8 +1792,14 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("notes.toml");
         std::fs::write(&p, "secret line\n").unwrap();
-        let e = err(&format!("[train]\npreset_file = {:?}\n", p.to_str().unwrap()));
-        assert!(e.starts_with("train.preset_file: ") && !e.contains("secret"), "{e}");
+        let e = err(&format!(
+            "[train]\npreset_file = {:?}\n",
+            p.to_str().unwrap()
+        ));
+        assert!(
+            e.starts_with("train.preset_file: ") && !e.contains("secret"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -349,7 +349,7 @@ pub fn synthesize_cancellable(
         ));
     }
     let cells = (length / dx).ceil();
-    if !(cells < MAX_SAMPLES as f64) {
+    if !cells.is_finite() || cells >= MAX_SAMPLES as f64 {
         return Err(TrackError::invalid(
             "dx",
             &format!("large enough for at most 5e7 samples over {length} m"),
@@ -440,7 +440,9 @@ mod tests {
         assert!(stopped.unwrap().is_none());
         // The first check comes after CHECK_INTERVAL (50 ms) of work: well under a second.
         assert!(t.elapsed().as_secs_f64() < 1.0);
-        let e = synthesize(&p, 0.0, 1e6, 1e-4, 7, s).unwrap_err().to_string();
+        let e = synthesize(&p, 0.0, 1e6, 1e-4, 7, s)
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("dx: must be large enough"), "{e}");
     }
 
