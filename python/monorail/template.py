@@ -34,7 +34,7 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
     "route": {
         "beam": "beam preset name (monorail presets)",
         "n_spans": "identical simply supported spans, in [1, 1000]",
-        "span_length": "span length override, m (default: the preset's)",
+        "span_length": "span length override, m, <= 100 (default: the preset's)",
         "theory": '"timoshenko" or "euler"',
         "n_modes": "modes per direction, in [1, 200]",
         "approach": "rigid ground before the first span, m, >= 0",
@@ -52,7 +52,7 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
         "offset_d": "compound: D = station(ZH) - station(SCP), m (D < 0: SCP after ZH)",
         "cant_percent": "superelevation on the arc, %, [-20, 20] (default: balance, <= 12)",
         "design_speed_kmh": "speed the default superelevation balances (default: train speed)",
-        "vertical_radius": "vertical-curve radius, m, > 0",
+        "vertical_radius": "vertical-curve radius, m, [10, 1e6]",
         "allow_sharp_slope_change": "slope changes without a vertical curve",
         "cant_ramp": '"linear" or "smooth" along transitions',
         "elements": (
@@ -66,7 +66,7 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
     "irregularity": {
         "enabled": "all surfaces on or off",
         "seed": "seed of every profile, in [0, 2^63)",
-        "dx": "profile grid, m, <= pi / Omega_max",
+        "dx": "profile grid, m, [1e-4, pi / Omega_max]",
         "harmonics": "harmonics per profile, in [1, 100000]",
         "taper_length": "profiles fade in over this length from station 0, m, > 0",
     },
@@ -83,10 +83,10 @@ FIELD_DOCS: dict[str, dict[str, str]] = {
     },
     "solver": {
         "integrator": '"zhai" (explicit), "newmark" or "generalized_alpha" (implicit)',
-        "dt": "fixed step, s, (0, 0.01]; Zhai: below its stability limit",
-        "output_rate": "recorded samples per second, Hz, (0, 1/dt]",
-        "gravity": "m/s^2, [0, 20]",
-        "t_end": "end time, s (default: the train has run route.exit past the last span)",
+        "dt": "fixed step, s, [1e-7, 0.01]; Zhai: below its stability limit",
+        "output_rate": "recorded samples per second, Hz, [80, 1/dt]",
+        "gravity": "m/s^2, [1, 20]",
+        "t_end": "end time, s, [0.1, 1e4] (default: when the train has left the route)",
     },
 }
 

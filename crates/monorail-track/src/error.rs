@@ -63,11 +63,15 @@ pub const MAX_ECHO: usize = 80;
 
 /// `text` on one line and at most [`MAX_ECHO`] characters (cut with "...").
 pub fn echo(text: &str) -> String {
-    // A number with many digits (1e300 prints all of them) in scientific notation.
-    if text.len() > 24
+    // A number with many digits (1e300 and 1e-12 print all of them) in scientific notation
+    // when that is shorter.
+    if text.len() > 12
         && let Ok(x) = text.parse::<f64>()
     {
-        return format!("{x:e}");
+        let sci = format!("{x:e}");
+        if sci.len() < text.len() {
+            return sci;
+        }
     }
     let one_line: String = text
         .chars()
