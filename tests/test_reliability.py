@@ -305,6 +305,18 @@ def test_python_api_corpus_is_refused_in_one_line_naming_the_field(
     assert_one_line_naming(str(err.value), field)
 
 
+def test_the_explicit_stability_limit_names_solver_dt() -> None:
+    s = DEFAULT().replace(
+        train={"cars": 1}, irregularity={"enabled": False}, solver={"dt": 5e-4, "t_end": 0.5}
+    )
+    t0 = time.monotonic()
+    with pytest.raises(ValueError) as err:
+        monorail.simulate(s)
+    assert time.monotonic() - t0 < REFUSE_S  # before the first step
+    assert_one_line_naming(str(err.value), "solver.dt")
+    assert "stability limit" in str(err.value)
+
+
 def test_scalars_in_give_scalars_out() -> None:
     p = track.psd("running")
     g = p(1.0)

@@ -132,8 +132,11 @@ class Scenario:
         return copy.deepcopy(self._data)
 
     def to_toml(self, path: str | Path) -> None:
-        """Write the scenario to a TOML file."""
-        Path(path).write_text(_native.scenario_to_toml(json.dumps(self._data)), encoding="utf-8")
+        """Write the scenario to a TOML file (atomically: never a partial file)."""
+        from monorail._files import atomic_write
+
+        text = _native.scenario_to_toml(json.dumps(self._data))
+        atomic_write(Path(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
     def to_json(self) -> str:
         """Return the scenario as a JSON string (the form the core consumes)."""

@@ -43,6 +43,29 @@ impl SimError {
         }
     }
 
+    /// An integrator's error in the scenario's terms: the step of the stability limit is
+    /// `solver.dt`.
+    pub(crate) fn in_scenario(e: IntegrateError) -> Self {
+        match e {
+            IntegrateError::StepAboveStabilityLimit {
+                dt,
+                limit,
+                omega,
+                damping_ratio,
+                source_name,
+            } => Self::invalid(
+                "solver.dt",
+                &format!(
+                    "<= {limit:.6e} s, the explicit (Zhai) stability limit set by {source_name} \
+                     (omega = {omega:.6e} rad/s, damping ratio {damping_ratio}); reduce \
+                     solver.dt or set solver.integrator = \"newmark\" or \"generalized_alpha\""
+                ),
+                format!("{dt:.6e} s"),
+            ),
+            other => other.into(),
+        }
+    }
+
     pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
         Self::InvalidParameter {
             field: field.to_owned(),

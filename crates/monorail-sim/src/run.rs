@@ -123,7 +123,8 @@ pub fn simulate_with_progress(
         ));
     }
     let (q0, v0) = system.initial_state();
-    let mut integ = Integrator::new(&mut system, b.method, b.dt, 0.0, &q0, &v0)?;
+    let mut integ = Integrator::new(&mut system, b.method, b.dt, 0.0, &q0, &v0)
+        .map_err(SimError::in_scenario)?;
     let train = system.train();
     let static_tire_forces = system
         .static_tire_forces()
