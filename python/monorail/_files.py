@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-__all__ = ["atomic_write", "check_output_dir"]
+__all__ = ["atomic_write", "prepare_output_dir", "remove_created"]
 
 
 def _shown(path: Path | str) -> str:
@@ -23,13 +23,18 @@ def _shown(path: Path | str) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def check_output_dir(out: Path, names: Iterable[str], force: bool, field: str = "--out") -> None:
-    """Refuse an output directory before a run rather than after it.
+def prepare_output_dir(
+    out: Path, names: Iterable[str], force: bool, field: str = "--out"
+) -> list[Path]:
+    """Make sure results can be written to ``out`` before a run rather than after it.
+
+    The directory (and missing parents) is created and a temporary file written and removed
+    in it, so a path that cannot be written fails now.
 
     Parameters
     ----------
     out : Path
-        The directory the results go to (created after the run when missing).
+        The directory the results go to.
     names : iterable of str
         The file names the run writes there.
     force : bool
@@ -37,34 +42,55 @@ def check_output_dir(out: Path, names: Iterable[str], force: bool, field: str = 
     field : str
         The option named in errors.
 
+    Returns
+    -------
+    list of Path
+        The directories created, deepest first: :func:`remove_created` removes them again
+        when the run fails or is interrupted.
+
     Raises
     ------
     ValueError
         ``out`` is a symbolic link or not a directory; it holds results and ``force`` is
-        false; or neither it nor its nearest existing parent can be written.
+        false; or it cannot be created or written.
     """
-    if out.is_symlink():
-        raise ValueError(f"{field}: must not be a symbolic link, got {_shown(out)}")
-    if out.exists():
-        if not out.is_dir():
+    try:
+        if out.is_symlink():
+            raise ValueError(f"{field}: must not be a symbolic link, got {_shown(out)}")
+        if out.exists() and not out.is_dir():
             raise ValueError(f"{field}: must be a directory, got {_shown(out)}")
-        present = sorted(n for n in names if os.path.lexists(out / n))
-        if present and not force:
-            listed = ", ".join(present[:3]) + (", ..." if len(present) > 3 else "")
-            raise ValueError(
-                f"{field}: {_shown(out)} holds results ({listed}); use --force to replace them"
-            )
-        target = out
-    else:
-        target = out.parent
-        while not target.exists():
-            if target.is_symlink():  # a dangling link on the way
-                raise ValueError(f"{field}: {_shown(target)} is a broken symbolic link")
-            target = target.parent
-        if not target.is_dir():
-            raise ValueError(f"{field}: {_shown(target)} is not a directory")
-    if not os.access(target, os.W_OK | os.X_OK):
-        raise ValueError(f"{field}: cannot write to {_shown(target)} (permission denied)")
+        if out.is_dir():
+            present = sorted(n for n in names if os.path.lexists(out / n))
+            if present and not force:
+                listed = ", ".join(present[:3]) + (", ..." if len(present) > 3 else "")
+                raise ValueError(
+                    f"{field}: {_shown(out)} holds results ({listed}); use --force to replace them"
+                )
+    except OSError as err:
+        raise ValueError(f"{field}: cannot use {_shown(out)} ({err.strerror})") from None
+    created: list[Path] = []
+    missing = out
+    while not missing.exists() and not missing.is_symlink():
+        created.append(missing)
+        missing = missing.parent
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".monorail-probe.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        remove_created(created)
+        raise ValueError(f"{field}: cannot write to {_shown(out)} ({err.strerror})") from None
+    return created
+
+
+def remove_created(created: list[Path]) -> None:
+    """Remove the directories :func:`prepare_output_dir` created, if still empty."""
+    for d in created:
+        try:
+            d.rmdir()
+        except OSError:
+            return
 
 
 def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from monorail import __version__
-from monorail._files import atomic_write, check_output_dir
+from monorail._files import atomic_write, prepare_output_dir, remove_created
 
 __all__ = ["main"]
 
@@ -39,10 +39,7 @@ def _scenario(path: str | None) -> Any:
 
     if path is None:
         return Scenario.default()
-    p = Path(path)
-    if not p.exists():
-        raise _UserError(f"scenario: no such file: {path:.80}")
-    return Scenario.from_toml(p)
+    return Scenario.from_toml(path)  # a regular UTF-8 file of at most 1 MB
 
 
 class _Progress:
@@ -140,11 +137,15 @@ def _run(args: argparse.Namespace) -> int:
     from monorail import simulate
 
     scenario = _scenario(args.scenario)
+    created: list[Path] = []
     if args.out is not None:  # refused now rather than after the run
-        check_output_dir(Path(args.out), _OUTPUTS, args.force)
+        created = prepare_output_dir(Path(args.out), _OUTPUTS, args.force)
     progress = _Progress(not args.quiet)
     try:
         result = simulate(scenario, progress=progress)
+    except BaseException:
+        remove_created(created)  # a failed or interrupted run leaves nothing behind
+        raise
     finally:
         progress.close()
     indices = result.indices()

@@ -39,8 +39,11 @@ def _read_text_file(path: str | Path, field: str = "scenario") -> str:
     shown = shown if len(shown) <= 80 else shown[:77] + "..."
     try:
         info = os.stat(path)
-    except OSError as err:
-        raise ValueError(f"{field}: cannot read {shown} ({err.strerror})") from None
+    except FileNotFoundError:
+        raise ValueError(f"{field}: no such file: {shown}") from None
+    except (OSError, ValueError) as err:  # ValueError: an embedded NUL
+        why = err.strerror if isinstance(err, OSError) else str(err)
+        raise ValueError(f"{field}: cannot read {shown} ({why})") from None
     if not stat.S_ISREG(info.st_mode):
         raise ValueError(f"{field}: must be a regular file, got {shown}")
     if info.st_size > _MAX_FILE_BYTES:
