@@ -203,6 +203,14 @@ def _binary(tmp_path: Path) -> Path:
     return p
 
 
+def _preset(tmp_path: Path, old: str, new: str) -> str:
+    text = monorail.preset_text("train", "chongqing-line2")
+    assert old in text
+    p = tmp_path / "train.toml"
+    p.write_text(text.replace(old, new, 1))
+    return str(p)
+
+
 DEFAULT = monorail.Scenario.default
 ALIGNMENT = track.Alignment.compound
 NAN = float("nan")
@@ -233,6 +241,20 @@ API_CASES: list[tuple[str, Callable[[Path], Any], str]] = [
         "elements not a list",
         lambda _: DEFAULT().replace(alignment={"kind": "custom", "elements": 3}),
         "alignment.elements",
+    ),
+    (
+        "preset mass 1e300",
+        lambda p: DEFAULT().replace(
+            train={"preset_file": _preset(p, "mass = 4000.0", "mass = 1e300")}
+        ),
+        "train.MCF.bogie.mass",
+    ),
+    (
+        "preset height 1e300",
+        lambda p: DEFAULT().replace(
+            train={"preset_file": _preset(p, "\ncg_height = 1.90", "\ncg_height = 1e300")}
+        ),
+        "train.MCF.car_body.cg_height",
     ),
     ("toml /dev/zero", lambda _: monorail.Scenario.from_toml("/dev/zero"), "scenario"),
     ("toml directory", lambda p: monorail.Scenario.from_toml(p), "scenario"),

@@ -266,24 +266,28 @@ impl CarParams {
     /// Check every value; errors name the field path under `train.<car name>`.
     pub fn validate(&self) -> Result<(), VehicleError> {
         let p = format!("train.{}", self.name);
+        // Magnitudes in [1e-6, 1e12] (SI): every parameter of a car lies well inside, and the
+        // products of the model (masses times accelerations, stiffnesses times squared
+        // lengths) stay far from overflow and from subnormal numbers.
+        let magnitude = |v: f64| (1e-6..=1e12).contains(&v);
         let pos = |field: &str, v: f64| -> Result<(), VehicleError> {
-            if v.is_finite() && v > 0.0 {
+            if v.is_finite() && v > 0.0 && magnitude(v) {
                 Ok(())
             } else {
                 Err(VehicleError::invalid(
                     &format!("{p}.{field}"),
-                    "finite and > 0",
+                    "finite and > 0, in [1e-6, 1e12] (SI)",
                     v,
                 ))
             }
         };
         let nonneg = |field: &str, v: f64| -> Result<(), VehicleError> {
-            if v.is_finite() && v >= 0.0 {
+            if v.is_finite() && (v == 0.0 || magnitude(v)) {
                 Ok(())
             } else {
                 Err(VehicleError::invalid(
                     &format!("{p}.{field}"),
-                    "finite and >= 0",
+                    "finite and >= 0, 0 or in [1e-6, 1e12] (SI)",
                     v,
                 ))
             }
@@ -312,6 +316,24 @@ impl CarParams {
         pos("geometry.running_tire_y", g.running_tire_y)?;
         pos("geometry.guide_wheel_x", g.guide_wheel_x)?;
         pos("geometry.beam_half_width", g.beam_half_width)?;
+        for (field, h) in [
+            ("car_body.cg_height", self.car_body_cg_height),
+            ("geometry.air_spring_height", g.air_spring_height),
+            ("geometry.bogie_cg_height", g.bogie_cg_height),
+            ("geometry.guide_wheel_height", g.guide_wheel_height),
+            (
+                "geometry.stabilizing_wheel_height",
+                g.stabilizing_wheel_height,
+            ),
+        ] {
+            if !(h.is_finite() && h.abs() <= 100.0) {
+                return Err(VehicleError::invalid(
+                    &format!("{p}.{field}"),
+                    "in [-100, 100] (m)",
+                    h,
+                ));
+            }
+        }
         if !(self.car_body_cg_height > g.air_spring_height
             && g.air_spring_height > g.bogie_cg_height)
         {
