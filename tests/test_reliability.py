@@ -71,6 +71,7 @@ TOML_CASES: list[tuple[str, str]] = [
     ("[solver]\ncolour = 1\n", "solver.colour"),
     ("[train]\nspeed_kmh = 0\n", "train.speed_kmh"),
     ("[train]\nspeed_kmh = 1e-3\n", "solver.t_end"),  # the default t_end would be 14 days
+    ("[train]\nspeed_kmh = 1e-300\n[solver]\nt_end = 1\n", "train.speed_kmh"),  # a crawl
     ('[train]\nspeed_kmh = "fast"\n', "train.speed_kmh"),
     ("[train]\nspeed_kmh = 1979-05-27\n", "train.speed_kmh"),
     ('[train]\nload_case = "AW9"\n', "train.load_case"),
@@ -533,7 +534,8 @@ def test_a_progress_callback_is_asked_at_least_every_tenth_of_a_second() -> None
 
 # Random mutations of the default scenario, as TOML text and as Python dicts, for a fixed
 # time budget from a fixed seed: every input is accepted or refused with a one-line
-# ValueError naming a field; nothing else (no panic, no other exception, no hang).
+# ValueError naming a field; nothing else (no panic, no other exception, no hang). Half the
+# accepted ones are run, shortened, through to their indices.
 FUZZ_SECONDS = 10.0
 FUZZ = textwrap.dedent(
     r"""
@@ -608,7 +610,7 @@ FUZZ = textwrap.dedent(
                 parent["extra_" + str(rng.randint(0, 9))] = 1
         return d
 
-    cases = accepted = 0
+    cases = accepted = runs = 0
     failures, slowest = [], 0.0
     t_start = time.monotonic()
     while time.monotonic() - t_start < BUDGET:
@@ -632,12 +634,37 @@ FUZZ = textwrap.dedent(
             m = str(e)
             if "\n" in m or len(m) > 1000 or not FIELD.match(m):
                 failures.append(("message", m[:300], (text or repr(d))[:300]))
+            s = None
         except BaseException as e:
             failures.append((type(e).__name__, str(e)[:300], (text or repr(d))[:300]))
+            s = None
         slowest = max(slowest, time.monotonic() - t0)
         cases += 1
-    print(json.dumps({"cases": cases, "accepted": accepted, "failures": failures[:5],
-                      "n_failures": len(failures), "slowest": slowest}))
+        if s is None or rng.random() < 0.5:
+            continue
+        ir = s["irregularity"]
+        if s["solver"]["dt"] < 2e-5 or (ir["enabled"] and ir["harmonics"] > 20000):
+            continue  # allowed, but too long a run for this budget
+        # Accepted: run it, shortened (one car, one span, 0.2 s), to the indices. A refusal
+        # is still a one-line ValueError; a numerical failure would be an input error the
+        # validation missed, so it counts as a failure too.
+        try:
+            short = s.replace(train={"cars": 1}, route={"n_spans": 1}, solver={"t_end": 0.2})
+        except ValueError:
+            continue
+        try:
+            monorail.simulate(short).indices()
+            runs += 1
+        except ValueError as e:
+            m = str(e)
+            if "\n" in m or len(m) > 1000 or not FIELD.match(m):
+                failures.append(("run message", m[:300], repr(short.to_dict())[:300]))
+        except BaseException as e:
+            what = "run " + type(e).__name__
+            failures.append((what, str(e)[:300], repr(short.to_dict())[:300]))
+    print(json.dumps({"cases": cases, "accepted": accepted, "runs": runs,
+                      "failures": failures[:5], "n_failures": len(failures),
+                      "slowest": slowest}))
     """
 )
 
@@ -655,8 +682,9 @@ def test_fuzzed_scenarios_are_accepted_or_refused_in_one_line_never_anything_els
     assert report["n_failures"] == 0, report["failures"]
     # Validation is milliseconds: a case taking a second did work it should have refused.
     assert report["slowest"] < 1.0, report
-    # Enough cases to mean something, and both outcomes seen.
+    # Enough cases to mean something, both outcomes seen, and some accepted ones run.
     assert report["cases"] > 200 and 0 < report["accepted"] < report["cases"], report
+    assert report["runs"] > 10, report
 
 
 # --- determinism -------------------------------------------------------------------------

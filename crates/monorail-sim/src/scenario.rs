@@ -486,6 +486,7 @@ pub const MIN_T_END: f64 = 0.1;
 /// The lowest recording rate the comfort indices accept (Hz): twice the band's 40 Hz.
 pub const MIN_OUTPUT_RATE: f64 = 80.0;
 const MIN_DT: f64 = 1e-7;
+const MIN_SPEED_KMH: f64 = 0.1;
 const MIN_GRAVITY: f64 = 1.0;
 const MIN_DX: f64 = 1e-4;
 const MAX_SPAN: f64 = 100.0;
@@ -865,6 +866,22 @@ impl Scenario {
             "> 0 and <= 200",
             t.speed_kmh,
         )?;
+        // Creep forces scale with 1 / speed: a crawl would make them (and the explicit
+        // stability limit) unbounded.
+        check(
+            t.speed_kmh >= MIN_SPEED_KMH,
+            "train.speed_kmh",
+            ">= 0.1 (km/h)",
+            t.speed_kmh,
+        )?;
+        if let Some(v) = self.alignment.design_speed_kmh {
+            check(
+                v.is_finite() && (MIN_SPEED_KMH..=200.0).contains(&v),
+                "alignment.design_speed_kmh",
+                "in [0.1, 200] (km/h)",
+                v,
+            )?;
+        }
         let r = &self.route;
         check(
             (1..=1000).contains(&r.n_spans),
