@@ -70,7 +70,7 @@ TOML_CASES: list[tuple[str, str]] = [
     ('[solver]\nintegrator = "rk4"\n', "solver.integrator"),
     ("[solver]\ncolour = 1\n", "solver.colour"),
     ("[train]\nspeed_kmh = 0\n", "train.speed_kmh"),
-    ("[train]\nspeed_kmh = 1e-3\n", "solver.t_end"),  # the default t_end would be 14 days
+    ("[train]\nspeed_kmh = 0.1\n", "solver.t_end"),  # the default t_end would be 3.4 hours
     ("[train]\nspeed_kmh = 1e-300\n[solver]\nt_end = 1\n", "train.speed_kmh"),  # a crawl
     ('[train]\nspeed_kmh = "fast"\n', "train.speed_kmh"),
     ("[train]\nspeed_kmh = 1979-05-27\n", "train.speed_kmh"),

@@ -1752,7 +1752,8 @@ mod tests {
             ("[solver]\ngravity = 0\n", "solver.gravity: "),
             ("[solver]\ngravity = nan\n", "solver.gravity: "),
             ("[solver]\noutput_rate = 50\n", "solver.output_rate: "),
-            ("[train]\nspeed_kmh = 1e-3\n", "solver.t_end: "),
+            ("[train]\nspeed_kmh = 0.1\n", "solver.t_end: "),
+            ("[train]\nspeed_kmh = 1e-3\n", "train.speed_kmh: "),
             (
                 "[alignment]\nlead_tangent = 1e9\n",
                 "alignment.lead_tangent: ",
