@@ -306,6 +306,7 @@ API_CASES: list[tuple[str, Callable[[Path], Any], str]] = [
     ("plan far", lambda _: ALIGNMENT().plan([1e300]), "s"),
     ("lead tangent 1e9", lambda _: ALIGNMENT(lead_tangent=1e9), "alignment.lead_tangent"),
     ("offset_d 1e308", lambda _: ALIGNMENT(offset_d=1e308), "alignment.offset_d"),
+    ("compound gravity nan", lambda _: ALIGNMENT(gravity=NAN), "gravity"),
     ("synthesis samples", lambda _: track.irregularity("running", 1e6, 1e-3, 1), "dx"),
     (
         "synthesis work",

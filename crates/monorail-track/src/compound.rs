@@ -64,6 +64,13 @@ pub fn compound(spec: &CompoundSpec) -> Result<(HorizontalAlignment, VerticalPro
             spec.offset_d,
         ));
     }
+    if !(spec.gravity.is_finite() && spec.gravity > 0.0 && spec.gravity <= 100.0) {
+        return Err(TrackError::invalid(
+            "gravity",
+            "finite and > 0, <= 100 (m/s^2)",
+            spec.gravity,
+        ));
+    }
     let cant = match spec.cant {
         Some(c) => c,
         None => balance_cant(
