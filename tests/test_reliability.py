@@ -283,6 +283,11 @@ API_CASES: list[tuple[str, Callable[[Path], Any], str]] = [
         "acceleration",
     ),
     (
+        "sperling tiny rate",  # 1e-300 would print 300 digits
+        lambda _: monorail.sperling(np.zeros(4000), 1e-300, "vertical"),
+        "band",
+    ),
+    (
         "tire force 2-D",
         lambda _: monorail.evaluation.tire_indices(np.ones((2, 5)), 1.0),
         "force",

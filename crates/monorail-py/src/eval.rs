@@ -6,7 +6,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 fn eval_err(e: monorail_eval::EvalError) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    PyValueError::new_err(crate::one_line(&e.to_string()))
 }
 
 fn slice<'a>(x: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {

@@ -39,12 +39,29 @@ impl From<PySimError> for PyErr {
     }
 }
 
-/// A message on one line of at most 1000 characters.
-fn one_line(message: &str) -> String {
-    let line: String = message
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect();
+/// A message on one line of at most 1000 characters, long numbers (1e-300 prints 300
+/// digits) in scientific notation.
+pub(crate) fn one_line(message: &str) -> String {
+    let mut line = String::with_capacity(message.len().min(1200));
+    let mut token = String::new();
+    let flush = |token: &mut String, line: &mut String| {
+        match token.parse::<f64>() {
+            Ok(x) if token.len() > 12 && format!("{x:e}").len() < token.len() => {
+                line.push_str(&format!("{x:e}"));
+            }
+            _ => line.push_str(token),
+        }
+        token.clear();
+    };
+    for c in message.chars() {
+        if c.is_ascii_digit() || c == '.' || c == '-' || (c == 'e' && !token.is_empty()) {
+            token.push(c);
+        } else {
+            flush(&mut token, &mut line);
+            line.push(if c.is_control() { ' ' } else { c });
+        }
+    }
+    flush(&mut token, &mut line);
     if line.chars().count() <= 1000 {
         line
     } else {
