@@ -573,15 +573,12 @@ fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict
 }
 
 fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+    // Validated whole; only the train is built (no beam, no irregularity synthesis).
     let scenario = scenario_from_json(text)?;
-    let mut pending: Option<PyErr> = None;
-    let built = py.detach(|| scenario.build_cancellable(&mut signal_hook(&mut pending)));
-    if let Some(e) = pending {
-        return Err(e);
-    }
-    let built = built.map_err(PySimError::from)?;
-    let modes = monorail_vehicle::rigid_track_modes(&built.train, built.gravity)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let train = monorail_vehicle::Train::new(scenario.cars().map_err(PySimError::from)?)
+        .map_err(PySimError::from)?;
+    let modes = monorail_vehicle::rigid_track_modes(&train, scenario.solver.gravity)
+        .map_err(|e| PyValueError::new_err(one_line(&e.to_string())))?;
     let d = PyDict::new(py);
     d.set_item(
         "frequency",
