@@ -52,13 +52,16 @@ CUSTOM = '[alignment]\nkind = "custom"\n'
 
 TOML_CASES: list[tuple[str, str]] = [
     # Sizes: the step count would saturate, the sample count wrap.
-    ("[solver]\nt_end = 1e300\noutput_rate = 10000\n" + NO_IRREGULARITY, "solver.t_end"),
+    (
+        "[solver]\ndt = 1e-4\nt_end = 1e300\noutput_rate = 10000\n" + NO_IRREGULARITY,
+        "solver.t_end",
+    ),
     ("[solver]\ndt = 1e-12\n", "solver.dt"),
     ("[solver]\ndt = 5e-324\n", "solver.dt"),
     ("[solver]\ndt = 0.02\n", "solver.dt"),
     ("[solver]\ndt = -1e-4\n", "solver.dt"),
     ("[solver]\ndt = nan\n", "solver.dt"),
-    ("[solver]\nt_end = 9000\n", "solver.dt"),  # 9e7 steps
+    ("[solver]\nt_end = 9000\ndt = 1e-4\n", "solver.dt"),  # 9e7 steps
     ("[solver]\nt_end = 1e9\n", "solver.t_end"),
     ("[solver]\nt_end = 0.01\n", "solver.t_end"),  # shorter than the indices resolve
     ("[solver]\nt_end = -1\n", "solver.t_end"),
@@ -335,8 +338,11 @@ def test_python_api_corpus_is_refused_in_one_line_naming_the_field(
 
 
 def test_the_explicit_stability_limit_names_solver_dt() -> None:
+    # At 2 km/h the tire creep sets Zhai's limit near 9.5e-4 s (docs/user-guide.md).
     s = DEFAULT().replace(
-        train={"cars": 1}, irregularity={"enabled": False}, solver={"dt": 5e-4, "t_end": 0.5}
+        train={"cars": 1, "speed_kmh": 2.0},
+        irregularity={"enabled": False},
+        solver={"dt": 5e-3, "output_rate": 200.0, "t_end": 1.0},
     )
     t0 = time.monotonic()
     with pytest.raises(ValueError) as err:
@@ -381,7 +387,10 @@ def _cli_cases(tmp: Path) -> list[tuple[list[str], str]]:
     short = toml("short", "[train]\ncars = 1\n[solver]\nt_end = 0.5\n")
     cases: list[tuple[list[str], str]] = [
         ([toml("dt", "[solver]\ndt = 1e-12\n")], "solver.dt"),
-        ([toml("tend", "[solver]\nt_end = 1e300\noutput_rate = 10000\n")], "solver.t_end"),
+        (
+            [toml("tend", "[solver]\ndt = 1e-4\nt_end = 1e300\noutput_rate = 10000\n")],
+            "solver.t_end",
+        ),
         ([toml("harm", "[irregularity]\nharmonics = 100000\n")], "irregularity.harmonics"),
         ([toml("lead", "[alignment]\nlead_tangent = 1e9\n")], "alignment.lead_tangent"),
         ([toml("gravity", "[solver]\ngravity = 0\n")], "solver.gravity"),
@@ -442,7 +451,8 @@ def test_out_is_replaced_only_with_force_atomically_and_without_following_links(
     run = [sys.executable, "-m", "monorail", "run", str(scenario), "--quiet", "--out", str(out)]
     p = subprocess.run(run, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
-    first = (out / "indices.json").read_text()
+    first = json.loads((out / "indices.json").read_text())
+    first.pop("provenance", None)  # holds the time it was made
     victim = tmp_path / "victim.txt"
     victim.write_text("keep me")
     (out / "indices.json").unlink()
@@ -453,7 +463,9 @@ def test_out_is_replaced_only_with_force_atomically_and_without_following_links(
     assert p.returncode == 0, p.stderr
     assert victim.read_text() == "keep me"  # the link was replaced, not written through
     assert not (out / "indices.json").is_symlink()
-    assert (out / "indices.json").read_text() == first  # same seed: the same indices
+    again = json.loads((out / "indices.json").read_text())
+    again.pop("provenance", None)
+    assert again == first  # same seed: the same indices
     assert not [f for f in os.listdir(out) if f.endswith(".tmp")]
 
 
@@ -518,9 +530,13 @@ def test_sigint_during_a_run_exits_130_within_a_second(tmp_path: Path) -> None:
 
 
 def test_a_progress_callback_is_asked_at_least_every_tenth_of_a_second() -> None:
-    # 1 % of this run is well over 0.1 s of work: the calls come from the time-based checks.
+    # 1 % of this run (5e5 of its 5e7 steps) is many seconds of work: the calls come from
+    # the time-based checks.
     s = DEFAULT().replace(
-        train={"cars": 1}, irregularity={"enabled": False}, solver={"t_end": 200.0}
+        train={"cars": 1},
+        route={"n_spans": 1},
+        irregularity={"enabled": False},
+        solver={"t_end": 1000.0, "dt": 2e-5, "output_rate": 100.0},
     )
     stamps: list[float] = []
 
@@ -649,7 +665,8 @@ FUZZ = textwrap.dedent(
         if s is None or rng.random() < 0.5:
             continue
         ir = s["irregularity"]
-        if s["solver"]["dt"] < 2e-5 or (ir["enabled"] and ir["harmonics"] > 20000):
+        dt = s["solver"]["dt"] or 1e-3
+        if dt < 2e-5 or (ir["enabled"] and ir["harmonics"] > 20000):
             continue  # allowed, but too long a run for this budget
         # Accepted: run it, shortened (one car, one span, 0.2 s), to the indices. A refusal
         # is still a one-line ValueError; a numerical failure would be an input error the

@@ -64,10 +64,22 @@ def test_unknown_field_is_rejected() -> None:
 
 
 def test_dt_above_the_explicit_limit_is_refused_and_runs_implicitly() -> None:
-    s = small(dt=5e-4)
+    # At 2 km/h the tire creep (a damper of rate K / (m v)) sets Zhai's limit near 1e-3 s.
+    slow = small(dt=5e-3, t_end=0.5, output_rate=200.0).replace(train={"speed_kmh": 2.0})
     with pytest.raises(ValueError, match="stability limit"):
-        monorail.simulate(s)
-    r = monorail.simulate(s.replace(solver={"integrator": "newmark"}))
+        monorail.simulate(slow)
+    r = monorail.simulate(slow.replace(solver={"integrator": "newmark"}))
+    assert np.all(np.isfinite(r.data))
+
+
+def test_the_automatic_step_stays_below_the_explicit_limit_at_the_requested_rate() -> None:
+    # Without solver.dt a slow train's Zhai step is the default divided by an integer below
+    # the limit, and the record keeps exactly the requested 1 kHz.
+    d = small(t_end=0.5).to_dict()
+    d["solver"].pop("dt", None)
+    d["train"]["speed_kmh"] = 2.0
+    r = monorail.simulate(monorail.Scenario.from_dict(d))
+    assert r.sample_rate == 1000.0
     assert np.all(np.isfinite(r.data))
 
 

@@ -173,3 +173,8 @@ def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -
     return _native.dynamic_amplification(
         _array(response, "response"), _array(reference, "reference")
     )
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

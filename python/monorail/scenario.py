@@ -1,9 +1,9 @@
 """Scenarios: everything a run needs, validated in the Rust core.
 
-A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route`` and
-``solver`` (every field, unit, default and range is listed in ``docs/scenario.md``). It is
-immutable; :meth:`Scenario.replace` returns a changed copy, validated again. km/h appears only
-in ``train.speed_kmh``; everything else is SI.
+A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route``,
+``alignment``, ``irregularity``, ``solver`` and ``output`` (every field, unit, default and
+range is listed in ``docs/scenario.md``). It is immutable; :meth:`Scenario.replace` returns a
+changed copy, validated again. km/h appears only in ``train.speed_kmh``; everything else is SI.
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ class Scenario:
         """Return the default scenario.
 
         The six-car Chongqing train at 40 km/h, AW0, over ten 22 m Timoshenko spans, Zhai's
-        method at dt = 1e-4 s.
+        method at its default step (1 ms).
         """
         return cls(json.loads(_native.scenario_default()))
 
@@ -134,12 +134,17 @@ class Scenario:
         """Return a deep copy of the scenario as a nested dict (every field present)."""
         return copy.deepcopy(self._data)
 
-    def to_toml(self, path: str | Path) -> None:
-        """Write the scenario to a TOML file (atomically: never a partial file)."""
-        from monorail._files import atomic_write
+    def to_toml(self, path: str | Path | None = None) -> str:
+        """Return the scenario as TOML text, and write it to ``path`` when one is given.
 
+        The file is written atomically: never a partial file under ``path``.
+        """
         text = _native.scenario_to_toml(json.dumps(self._data))
-        atomic_write(Path(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
+        if path is not None:
+            from monorail._files import atomic_write
+
+            atomic_write(Path(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
+        return text
 
     def to_json(self) -> str:
         """Return the scenario as a JSON string (the form the core consumes)."""
@@ -158,6 +163,12 @@ class Scenario:
                 raise ValueError(f"{name}: must be a dict of fields, got {type(fields).__name__}")
             data[name].update(fields)
         return Scenario(data)
+
+    @property
+    def step(self) -> float:
+        """The run's time step (s): ``solver.dt``, or the default step when it is not set."""
+        dt = self.to_dict()["solver"].get("dt")
+        return float(_native.DEFAULT_STEP if dt is None else dt)
 
     def alignment(self) -> Alignment:
         """Return the alignment (plan and profile) this scenario describes.
@@ -179,3 +190,8 @@ class Scenario:
 
     def __repr__(self) -> str:
         return f"Scenario({self._data!r})"
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

@@ -5,6 +5,7 @@
 //! The formulas, their stability and accuracy are in `docs/integrators.md`.
 
 pub mod error;
+pub mod exact_blocks;
 pub mod implicit;
 pub mod sparse;
 pub mod state;
@@ -15,8 +16,8 @@ pub use error::IntegrateError;
 pub use implicit::{Implicit, ImplicitParams, NewtonSettings};
 pub use sparse::TangentAssembler;
 pub use state::State;
-pub use system::{SecondOrderSystem, TangentSystem};
-pub use zhai::{Zhai, ZhaiParams};
+pub use system::{LinearBlock, SecondOrderSystem, StiffMode, TangentSystem};
+pub use zhai::{BlockTreatment, Zhai, ZhaiParams};
 
 /// An integration method, chosen at run time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,7 +69,7 @@ impl Integrator {
     ) -> Result<Self, IntegrateError> {
         Ok(match method {
             Method::Zhai(p) => {
-                let p = ZhaiParams::new(p.psi, p.phi)?;
+                let p = ZhaiParams::new(p.psi, p.phi)?.with_blocks(p.blocks);
                 Self::Explicit(Zhai::new(system, p, dt, t0, q0, v0, true)?)
             }
             Method::Newmark { beta, gamma } => Self::Implicit(Box::new(Implicit::new(
@@ -100,6 +101,17 @@ impl Integrator {
         match self {
             Self::Explicit(z) => z.step(system),
             Self::Implicit(i) => i.step(system),
+        }
+    }
+
+    /// Whether the last force evaluation of a step was at the accepted state (to within the
+    /// Newton tolerance): Zhai's and Newmark's are; generalized-alpha evaluates its forces at
+    /// an intermediate time. A caller that reads what the forces computed may then skip a
+    /// second evaluation.
+    pub fn forces_at_accepted_state(&self) -> bool {
+        match self {
+            Self::Explicit(_) => true,
+            Self::Implicit(i) => i.params().alpha_f == 0.0,
         }
     }
 

@@ -536,7 +536,10 @@ fn simulate_inner<'py>(
     }
     d.set_item("car_offsets", cars)?;
     d.set_item("front_station", rec.front_station)?;
+    d.set_item("tire_offsets", rec.tire_offsets)?;
     d.set_item("speed", rec.speed)?;
+    d.set_item("sample_rate", rec.sample_rate)?;
+    d.set_item("step", rec.step)?;
     Ok(d)
 }
 
@@ -601,6 +604,14 @@ fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, 
         modes
             .iter()
             .map(|m| m.share)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "damping_ratio",
+        modes
+            .iter()
+            .map(|m| m.damping_ratio)
             .collect::<Vec<_>>()
             .into_pyarray(py),
     )?;
@@ -834,6 +845,10 @@ impl PyAlignment {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
     m.add_class::<PySpan>()?;
+    m.add(
+        "DEFAULT_STEP",
+        monorail_sim::scenario::SolverSection::DEFAULT_STEP,
+    )?;
     m.add_function(wrap_pyfunction!(moving_force, m)?)?;
     m.add_function(wrap_pyfunction!(moving_sprung_mass, m)?)?;
     m.add_function(wrap_pyfunction!(zhai_critical_omega_h, m)?)?;

@@ -152,8 +152,9 @@ impl Default for RouteSection {
 pub struct SolverSection {
     /// `"zhai"`, `"newmark"` or `"generalized_alpha"`.
     pub integrator: String,
-    /// Fixed time step (s), > 0.
-    pub dt: f64,
+    /// Fixed time step (s), in (0, 0.01]; `None`: [`SolverSection::DEFAULT_STEP`], chosen by
+    /// the step-size study of `docs/performance.md`.
+    pub dt: Option<f64>,
     /// Recorded samples per second (Hz), in (0, 1/dt].
     pub output_rate: f64,
     /// Gravitational acceleration (m/s^2), in [0, 20].
@@ -166,12 +167,40 @@ impl Default for SolverSection {
     fn default() -> Self {
         Self {
             integrator: "zhai".into(),
-            dt: 1e-4,
+            dt: None,
             output_rate: 1000.0,
             gravity: 9.81,
             t_end: None,
         }
     }
+}
+
+impl SolverSection {
+    /// The default step (s) of every integrator. With the beam's modal blocks advanced exactly
+    /// (explicit) or implicitly, no mode above the indices' band limits it: at 1 ms every car
+    /// index is within 0.1 % of its dt -> 0 value for both integrators and the beam's mid-span
+    /// acceleration within 2 % in the band that deck-acceleration checks use, and the record
+    /// keeps its 1 kHz rate.
+    pub const DEFAULT_STEP: f64 = 1e-3;
+
+    /// The step of the run (s): `dt`, or the default.
+    pub fn step(&self) -> f64 {
+        self.dt.unwrap_or(Self::DEFAULT_STEP)
+    }
+}
+
+/// The optional channel groups of `[output]`, beyond the default channels.
+pub const OUTPUT_GROUPS: [&str; 3] = ["displacement", "roll", "suspension_force"];
+
+/// `[output]`: which optional channel groups to record (none by default).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSection {
+    /// Any of [`OUTPUT_GROUPS`], each at most once: `"displacement"` (every body's lateral,
+    /// bounce, pitch and yaw from its rest pose on the track), `"roll"` (every body's roll,
+    /// from the cant and in total), `"suspension_force"` (every suspension connection's
+    /// dynamic force).
+    pub channels: Vec<String>,
 }
 
 /// An element of a custom horizontal alignment.
@@ -443,6 +472,7 @@ pub struct Scenario {
     pub alignment: AlignmentSection,
     pub irregularity: IrregularitySection,
     pub solver: SolverSection,
+    pub output: OutputSection,
 }
 
 /// What a scenario builds: the model, ready to run.
@@ -823,19 +853,20 @@ impl Scenario {
                 format!("{:?}", s.integrator),
             )
         })?;
+        let dt = s.step();
         check(
-            s.dt.is_finite() && s.dt > 0.0 && s.dt <= 0.01,
+            dt.is_finite() && dt > 0.0 && dt <= 0.01,
             "solver.dt",
             "> 0 and <= 0.01 (s)",
-            s.dt,
+            dt,
         )?;
-        check(s.dt >= MIN_DT, "solver.dt", ">= 1e-7 (s)", s.dt)?;
+        check(dt >= MIN_DT, "solver.dt", ">= 1e-7 (s)", dt)?;
         check(
             s.output_rate.is_finite()
                 && s.output_rate > 0.0
-                && s.output_rate <= 1.0 / s.dt * (1.0 + 1e-9),
+                && s.output_rate <= 1.0 / dt * (1.0 + 1e-9),
             "solver.output_rate",
-            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / s.dt),
+            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / dt),
             s.output_rate,
         )?;
         check(
@@ -1105,7 +1136,10 @@ impl Scenario {
             t_end,
         )?;
         let s = &self.solver;
-        let steps = (t_end / s.dt).ceil();
+        // With the automatic explicit step (dt not given, Zhai) the run's step may be smaller
+        // than this one; the run checks its own count again.
+        let dt = s.step();
+        let steps = (t_end / dt).ceil();
         check(
             steps <= MAX_STEPS,
             "solver.dt",
@@ -1113,7 +1147,7 @@ impl Scenario {
                 ">= t_end / 5e7 = {:.3e} s (at most 5e7 steps over t_end = {t_end} s)",
                 t_end / MAX_STEPS
             ),
-            s.dt,
+            dt,
         )?;
         let ir = &self.irregularity;
         let surfaces = [&ir.running, &ir.guide, &ir.stabilizing];
@@ -1251,6 +1285,15 @@ impl Scenario {
             "> 0 (m)",
             ir.taper_length,
         )?;
+        let groups = &self.output.channels;
+        for (i, g) in groups.iter().enumerate() {
+            check(
+                OUTPUT_GROUPS.contains(&g.as_str()) && !groups[..i].contains(g),
+                &format!("output.channels[{i}]"),
+                &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
+                format!("{g:?}"),
+            )?;
+        }
         Ok(())
     }
 
@@ -1574,7 +1617,7 @@ impl Scenario {
         let span = Span::new(length, section, theory, self.route.n_modes)?;
         let route = Route::new(vec![span; self.route.n_spans], self.route.approach)?;
         let speed = self.train.speed_kmh / 3.6;
-        let dt = self.solver.dt;
+        let dt = self.solver.step();
         let record_every = ((1.0 / (self.solver.output_rate * dt)).round() as usize).max(1);
         let train_length: f64 = train.cars().iter().map(|c| c.length).sum();
         let t_end = self
@@ -1652,6 +1695,23 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("unknown field `colour`"), "{err}");
+    }
+
+    #[test]
+    fn output_groups_are_named_with_their_index() {
+        assert_eq!(Scenario::default().output.channels, Vec::<String>::new());
+        let ok =
+            Scenario::from_toml("[output]\nchannels = [\"roll\", \"displacement\"]\n").unwrap();
+        assert_eq!(ok.output.channels, ["roll", "displacement"]);
+        assert_eq!(
+            err("[output]\nchannels = [\"roll\", \"forces\"]\n"),
+            "output.channels[1]: must be one of [\"displacement\", \"roll\", \"suspension_force\"], \
+             each at most once, got \"forces\""
+        );
+        assert!(
+            err("[output]\nchannels = [\"roll\", \"roll\"]\n").starts_with("output.channels[1]:")
+        );
+        assert!(err("[output]\nextra = 1\n").contains("unknown field `extra`"));
     }
 
     fn err(toml: &str) -> String {
@@ -1741,7 +1801,7 @@ mod tests {
         for (toml, field) in [
             // The step count would saturate and the sample count wrap.
             (
-                "[solver]\nt_end = 1e300\noutput_rate = 10000\n[irregularity]\nenabled = false\n",
+                "[solver]\ndt = 1e-4\nt_end = 1e300\noutput_rate = 10000\n[irregularity]\nenabled = false\n",
                 "solver.t_end: ",
             ),
             ("[solver]\ndt = 1e-12\n", "solver.dt: "),

@@ -27,12 +27,15 @@
 
 use std::sync::Arc;
 
-use monorail_beam::{ModeShapes, PointEntry, Route};
+use monorail_beam::{ModeShapes, PointEntry, PointLoad, Route, SectionMotion};
 use monorail_contact::{
     BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
-    longitudinal_force, point_jacobian, radial_force_unclipped, side_force_and_moment,
+    friction_limited, longitudinal_force, point_jacobian, radial_force_unclipped,
+    side_force_and_moment, sin_cos,
 };
-use monorail_integrate::{SecondOrderSystem, TangentAssembler, TangentSystem};
+use monorail_integrate::{
+    LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
+};
 use monorail_track::{Surface, Track};
 use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
@@ -130,6 +133,8 @@ struct TireData {
     /// Contact point relative to the beam's shear-centre axis: lateral offset and height (m).
     beam_y: f64,
     beam_h: f64,
+    /// `G0' n0 F0`: the static load's generalized force on the bogie on level track.
+    static_load: [f64; BODY_DOF],
     /// The tire's laws ([`monorail_contact::tire`]) with the static radial force as the
     /// reference `P0` (running tires: their share of the weight; side wheels: the preload)
     /// and no longitudinal creep for the side wheels.
@@ -268,6 +273,9 @@ pub struct TrainOnRoute {
     /// Rest pose of each body on the track, valid at `geometry_time`.
     body_rest: Vec<BodyRest>,
     monitor: ContactMonitor,
+    /// The beam's section motion (from q and from q') at the contact station `(span, x)`
+    /// last evaluated within the current force evaluation.
+    station_motion: Option<((usize, f64), SectionMotion, SectionMotion)>,
     radial_forces: Vec<f64>,
     local_q: Vec<f64>,
     local_v: Vec<f64>,
@@ -284,13 +292,8 @@ fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// `G q` for the 5 coordinates of one body starting at `q[o]`.
 #[inline]
 fn motion(g: &PointJacobian, q: &[f64], o: usize) -> [f64; 3] {
-    let mut u = [0.0; 3];
-    for d in 0..3 {
-        for k in 0..BODY_DOF {
-            u[d] += g[d][k] * q[o + k];
-        }
-    }
-    u
+    let x: &[f64; BODY_DOF] = q[o..o + BODY_DOF].try_into().expect("five coordinates");
+    g.map(|row| row[0] * x[0] + row[1] * x[1] + row[2] * x[2] + row[3] * x[3] + row[4] * x[4])
 }
 
 impl TrainModel {
@@ -341,9 +344,11 @@ impl TrainModel {
                 let body = &bodies[t.body];
                 let n = t.normal;
                 let contact_height = t.offset[2] + body.cg_height;
+                let g = point_jacobian(t.offset);
                 TireData {
                     body: t.body,
-                    g: point_jacobian(t.offset),
+                    g,
+                    static_load: std::array::from_fn(|k| (0..3).map(|d| g[d][k] * n[d] * f0).sum()),
                     n0: n,
                     // s = n x e_x
                     s0: [0.0, n[2], -n[1]],
@@ -461,6 +466,7 @@ impl TrainOnRoute {
             body_frames: Vec::new(),
             body_rest: Vec::new(),
             monitor: ContactMonitor::new(n_tires),
+            station_motion: None,
             radial_forces: vec![0.0; n_tires],
             local_q: vec![0.0; len],
             local_v: vec![0.0; len],
@@ -489,19 +495,21 @@ impl TrainOnRoute {
         self.model.tires.iter().map(|t| t.law.preload).collect()
     }
 
-    /// Quasi-static mid-span deflection of span `span` (m, downward) under the running tires'
-    /// static loads at their stations at time `t`: the reference of dynamic amplification.
-    pub fn static_midspan_deflection(&self, span: usize, t: f64) -> f64 {
-        let sp = &self.model.route.spans()[span];
-        let mid = 0.5 * sp.length();
-        (0..self.model.tires.len())
-            .filter(|&i| self.model.tires[i].surface == Surface::Running)
-            .filter_map(|i| {
-                let (k, x) = self.model.route.locate(self.tire_station(i, t))?;
-                (k == span)
-                    .then(|| sp.static_vertical_deflection(x, self.model.tires[i].law.preload, mid))
-            })
-            .sum()
+    /// Quasi-static mid-span deflection of every span (m, downward; `out[span]`) under the
+    /// running tires' static loads at their stations at time `t`: the reference of dynamic
+    /// amplification.
+    pub fn static_midspan_deflections(&self, t: f64, out: &mut [f64]) {
+        out.fill(0.0);
+        let spans = self.model.route.spans();
+        for (i, tire) in self.model.tires.iter().enumerate() {
+            if tire.surface != Surface::Running {
+                continue;
+            }
+            if let Some((k, x)) = self.model.route.locate(self.tire_station(i, t)) {
+                let sp = &spans[k];
+                out[k] += sp.static_vertical_deflection(x, tire.law.preload, 0.5 * sp.length());
+            }
+        }
     }
 
     /// Station of body `b`'s centre at time `t` (m). A bogie's offset from its car body is
@@ -518,6 +526,22 @@ impl TrainOnRoute {
         }
     }
 
+    /// The rest pose of body `b` on the track at time `t`: `(y, z, roll, pitch, yaw)` (m, rad),
+    /// the coordinates a body would have resting at its station (elevation, cant, grade).
+    pub fn rest_pose(&self, b: usize, t: f64) -> [f64; BODY_DOF] {
+        self.rest_of(b, t).q
+    }
+
+    /// Curvature of the plan at body `b`'s station at time `t` (1/m) and its rate along the
+    /// station (1/m^2).
+    pub fn body_curvature(&self, b: usize, t: f64) -> (f64, f64) {
+        if self.geometry_time == t {
+            return self.body_frames[b];
+        }
+        let ps = self.model.track.plan.state(self.body_station(b, t));
+        (ps.curvature, ps.curvature_rate)
+    }
+
     /// The rest pose of body `b` at time `t` (time only).
     fn body_rest_at(&self, b: usize, t: f64) -> BodyRest {
         let s = self.body_station(b, t);
@@ -526,9 +550,9 @@ impl TrainOnRoute {
         let (grade, pitch, pitch_rate) = grade_angle(&self.model.track, s);
         let (gamma, phi) = (pitch, ps.cant);
         let h = self.model.train.bodies()[b].cg_height;
-        let rot = Rot::new(0.0, -gamma, phi);
-        let (sg, cg) = gamma.sin_cos();
-        let (sp, cp) = phi.sin_cos();
+        let (sg, cg) = sin_cos(gamma);
+        let (sp, cp) = sin_cos(phi);
+        let rot = Rot::from_sin_cos([(0.0, 1.0), (-sg, cg), (sp, cp)]);
         let (dg, dp) = (vel * pitch_rate, vel * ps.cant_rate);
         // The centre of gravity at R0 (0, 0, H) from the running surface under the station:
         // (-H sin g cos p, -H sin p, H cos g cos p), z above the elevation.
@@ -600,6 +624,7 @@ impl TrainOnRoute {
     /// once per accepted step (not from inside an implicit iteration).
     pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.update_geometry(t);
+        self.station_motion = None;
         for i in 0..self.model.tires.len() {
             let radial = self.contact(i, q, v).0.0.max(0.0);
             self.radial_forces[i] = radial;
@@ -794,9 +819,10 @@ impl TrainOnRoute {
         let ps = track.plan.state(s);
         let (grade, pitch, pitch_rate) = grade_angle(track, s);
         let rel = track.plan.relative_motion(body.station, s);
+        let trig = [sin_cos(rel.heading), sin_cos(-pitch), sin_cos(ps.cant)];
         StationGeometry {
-            rot: Rot::new(rel.heading, -pitch, ps.cant),
-            trig: [rel.heading.sin_cos(), (-pitch).sin_cos(), ps.cant.sin_cos()],
+            rot: Rot::from_sin_cos(trig),
+            trig,
             rel,
             cant_rate: ps.cant_rate,
             elevation: track.profile.elevation(s),
@@ -821,7 +847,7 @@ impl TrainOnRoute {
         let rot = g.rot;
         let n = rot.apply(tire.n0);
         let side = rot.apply(tire.s0);
-        let tangent = rot.apply([1.0, 0.0, 0.0]);
+        let tangent = [rot.m[0][0], rot.m[1][0], rot.m[2][0]];
         // Rest surface point: (chord, offset, elevation) + T (0, eta, zeta); the tire's point
         // from the bogie's rest pose.
         let p = [0.0, tire.rest[1], tire.rest[2]];
@@ -900,7 +926,7 @@ impl TrainOnRoute {
         let mut tires = std::mem::take(&mut self.tire_geometry);
         let mut last: Option<(usize, f64, StationGeometry, f64)> = None;
         for (i, slot) in tires.iter_mut().enumerate() {
-            let tire = self.model.tires[i];
+            let tire = &self.model.tires[i];
             let bogie = &self.body_rest[tire.body];
             let (g, station) = match last {
                 Some((b, x, g, st)) if b == tire.body && x == tire.rest[0] => (g, st),
@@ -999,6 +1025,17 @@ impl TrainOnRoute {
 
     /// The force vector and aligning moment of tire `i` from its response (`tire_response`).
     fn tire_force_from(&mut self, i: usize, response: TireResponse) -> ([f64; 3], f64) {
+        let (fvec, moment, _) = self.tire_force_and_creep_scale(i, response);
+        (fvec, moment)
+    }
+
+    /// [`TrainOnRoute::tire_force_from`] and the factor the friction limit puts on the creep
+    /// forces (1 below the limit).
+    fn tire_force_and_creep_scale(
+        &mut self,
+        i: usize,
+        response: TireResponse,
+    ) -> ([f64; 3], f64, f64) {
         let (raw, side_slip, heading, rv) = response;
         let tire = &self.model.tires[i];
         let radial = raw.max(0.0);
@@ -1009,16 +1046,20 @@ impl TrainOnRoute {
         // the contact point's velocity along the surface tangent relative to the surface point
         // at its moving station (`R q' + delta'`: on a grade the bogie's climb at `v G` is the
         // track's, not a slip).
-        let (side_force, moment, fx) = if radial > 0.0 {
+        // The creep forces are friction-limited, so they vanish continuously as the tire
+        // unloads.
+        let (side_force, moment, fx, scale) = if radial > 0.0 {
             let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
             let (side, moment) = side_force_and_moment(&tire.law, vel, side_slip, heading);
             let creep = longitudinal_force(&tire.law, vel, dot3(g.t, slip));
-            (side, moment, creep + g.traction)
+            let (side, moment, creep, scale) =
+                friction_limited(&tire.law, radial, side, moment, creep);
+            (side, moment, creep + g.traction, scale)
         } else {
-            (0.0, 0.0, 0.0)
+            (0.0, 0.0, 0.0, 0.0)
         };
         let fvec = [0, 1, 2].map(|d| radial * g.n[d] + side_force * g.s[d] + fx * g.t[d]);
-        (fvec, moment)
+        (fvec, moment, scale)
     }
 
     /// Force of every tire on its bogie (N, in the bogie's frame: x along the tangent at the
@@ -1100,36 +1141,65 @@ impl TrainOnRoute {
         (raw, dot3(s, rv), heading, rv)
     }
 
-    /// Tire `i`'s response at `(q, v)` (`tire_response`) and the span under it, mode by
-    /// mode: the fast path of the force evaluation, at the time of the last
-    /// `update_geometry`.
+    /// Tire `i`'s response at `(q, v)` (`tire_response`) and the span under it: the fast path
+    /// of the force evaluation, at the time of the last `update_geometry`. The beam's motion
+    /// is summed over the modes once per contact station ([`TrainOnRoute::station_motion`])
+    /// and read at each tire's point of the section.
     fn contact(&mut self, i: usize, q: &[f64], v: &[f64]) -> (TireResponse, Option<(usize, f64)>) {
-        let ob = self.model.tires[i].body * BODY_DOF;
+        let located = self.model.route.locate(self.tire_geometry[i].1.station);
+        if let Some((span, x)) = located {
+            self.update_station_motion(span, x, q, v);
+        }
+        let tire = &self.model.tires[i];
+        let ob = tire.body * BODY_DOF;
         let (rot, g) = &self.tire_geometry[i];
         let (mut rq, mut rv) = (motion(&g.g, q, ob), motion(&g.g, v, ob));
         let mut cq = [0.0; 3];
-        let located = self.model.route.locate(g.station);
-        if let Some((span, x)) = located {
-            if self.shapes_at != Some((span, x)) {
-                self.shapes
-                    .evaluate(self.model.route.spans()[span].length(), x);
-                self.shapes_at = Some((span, x));
-            }
-            let o = self.model.n_vehicle + self.model.route.dof_offset(span);
-            let nd = self.model.route.spans()[span].n_dof();
-            let (bq, bc) = self.beam_motion(i, span, &q[o..o + nd]);
-            let (bv, _) = self.beam_motion(i, span, &v[o..o + nd]);
-            let (bq, bv) = (rot.apply(bq), rot.apply(bv));
+        if let (Some(_), Some((_, mq, mv))) = (located, &self.station_motion) {
+            // R = [G, -T B]: the beam part of R q is minus the surface point's motion.
+            let (dq, sq) = mq.at_point(tire.beam_y, tire.beam_h);
+            let (dv, _) = mv.at_point(tire.beam_y, tire.beam_h);
+            let (bq, bv) = (rot.apply(dq), rot.apply(dv));
             for d in 0..3 {
-                rq[d] += bq[d];
-                rv[d] += bv[d];
+                rq[d] -= bq[d];
+                rv[d] -= bv[d];
             }
-            cq = rot.apply(bc);
+            cq = rot.apply(sq);
         }
         (
             self.tire_response(i, g, rq, rv, cq, q[ob + 3], q[ob + 4]),
             located,
         )
+    }
+
+    /// The section motion (from `q` and `v`) of span `span` at local station `x`, kept in
+    /// `station_motion` for every tire at that station until the next force evaluation.
+    fn update_station_motion(&mut self, span: usize, x: f64, q: &[f64], v: &[f64]) {
+        if matches!(self.station_motion, Some((key, ..)) if key == (span, x)) {
+            return;
+        }
+        let sp = &self.model.route.spans()[span];
+        if self.shapes_at != Some((span, x)) {
+            self.shapes.evaluate(sp.length(), x);
+            self.shapes_at = Some((span, x));
+        }
+        let o = self.model.n_vehicle + self.model.route.dof_offset(span);
+        let r = o..o + sp.n_dof();
+        self.station_motion = Some((
+            (span, x),
+            sp.section_motion(&self.shapes, &q[r.clone()]),
+            sp.section_motion(&self.shapes, &v[r]),
+        ));
+    }
+
+    /// Add the load gathered at one contact station onto its span (`f` the whole system's
+    /// forces); the shapes are that station's.
+    fn flush_station_load(&self, station: (usize, f64), load: &PointLoad, f: &mut [f64]) {
+        debug_assert_eq!(self.shapes_at, Some(station));
+        let (span, _) = station;
+        let sp = &self.model.route.spans()[span];
+        let o = self.model.n_vehicle + self.model.route.dof_offset(span);
+        sp.add_point_load(&self.shapes, load, &mut f[o..o + sp.n_dof()]);
     }
 
     /// Visit the non-zero beam entries of tire `i`'s map on `span` (local column `k`): rows
@@ -1156,38 +1226,10 @@ impl TrainOnRoute {
             PointEntry::Rotation(..) | PointEntry::Twist(_) => {}
         });
     }
-
-    /// The beam surface's motion at tire `i` in section axes from the span's modal
-    /// coordinates `x` (`q` or `q'`): `-B x` (the beam part of `R x`) and `B_x x`.
-    fn beam_motion(&self, i: usize, span: usize, x: &[f64]) -> ([f64; 3], [f64; 3]) {
-        let (mut u, mut c) = ([0.0; 3], [0.0; 3]);
-        let sp = &self.model.route.spans()[span];
-        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
-            Entry::R(d, v) => u[d] += v * x[k],
-            Entry::C(d, v) => c[d] += v * x[k],
-            Entry::A(_) => {}
-        });
-        (u, c)
-    }
-
-    /// Generalized forces on span `span`'s coordinates (`f` its slice) of a force `fsec`
-    /// (section axes) and an aligning moment `moment` at tire `i`: the transpose of the map.
-    fn beam_load(&self, i: usize, span: usize, fsec: [f64; 3], moment: f64, f: &mut [f64]) {
-        let sp = &self.model.route.spans()[span];
-        Self::for_each_beam_entry(&self.model.tires[i], sp, &self.shapes, |k, e| match e {
-            Entry::R(d, v) => f[k] += v * fsec[d],
-            Entry::A(v) => f[k] += v * moment,
-            Entry::C(..) => {}
-        });
-    }
-}
-
-impl SecondOrderSystem for TrainOnRoute {
-    fn n_dof(&self) -> usize {
-        self.model.n_vehicle + self.model.route.n_dof()
-    }
-
-    fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
+    /// Every force on the system at `(t, q, v)` into `f` (overwritten): the train's, the
+    /// tires' on both sides, and with `beam_internal` the spans' own `-K q - C q'` (without it
+    /// the spans' rows hold the coupling force alone).
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64], beam_internal: bool) {
         let nv = self.model.n_vehicle;
         f[..nv].fill(0.0);
         self.update_geometry(t);
@@ -1224,12 +1266,27 @@ impl SecondOrderSystem for TrainOnRoute {
                 f[ob + k] += fb[k];
             }
         }
-        self.model
-            .route
-            .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
-        // Tires, mode by mode (the dense map of `build_map` serves the tangent; the two are
-        // the same sums, checked against each other by the finite-difference tangent test).
+        if beam_internal {
+            self.model
+                .route
+                .internal_force(&q[nv..], &v[nv..], &mut f[nv..]);
+        } else {
+            f[nv..].fill(0.0);
+        }
+        // Tires: the beam's motion summed once per contact station, and the loads of the
+        // station's tires gathered into one point load on the span (the dense map of
+        // `build_map` serves the tangent; the two are the same sums, checked against each
+        // other by the finite-difference tangent test).
+        self.station_motion = None;
+        let mut pending: Option<((usize, f64), PointLoad)> = None;
         for i in 0..self.model.tires.len() {
+            let key = self.model.route.locate(self.tire_geometry[i].1.station);
+            if let Some((station, load)) = pending
+                && Some(station) != key
+            {
+                self.flush_station_load(station, &load, f);
+                pending = None;
+            }
             let (response, located) = self.contact(i, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
             let tire = &self.model.tires[i];
@@ -1238,24 +1295,44 @@ impl SecondOrderSystem for TrainOnRoute {
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the
             // suspension preloads) and the moment about n.
-            let f0 = tire.law.preload;
             for k in 0..BODY_DOF {
-                let mut x = 0.0;
-                for d in 0..3 {
-                    x += g.g[d][k] * fvec[d] - tire.g[d][k] * tire.n0[d] * f0;
-                }
-                f[ob + k] += x;
+                let x = g.g[0][k] * fvec[0] + g.g[1][k] * fvec[1] + g.g[2][k] * fvec[2];
+                f[ob + k] += x - tire.static_load[k];
             }
             f[ob + 2] += moment * g.n[0];
             f[ob + 3] += moment * g.n[1];
             f[ob + 4] += moment * g.n[2];
-            if let Some((span, _)) = located {
-                let o = nv + self.model.route.dof_offset(span);
-                let nd = self.model.route.spans()[span].n_dof();
+            if let Some(station) = located {
+                // The reaction on the beam at the tire's point of the section, and the
+                // aligning moment about the normal on the section's rotations (n_x = 0).
                 let fsec = rot.apply_transpose(fvec);
-                self.beam_load(i, span, fsec, moment, &mut f[o..o + nd]);
+                let load = &mut pending.get_or_insert((station, PointLoad::default())).1;
+                load.add_force_at_point([-fsec[0], -fsec[1], -fsec[2]], tire.beam_y, tire.beam_h);
+                load.moment_vertical += tire.n0[1] * moment;
+                load.moment_lateral -= tire.n0[2] * moment;
             }
         }
+        if let Some((station, load)) = pending {
+            self.flush_station_load(station, &load, f);
+        }
+    }
+}
+
+impl SecondOrderSystem for TrainOnRoute {
+    fn n_dof(&self) -> usize {
+        self.model.n_vehicle + self.model.route.n_dof()
+    }
+
+    fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
+        self.forces(t, q, v, f, true);
+    }
+
+    fn coupling_rates(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        self.forces(t, q, v, out, false);
+        for (r, m) in out[..self.model.n_vehicle].iter_mut().zip(&self.model.mass) {
+            *r /= m;
+        }
+        true
     }
 
     fn solve_mass(&self, rhs: &mut [f64]) {
@@ -1267,7 +1344,7 @@ impl SecondOrderSystem for TrainOnRoute {
             .solve_mass(&mut rhs[self.model.n_vehicle..]);
     }
 
-    fn stiffest_modes(&self) -> Vec<(f64, f64, String)> {
+    fn stiffest_modes(&self) -> Vec<StiffMode> {
         let mut out = Vec::new();
         // Each bogie on all its tires at once (rigid ground): omega^2 <= sum k |G' n|^2 / m,
         // the trace bound over its translational and rotational inertias.
@@ -1295,7 +1372,7 @@ impl SecondOrderSystem for TrainOnRoute {
             }
             if w2 > 0.0 {
                 let w = w2.sqrt();
-                out.push((
+                out.push(StiffMode::new(
                     w,
                     (c_sum / (2.0 * w)).min(0.99),
                     format!("the tires of {}", self.model.train.body_name(b)),
@@ -1304,7 +1381,7 @@ impl SecondOrderSystem for TrainOnRoute {
             if creep > 0.0 {
                 // Creep acts as a damper of rate creep (1/s); Zhai's damped limit at xi = 1/2
                 // with omega = creep is below the exact bound 1/creep.
-                out.push((
+                out.push(StiffMode::new(
                     creep,
                     0.5,
                     format!("the tire creep of {}", self.model.train.body_name(b)),
@@ -1319,16 +1396,27 @@ impl SecondOrderSystem for TrainOnRoute {
             .iter()
             .map(|t| t.law.radial_stiffness)
             .sum();
+        // With the beam's blocks advanced exactly, what stays explicit is the tires' load on
+        // them: the tire stiffness against the modal mass, the coupling frequency.
         for (i, span) in self.model.route.spans().iter().enumerate() {
             let (w, xi) = span.highest_mode();
             let modal_mass = 0.5 * span.section().mass_per_length() * span.length();
-            out.push((
+            out.push(StiffMode::of_linear_blocks(
                 (w * w + k_total / modal_mass).sqrt(),
                 xi,
                 format!("the highest mode kept on span {}", i + 1),
             ));
+            out.push(StiffMode::new(
+                (k_total / modal_mass).sqrt(),
+                xi,
+                format!("the tires loading span {}", i + 1),
+            ));
         }
         out
+    }
+
+    fn linear_blocks(&self) -> Vec<LinearBlock> {
+        crate::route_linear_blocks(&self.model.route, self.model.n_vehicle)
     }
 
     fn dof_name(&self, dof: usize) -> String {
@@ -1432,12 +1520,22 @@ impl TangentSystem for TrainOnRoute {
         for i in 0..self.model.tires.len() {
             self.build_map(i, t);
             self.gather(q, v);
-            let (raw, ..) = self.tire_state(i);
-            if raw <= 0.0 {
+            let response = self.tire_state(i);
+            if response.0 <= 0.0 {
                 continue; // separated: no force, no tangent
             }
+            // Under the friction limit the creep terms are scaled; the limit's own dependence
+            // on the radial force and the slip direction is left out (a modified-Newton
+            // Jacobian: it only has to contract, the residual is exact).
+            let (_, _, creep) = self.tire_force_and_creep_scale(i, response);
             let tire = self.model.tires[i];
-            let len = self.map.len;
+            // A partitioned Jacobian keeps no tire entry on the beam's coordinates: the
+            // bogie's columns only.
+            let len = if out.drops_block_coupling() {
+                BODY_DOF
+            } else {
+                self.map.len
+            };
             let m = &self.map;
             let g = m.geometry;
             // Directions for the body columns (frame) and the beam columns (section axes).
@@ -1473,11 +1571,12 @@ impl TangentSystem for TrainOnRoute {
                     let mut x =
                         (ck * tire.law.radial_stiffness + cc * tire.law.radial_damping) * rn * rn_c
                             - ck * tire.law.radial_damping * vel * rn * cn_c;
-                    x += -ck * tire.law.cornering_stiffness * rs * hs_c
+                    let mut creep_part = -ck * tire.law.cornering_stiffness * rs * hs_c
                         + cc * tire.law.cornering_stiffness / vel * rs * rs_c;
-                    x += ck * tire.law.aligning_stiffness * ar * hs_c
+                    creep_part += ck * tire.law.aligning_stiffness * ar * hs_c
                         - cc * tire.law.aligning_stiffness / vel * ar * rs_c;
-                    x += cc * tire.law.longitudinal_stiffness / vel * rx * rx_c;
+                    creep_part += cc * tire.law.longitudinal_stiffness / vel * rx * rx_c;
+                    x += creep * creep_part;
                     self.dense[r * len + c] = x;
                 }
             }

@@ -1,0 +1,396 @@
+//! Exact advance of a system's linear blocks over one step of the explicit method.
+//!
+//! A block `M q'' + C q' + K q = g(t)` with modal damping splits, in its mass-normalised
+//! undamped eigenvectors `Phi` (`q = Phi eta`, `Phi' M Phi = I`), into oscillators
+//! `eta_j'' + 2 xi_j w_j eta_j' + w_j^2 eta_j = p_j(t)`, `p = Phi' g`. Over a step of length
+//! `h` the modal force is taken linear, extrapolated from the last two evaluations as Zhai's
+//! method extrapolates the acceleration, `p(t_n + tau) = p_n + (p_n - p_{n-1}) tau / h`
+//! (constant on the first step, as Zhai's self-start), and each oscillator is advanced
+//! *exactly* under it. The step is then never limited by the block's own frequencies, however
+//! high; what remains explicit is the coupling force `g`, evaluated once per step from the
+//! predicted state like every other force. Derivation and accuracy: `docs/integrators.md`.
+//!
+//! The coefficients come from the exponential of the balanced 4 x 4 system
+//! `z = (w eta, eta', P / w, (p_n - p_{n-1}) / w)`, `P(tau)` the force:
+//!
+//! ```text
+//! d z / d(tau / h) = [[0, W, 0, 0], [-W, -2 xi W, W, 0], [0, 0, 0, 1], [0, 0, 0, 0]] z,  W = w h
+//! ```
+//!
+//! whose entries are all of order `W`, so the exponential (scaling and squaring) is accurate
+//! at every `W` from 1e-6 to 1e3.
+//!
+//! The modal state `(eta, eta')` and the modal force are kept between steps; after each force
+//! evaluation only the force is transformed (`p = Phi' g` from a system's coupling force,
+//! [`crate::SecondOrderSystem::coupling_rates`], or `p = Phi' M a + w^2 eta + 2 xi w eta'`
+//! from its acceleration), and the blocks are stored by dimension so the small products
+//! unroll.
+
+// The small products index several arrays at once, as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{DMatrix, Matrix4, SymmetricEigen};
+
+use crate::error::IntegrateError;
+use crate::system::LinearBlock;
+
+/// Largest block dimension supported (the beam blocks have 1 to 3 coordinates).
+pub const MAX_BLOCK_DIM: usize = 3;
+/// One damped oscillator of a block: its stiffness and damping rates and the exact one-step
+/// coefficients, `eta_{n+1} = e[0] eta + e[1] eta' + e[2] p + e[3] dp` and
+/// `eta'_{n+1} = e[4] eta + e[5] eta' + e[6] p + e[7] dp`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Oscillator {
+    omega2: f64,
+    two_xi_omega: f64,
+    e: [f64; 8],
+}
+
+/// The propagator of one block of dimension `D`, with its modal state.
+#[derive(Debug, Clone)]
+struct Propagator<const D: usize> {
+    offset: usize,
+    /// `Phi[coordinate][mode]` and `(Phi' M)[mode][coordinate]`.
+    phi: [[f64; D]; D],
+    to_modal: [[f64; D]; D],
+    modes: [Oscillator; D],
+    /// Modal state and modal force at the current step, and the force of the step before.
+    eta: [f64; D],
+    eta_v: [f64; D],
+    p: [f64; D],
+    p_prev: [f64; D],
+}
+
+impl<const D: usize> Propagator<D> {
+    #[inline(always)]
+    fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
+        for j in 0..D {
+            let (m, x, y, p) = (&self.modes[j], self.eta[j], self.eta_v[j], self.p[j]);
+            let dp = if extrapolate { p - self.p_prev[j] } else { 0.0 };
+            self.p_prev[j] = p;
+            let e = &m.e;
+            self.eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
+            self.eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+        }
+        let (q, v) = (
+            &mut q[self.offset..self.offset + D],
+            &mut v[self.offset..self.offset + D],
+        );
+        for k in 0..D {
+            let (mut x, mut y) = (0.0, 0.0);
+            for j in 0..D {
+                x += self.phi[k][j] * self.eta[j];
+                y += self.phi[k][j] * self.eta_v[j];
+            }
+            q[k] = x;
+            v[k] = y;
+        }
+    }
+
+    /// `p = Phi' g` from the coupling force `g` in `a`'s rows, which are then overwritten
+    /// with the acceleration `Phi (p - w^2 eta - 2 xi w eta')`.
+    #[inline(always)]
+    fn take_coupling(&mut self, a: &mut [f64]) {
+        let a = &mut a[self.offset..self.offset + D];
+        let mut modal = [0.0; D];
+        for j in 0..D {
+            let mut p = 0.0;
+            for k in 0..D {
+                p += self.phi[k][j] * a[k];
+            }
+            self.p[j] = p;
+            let m = &self.modes[j];
+            modal[j] = p - m.omega2 * self.eta[j] - m.two_xi_omega * self.eta_v[j];
+        }
+        for k in 0..D {
+            a[k] = (0..D).map(|j| self.phi[k][j] * modal[j]).sum();
+        }
+    }
+
+    /// `p = Phi' M a + w^2 eta + 2 xi w eta' (= Phi' g)` from the acceleration in `a`.
+    #[inline(always)]
+    fn take_acceleration(&mut self, a: &[f64]) {
+        let a = &a[self.offset..self.offset + D];
+        for j in 0..D {
+            let z: f64 = (0..D).map(|k| self.to_modal[j][k] * a[k]).sum();
+            let m = &self.modes[j];
+            self.p[j] = z + m.omega2 * self.eta[j] + m.two_xi_omega * self.eta_v[j];
+        }
+    }
+}
+
+/// The exact propagators of every linear block of a system at one step length, by dimension.
+#[derive(Debug, Clone)]
+pub struct ExactBlocks {
+    one: Vec<Propagator<1>>,
+    two: Vec<Propagator<2>>,
+    three: Vec<Propagator<3>>,
+}
+
+/// Exact one-step coefficients of `eta'' + 2 xi w eta' + w^2 eta = p_n + dp tau / h`.
+fn oscillator(omega: f64, xi: f64, h: f64) -> Oscillator {
+    let big = omega * h;
+    let a = Matrix4::new(
+        0.0,
+        big,
+        0.0,
+        0.0,
+        -big,
+        -2.0 * xi * big,
+        big,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    );
+    let x = a.exp();
+    // Back from z = (w eta, eta', p / w, dp / w).
+    let (w, w2) = (omega, omega * omega);
+    Oscillator {
+        omega2: w2,
+        two_xi_omega: 2.0 * xi * w,
+        e: [
+            x[(0, 0)],
+            x[(0, 1)] / w,
+            x[(0, 2)] / w2,
+            x[(0, 3)] / w2,
+            x[(1, 0)] * w,
+            x[(1, 1)],
+            x[(1, 2)] / w,
+            x[(1, 3)] / w,
+        ],
+    }
+}
+
+impl ExactBlocks {
+    /// Propagators of `blocks` for step `h`, starting from the whole system's state `(q, v)`
+    /// and its acceleration `a` there. Refuses a block that is not symmetric positive
+    /// definite, whose damping is not modal, or that overlaps another or the system's
+    /// coordinates.
+    pub fn new(
+        blocks: &[LinearBlock],
+        h: f64,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Result<Self, IntegrateError> {
+        let n_dof = q.len();
+        let mut out = Self {
+            one: Vec::new(),
+            two: Vec::new(),
+            three: Vec::new(),
+        };
+        let mut end = 0;
+        for (i, b) in blocks.iter().enumerate() {
+            let field = || format!("linear block {i} (coordinates {}..)", b.offset);
+            let d = b.dim;
+            if d == 0
+                || d > MAX_BLOCK_DIM
+                || b.offset < end
+                || b.offset + d > n_dof
+                || [&b.mass, &b.damping, &b.stiffness]
+                    .iter()
+                    .any(|m| m.len() != d * d || m.iter().any(|x| !x.is_finite()))
+            {
+                return Err(IntegrateError::invalid(
+                    &field(),
+                    &format!(
+                        "of dimension 1 to {MAX_BLOCK_DIM}, finite, disjoint, in order and \
+                         within the {n_dof} coordinates"
+                    ),
+                    format!("dimension {d}"),
+                ));
+            }
+            end = b.offset + d;
+            match d {
+                1 => out.one.push(propagator(b, h, q, v, a, &field)?),
+                2 => out.two.push(propagator(b, h, q, v, a, &field)?),
+                _ => out.three.push(propagator(b, h, q, v, a, &field)?),
+            }
+        }
+        Ok(out)
+    }
+
+    /// `(start, end)` of every block's coordinates, ascending.
+    pub fn ranges(&self) -> Vec<(usize, usize)> {
+        let mut r: Vec<(usize, usize)> = self
+            .one
+            .iter()
+            .map(|b| (b.offset, b.offset + 1))
+            .chain(self.two.iter().map(|b| (b.offset, b.offset + 2)))
+            .chain(self.three.iter().map(|b| (b.offset, b.offset + 3)))
+            .collect();
+        r.sort_unstable();
+        r
+    }
+
+    /// Advance every block's `q`, `v` by one step under the modal force of the last force
+    /// evaluation, linearly extrapolated from the one before (`extrapolate = false`: held
+    /// constant, the first step).
+    #[inline]
+    pub fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
+        self.one.iter_mut().for_each(|b| b.step(q, v, extrapolate));
+        self.two.iter_mut().for_each(|b| b.step(q, v, extrapolate));
+        self.three
+            .iter_mut()
+            .for_each(|b| b.step(q, v, extrapolate));
+    }
+
+    /// After a force evaluation by [`crate::SecondOrderSystem::coupling_rates`]: take the
+    /// modal force from the coupling force in the blocks' rows of `a` and overwrite those rows
+    /// with the blocks' acceleration.
+    #[inline]
+    pub fn take_coupling(&mut self, a: &mut [f64]) {
+        self.one.iter_mut().for_each(|b| b.take_coupling(a));
+        self.two.iter_mut().for_each(|b| b.take_coupling(a));
+        self.three.iter_mut().for_each(|b| b.take_coupling(a));
+    }
+
+    /// After a force evaluation by `force` and `solve_mass`: take the modal force from the
+    /// acceleration `a`.
+    #[inline]
+    pub fn take_acceleration(&mut self, a: &[f64]) {
+        self.one.iter_mut().for_each(|b| b.take_acceleration(a));
+        self.two.iter_mut().for_each(|b| b.take_acceleration(a));
+        self.three.iter_mut().for_each(|b| b.take_acceleration(a));
+    }
+}
+
+/// The propagator of block `b` (dimension `D`) at step `h`, its modal state from the system's
+/// `q`, `v` and its modal force from the acceleration `a`.
+fn propagator<const D: usize>(
+    b: &LinearBlock,
+    h: f64,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    field: &dyn Fn() -> String,
+) -> Result<Propagator<D>, IntegrateError> {
+    let m = DMatrix::from_row_slice(D, D, &b.mass);
+    let k = DMatrix::from_row_slice(D, D, &b.stiffness);
+    let c = DMatrix::from_row_slice(D, D, &b.damping);
+    let not_spd = || {
+        IntegrateError::invalid(
+            &field(),
+            "with a symmetric positive definite mass and stiffness",
+            "a matrix that is not",
+        )
+    };
+    let l = m.clone().cholesky().ok_or_else(not_spd)?.l();
+    let l_inv = l.try_inverse().ok_or_else(not_spd)?;
+    let sym = &l_inv * &k * l_inv.transpose();
+    let eig = SymmetricEigen::new((&sym + sym.transpose()) * 0.5);
+    // Mass-normalised eigenvectors Phi = L^-T V.
+    let phi = l_inv.transpose() * &eig.eigenvectors;
+    let damping = phi.transpose() * &c * &phi;
+    let scale = damping.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+    let to_modal = phi.transpose() * &m;
+    let mut prop = Propagator::<D> {
+        offset: b.offset,
+        phi: [[0.0; D]; D],
+        to_modal: [[0.0; D]; D],
+        modes: [Oscillator::default(); D],
+        eta: [0.0; D],
+        eta_v: [0.0; D],
+        p: [0.0; D],
+        p_prev: [0.0; D],
+    };
+    for j in 0..D {
+        let w2 = eig.eigenvalues[j];
+        if !(w2 > 0.0) {
+            return Err(not_spd());
+        }
+        for r in 0..D {
+            // Off-diagonal modal damping, relative to the largest entry: rounding of a modal C
+            // built from the same eigenvectors stays near 1e-14.
+            if r != j && damping[(r, j)].abs() > 1e-9 * scale {
+                return Err(IntegrateError::invalid(
+                    &field(),
+                    "with modal damping (diagonal in the undamped eigenvectors) to be advanced \
+                     exactly",
+                    format!("an off-diagonal modal damping of {:.3e}", damping[(r, j)]),
+                ));
+            }
+            prop.phi[r][j] = phi[(r, j)];
+            prop.to_modal[j][r] = to_modal[(j, r)];
+        }
+        let omega = w2.sqrt();
+        prop.modes[j] = oscillator(omega, damping[(j, j)] / (2.0 * omega), h);
+        for r in 0..D {
+            prop.eta[j] += to_modal[(j, r)] * q[b.offset + r];
+            prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
+        }
+    }
+    prop.take_acceleration(a);
+    Ok(prop)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Closed form of `x'' + 2 xi w x' + w^2 x = p0 + s t` from rest-free initial conditions
+    /// `(x0, v0)`, for xi < 1.
+    fn exact(w: f64, xi: f64, x0: f64, v0: f64, p0: f64, s: f64, t: f64) -> (f64, f64) {
+        let wd = w * (1.0 - xi * xi).sqrt();
+        // Particular solution (p0 + s t) / w^2 - 2 xi s / w^3.
+        let xp = |t: f64| (p0 + s * t) / (w * w) - 2.0 * xi * s / (w * w * w);
+        let vp = s / (w * w);
+        let (y0, dy0) = (x0 - xp(0.0), v0 - vp);
+        let e = (-xi * w * t).exp();
+        let (sn, cs) = (wd * t).sin_cos();
+        let y = e * (y0 * cs + (dy0 + xi * w * y0) / wd * sn);
+        let dy = e * (dy0 * cs - (xi * w * dy0 + w * w * y0) / wd * sn);
+        (y + xp(t), dy + vp)
+    }
+
+    #[test]
+    fn one_step_is_exact_for_a_linear_force_at_any_frequency() {
+        // Reference: the closed-form solution above, which shares nothing with the matrix
+        // exponential. Tolerance 1e-11 relative to the response's scale: the exponential's
+        // rounding grows like eps * W, W <= 1e3 here.
+        for &(w, xi, h) in &[
+            (20.0, 0.02, 1e-3),
+            (2e3, 0.02, 1e-3),
+            (1e4, 0.05, 1e-3),
+            (1e5, 0.02, 1e-2),
+            (3.0, 0.5, 1e-6),
+        ] {
+            let o = oscillator(w, xi, h);
+            let (x0, v0, p0, dp) = (1e-3, -0.2, 5.0, 0.7);
+            let x = o.e[0] * x0 + o.e[1] * v0 + o.e[2] * p0 + o.e[3] * dp;
+            let v = o.e[4] * x0 + o.e[5] * v0 + o.e[6] * p0 + o.e[7] * dp;
+            let (xr, vr) = exact(w, xi, x0, v0, p0, dp / h, h);
+            let scale_x = x0.abs() + v0.abs() / w + (p0.abs() + dp.abs()) / (w * w);
+            let scale_v = x0.abs() * w + v0.abs() + (p0.abs() + dp.abs()) / w;
+            assert!(
+                (x - xr).abs() <= 1e-11 * scale_x,
+                "w={w} h={h}: x {x} vs {xr}"
+            );
+            assert!(
+                (v - vr).abs() <= 1e-11 * scale_v,
+                "w={w} h={h}: v {v} vs {vr}"
+            );
+        }
+    }
+
+    #[test]
+    fn refuses_non_modal_damping() {
+        let b = LinearBlock {
+            offset: 0,
+            dim: 2,
+            mass: vec![1.0, 0.0, 0.0, 1.0],
+            damping: vec![1.0, 0.5, 0.5, 1.0],
+            stiffness: vec![1.0, 0.0, 0.0, 4.0],
+        };
+        let e = ExactBlocks::new(&[b], 1e-3, &[0.0; 2], &[0.0; 2], &[0.0; 2])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("modal damping"), "{e}");
+    }
+}
