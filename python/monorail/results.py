@@ -600,6 +600,7 @@ class Result:
         car stations are stored in single precision, a relative rounding of 6e-8 (0.03 mm
         on a 500 m station), far below the model's accuracy; time, the front station and
         the per-tire and per-car constants stay float64. Needs ``h5netcdf`` (or ``netCDF4``).
+        The file is written atomically: ``path`` never holds a partial file.
         """
         ds = self.to_xarray()
         n = ds.sizes["time"]
@@ -616,7 +617,12 @@ class Result:
             if float32:
                 enc["dtype"] = "float32"
             encoding[str(name)] = enc
-        ds.to_netcdf(path, engine=_netcdf_engine(), encoding=encoding)
+        # Atomically: to a temporary file in the same directory, renamed into place when
+        # complete, so ``path`` never holds a partial file.
+        from monorail._files import atomic_write
+
+        engine = _netcdf_engine()
+        atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine=engine, encoding=encoding))
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"

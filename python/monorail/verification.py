@@ -280,7 +280,7 @@ def vehicle_report() -> list[CheckRow]:
         route={"n_spans": 1, "approach": 20.0},
         alignment={"kind": "straight"},
         irregularity={"enabled": False},
-        solver={"t_end": 1e-3},
+        solver={"t_end": 0.1},  # the shortest record the scenario allows
     )
     g = s["solver"]["gravity"]
     r = simulate(s)

@@ -302,7 +302,7 @@ fn propagator<const D: usize>(
     };
     for j in 0..D {
         let w2 = eig.eigenvalues[j];
-        if !(w2 > 0.0) {
+        if w2.is_nan() || w2 <= 0.0 {
             return Err(not_spd());
         }
         for r in 0..D {

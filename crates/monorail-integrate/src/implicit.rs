@@ -147,9 +147,8 @@ impl Implicit {
             .then(|| {
                 let mut p = vec![0u32; n];
                 for (k, b) in blocks.iter().enumerate() {
-                    for i in b.offset..(b.offset + b.dim).min(n) {
-                        p[i] = k as u32 + 1;
-                    }
+                    let end = (b.offset + b.dim).min(n);
+                    p[b.offset..end].fill(k as u32 + 1);
                 }
                 p
             });

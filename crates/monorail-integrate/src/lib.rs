@@ -52,7 +52,7 @@ impl Method {
 
 /// A running integrator of either kind.
 pub enum Integrator {
-    Explicit(Zhai),
+    Explicit(Box<Zhai>),
     Implicit(Box<Implicit>),
 }
 
@@ -70,7 +70,7 @@ impl Integrator {
         Ok(match method {
             Method::Zhai(p) => {
                 let p = ZhaiParams::new(p.psi, p.phi)?.with_blocks(p.blocks);
-                Self::Explicit(Zhai::new(system, p, dt, t0, q0, v0, true)?)
+                Self::Explicit(Box::new(Zhai::new(system, p, dt, t0, q0, v0, true)?))
             }
             Method::Newmark { beta, gamma } => Self::Implicit(Box::new(Implicit::new(
                 system,

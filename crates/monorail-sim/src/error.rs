@@ -16,6 +16,9 @@ pub enum SimError {
     /// The caller stopped the run (e.g. Ctrl-C) at simulated time `t`.
     #[error("run cancelled at t = {t:.3} s")]
     Cancelled { t: f64 },
+    /// An input that does not fit the scenario schema (unknown key, wrong type).
+    #[error("{field}: {reason}")]
+    Schema { field: String, reason: String },
     /// A simulation input outside its range.
     #[error("{field}: must be {allowed}, got {got}")]
     InvalidParameter {
@@ -40,11 +43,34 @@ impl SimError {
         }
     }
 
+    /// An integrator's error in the scenario's terms: the step of the stability limit is
+    /// `solver.dt`.
+    pub(crate) fn in_scenario(e: IntegrateError) -> Self {
+        match e {
+            IntegrateError::StepAboveStabilityLimit {
+                dt,
+                limit,
+                omega,
+                damping_ratio,
+                source_name,
+            } => Self::invalid(
+                "solver.dt",
+                &format!(
+                    "<= {limit:.6e} s, the explicit (Zhai) stability limit set by {source_name} \
+                     (omega = {omega:.6e} rad/s, damping ratio {damping_ratio}); reduce \
+                     solver.dt or set solver.integrator = \"newmark\" or \"generalized_alpha\""
+                ),
+                format!("{dt:.6e} s"),
+            ),
+            other => other.into(),
+        }
+    }
+
     pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
         Self::InvalidParameter {
             field: field.to_owned(),
             allowed: allowed.to_owned(),
-            got: got.to_string(),
+            got: monorail_track::echo(&got.to_string()),
         }
     }
 
@@ -55,6 +81,7 @@ impl SimError {
             self,
             Self::Beam(BeamError::InvalidParameter { .. })
                 | Self::InvalidParameter { .. }
+                | Self::Schema { .. }
                 | Self::Vehicle(_)
                 | Self::Integrate(
                     IntegrateError::InvalidParameter { .. }

@@ -119,13 +119,14 @@ pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
     simulate_with_progress(scenario, &mut |_| true)
 }
 
-/// [`simulate`], calling `progress(fraction done)` about a hundred times over the run; the
-/// run stops with [`SimError::Cancelled`] when it returns `false`.
+/// [`simulate`], calling `progress(fraction done)` about a hundred times over the run and at
+/// least every 0.1 s of work (also while the irregularities are synthesized, with fraction
+/// 0); the run stops with [`SimError::Cancelled`] when it returns `false`.
 pub fn simulate_with_progress(
     scenario: &Scenario,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
-    let b = scenario.build()?;
+    let b = scenario.build_cancellable(&mut || !progress(0.0))?;
     let b_gravity = b.gravity;
     let eq = b
         .train
@@ -143,13 +144,27 @@ pub fn simulate_with_progress(
         }
         _ => (b.dt, b.record_every),
     };
-    let n_steps = (b.t_end / dt).ceil() as usize;
-    let n_samples = n_steps / record_every + 1;
+    // Sizes in checked arithmetic: a step count that does not fit, or a product that would
+    // wrap, is refused naming the field (validation bounds both well before).
+    let steps = (b.t_end / dt).ceil();
+    if !(steps.is_finite() && (0.0..=crate::scenario::MAX_STEPS).contains(&steps)) {
+        return Err(SimError::invalid(
+            "solver.dt",
+            "large enough for at most 5e7 steps over solver.t_end",
+            dt,
+        ));
+    }
+    let n_steps = steps as usize;
+    let n_samples = n_steps / record_every.max(1) + 1;
     let (channels, units, sources) = channel_list(&system, &scenario.output);
     let needs_suspension = sources
         .iter()
         .any(|s| matches!(s, Source::Suspension { .. }));
-    if channels.len().saturating_mul(n_samples) > 400_000_000 {
+    if channels
+        .len()
+        .checked_mul(n_samples)
+        .is_none_or(|n| n > 400_000_000)
+    {
         return Err(SimError::invalid(
             "solver.output_rate",
             "low enough for at most 4e8 recorded values",
@@ -157,7 +172,8 @@ pub fn simulate_with_progress(
         ));
     }
     let (q0, v0) = system.initial_state();
-    let mut integ = Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0)?;
+    let mut integ =
+        Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
     let train = system.train();
     let static_tire_forces = system
         .static_tire_forces()
@@ -223,8 +239,13 @@ pub fn simulate_with_progress(
     let mut span_static = vec![0.0; probes.len()];
     let mut sample = 0;
     let report_every = (n_steps / 100).max(1);
+    let mut last_report = std::time::Instant::now();
+    let report_interval = std::time::Duration::from_millis(100);
     for step in 0..=n_steps {
-        if step % report_every == 0 && !progress(step as f64 / n_steps.max(1) as f64) {
+        if (step % report_every == 0 || last_report.elapsed() >= report_interval) && {
+            last_report = std::time::Instant::now();
+            !progress(step as f64 / n_steps.max(1) as f64)
+        } {
             return Err(SimError::Cancelled {
                 t: step as f64 * dt,
             });
