@@ -122,6 +122,30 @@ struct Block {
     stiffness: [f64; 9],
 }
 
+impl Block {
+    /// `f = -K q - C q_dot` on this block's coordinates, `D` its dimension.
+    #[inline(always)]
+    fn internal_force<const D: usize>(&self, q: &[f64], q_dot: &[f64], f: &mut [f64]) {
+        let o = self.offset;
+        let (q, v) = (&q[o..o + D], &q_dot[o..o + D]);
+        for (i, fi) in f[o..o + D].iter_mut().enumerate() {
+            let (k, c) = (
+                &self.stiffness[i * D..i * D + D],
+                &self.damping[i * D..i * D + D],
+            );
+            *fi = -(0..D).map(|j| k[j] * q[j] + c[j] * v[j]).sum::<f64>();
+        }
+    }
+
+    /// `x <- A x` on this block's coordinates for one of its `D x D` matrices `a`.
+    #[inline(always)]
+    fn times<const D: usize>(&self, a: &[f64; 9], x: &mut [f64]) {
+        let x = &mut x[self.offset..self.offset + D];
+        let y: [f64; D] = std::array::from_fn(|i| (0..D).map(|j| a[i * D + j] * x[j]).sum());
+        x.copy_from_slice(&y);
+    }
+}
+
 /// Point load on a span at one station, in the span's axes (SI).
 ///
 /// Moments are work-conjugate to the section rotations in slope sense: `moment_vertical` works
@@ -631,14 +655,10 @@ impl Span {
     #[inline]
     pub fn internal_force(&self, q: &[f64], q_dot: &[f64], f: &mut [f64]) {
         for b in &self.blocks {
-            let d = b.dim;
-            for i in 0..d {
-                let mut acc = 0.0;
-                for j in 0..d {
-                    acc -= b.stiffness[i * d + j] * q[b.offset + j]
-                        + b.damping[i * d + j] * q_dot[b.offset + j];
-                }
-                f[b.offset + i] = acc;
+            match b.dim {
+                1 => b.internal_force::<1>(q, q_dot, f),
+                2 => b.internal_force::<2>(q, q_dot, f),
+                _ => b.internal_force::<3>(q, q_dot, f),
             }
         }
     }
@@ -647,23 +667,23 @@ impl Span {
     #[inline]
     pub fn solve_mass(&self, rhs: &mut [f64]) {
         for b in &self.blocks {
-            let d = b.dim;
-            let mut tmp = [0.0; 3];
-            for (i, t) in tmp.iter_mut().enumerate().take(d) {
-                for j in 0..d {
-                    *t += b.mass_inverse[i * d + j] * rhs[b.offset + j];
-                }
+            match b.dim {
+                1 => b.times::<1>(&b.mass_inverse, rhs),
+                2 => b.times::<2>(&b.mass_inverse, rhs),
+                _ => b.times::<3>(&b.mass_inverse, rhs),
             }
-            rhs[b.offset..b.offset + d].copy_from_slice(&tmp[..d]);
         }
     }
 
     /// `out = M x` for this span's coordinates.
+    #[inline]
     pub fn mass_times(&self, x: &[f64], out: &mut [f64]) {
+        out[..self.n_dof].copy_from_slice(&x[..self.n_dof]);
         for b in &self.blocks {
-            let d = b.dim;
-            for i in 0..d {
-                out[b.offset + i] = (0..d).map(|j| b.mass[i * d + j] * x[b.offset + j]).sum();
+            match b.dim {
+                1 => b.times::<1>(&b.mass, out),
+                2 => b.times::<2>(&b.mass, out),
+                _ => b.times::<3>(&b.mass, out),
             }
         }
     }

@@ -46,6 +46,15 @@ struct Oscillator {
     e: [f64; 8],
 }
 
+/// `x`, or 0 when it is below 1e-200 in magnitude. A mode left to decay (a span the train
+/// has passed, a shear mode at 1 kHz with 2 % damping) reaches the subnormal range within
+/// seconds, where every operation on it costs a hundred times more; 1e-200 (of metres or
+/// m/s) is nothing a result can show.
+#[inline(always)]
+pub(crate) fn flush(x: f64) -> f64 {
+    if x.abs() < 1e-200 { 0.0 } else { x }
+}
+
 /// The propagator of one block of dimension `D`, with its modal state.
 #[derive(Debug, Clone)]
 struct Propagator<const D: usize> {
@@ -69,8 +78,8 @@ impl<const D: usize> Propagator<D> {
             let dp = if extrapolate { p - self.p_prev[j] } else { 0.0 };
             self.p_prev[j] = p;
             let e = &m.e;
-            self.eta[j] = e[0] * x + e[1] * y + e[2] * p + e[3] * dp;
-            self.eta_v[j] = e[4] * x + e[5] * y + e[6] * p + e[7] * dp;
+            self.eta[j] = flush(e[0] * x + e[1] * y + e[2] * p + e[3] * dp);
+            self.eta_v[j] = flush(e[4] * x + e[5] * y + e[6] * p + e[7] * dp);
         }
         let (q, v) = (
             &mut q[self.offset..self.offset + D],

@@ -15,6 +15,7 @@
 //! and one correction gives the effective-stiffness solution exactly.
 
 use crate::error::IntegrateError;
+use crate::exact_blocks::flush;
 use crate::sparse::SparseLu;
 use crate::state::{State, check_finite};
 use crate::system::TangentSystem;
@@ -278,6 +279,10 @@ impl Implicit {
         s.v.copy_from_slice(&self.v_new);
         std::mem::swap(&mut self.a_prev, &mut s.a);
         s.a.copy_from_slice(&self.a_new);
+        // Decayed modes would otherwise sink into the subnormal range (exact_blocks::flush).
+        for x in s.q.iter_mut().chain(s.v.iter_mut()).chain(s.a.iter_mut()) {
+            *x = flush(*x);
+        }
         s.step += 1;
         s.t = t_new;
         check_finite(system, s)
