@@ -2,8 +2,9 @@
 a ladder of steps, every index compared with a reference run at a small step.
 
 For each integrator and step it prints the largest relative difference over the cars of each
-index group against the reference (Zhai at the smallest step given), the beam's mid-span
-acceleration peak (largest over the spans) and the wall time. It is the study behind the
+index group against the reference (Zhai at the smallest step given), the same over the spans
+for the beam's mid-span acceleration peak (in the deck band the beam index uses, and
+unfiltered) and the wall time. It is the study behind the
 default steps of ``solver.dt`` (``docs/performance.md``, "Step size").
 
 Run: ``python benches/convergence.py [--t-end T] [--dts 1e-4 5e-4 1e-3 ...]
@@ -48,11 +49,12 @@ def run(args: tuple[str, float, float | None]) -> dict[str, object]:
     t0 = time.perf_counter()
     r = monorail.simulate(s)
     wall = time.perf_counter() - t0
-    cars = r.indices()["cars"]
-    midspan = [
-        float(np.max(np.abs(r.channel(f"span{k + 1}.midspan.acceleration"))))
-        for k in range(len(r.spans))
-    ]
+    ind = r.indices()
+    cars = ind["cars"]
+    spans = ind["beam"]["spans"].values()
+    # The mid-span acceleration peak in the deck band (the beam index) and unfiltered.
+    midspan = [float(v["acceleration_max"]) for v in spans]
+    midspan_raw = [float(v["acceleration_max_unfiltered"]) for v in spans]
     return {
         "integrator": integrator,
         "dt": dt,
@@ -62,6 +64,7 @@ def run(args: tuple[str, float, float | None]) -> dict[str, object]:
             for c, ix in cars.items()
         },
         "midspan": midspan,
+        "midspan_raw": midspan_raw,
     }
 
 
@@ -90,15 +93,17 @@ def main() -> None:
         results = list(pool.map(run, jobs))
     ref, rest = results[0], results[1:]
     head = f"{'integrator':<10} {'dt (s)':>8} {'wall (s)':>8}"
-    head += "".join(f" {g:>17}" for g in GROUPS) + f" {'midspan acc. max':>17}"
+    head += "".join(f" {g:>17}" for g in GROUPS)
+    head += f" {'midspan acc. (band)':>19} {'midspan acc. (raw)':>18}"
     print(f"reference: zhai at dt = {a.reference_dt:g} s, {ref['wall']:.1f} s wall")
     print("largest relative difference over the cars (spans for the mid-span acceleration)")
     print(head)
     for r in rest:
         line = f"{r['integrator']:<10} {r['dt']:>8g} {r['wall']:>8.2f}"
         line += "".join(f" {worst(r, ref, k):>17.2e}" for k in GROUPS.values())
-        m, mr = np.array(r["midspan"]), np.array(ref["midspan"])
-        line += f" {np.max(np.abs(m / mr - 1.0)):>17.2e}"
+        for key, width in (("midspan", 19), ("midspan_raw", 18)):
+            m, mr = np.array(r[key]), np.array(ref[key])
+            line += f" {np.max(np.abs(m / mr - 1.0)):>{width}.2e}"
         print(line)
     if a.json:
         with open(a.json, "w") as f:

@@ -160,6 +160,9 @@ class Result:
         self._sample_rate: float | None = raw.get("sample_rate")
         #: The integration step of the run (s): ``solver.dt``, or the automatic step.
         self.step: float = float(raw.get("step", scenario.step if scenario else 0.0))
+        #: Per span, the upper frequency (Hz) of the band a deck's acceleration is judged in:
+        #: max(30 Hz, 1.5 f1, f3) of its vertical bending (EN 1990 Annex A2).
+        self.deck_band: list[float] = [float(f) for f in raw.get("deck_band", [])]
         self.scenario = scenario
         self.created: str = datetime.now(UTC).isoformat(timespec="seconds")
         self._index = {name: i for i, name in enumerate(self.channels)}
@@ -340,9 +343,17 @@ class Result:
             w = np.asarray(self.channel(f"span{s}.midspan.deflection"))
             acc = np.asarray(self.channel(f"span{s}.midspan.acceleration"))
             ws = np.asarray(self.channel(f"span{s}.midspan.static_deflection"))
+            deck = self.deck_band[s - 1] if self.deck_band else None
             beam["spans"][s] = {
                 "deflection_max": float(np.max(w)),
-                "acceleration_max": float(np.max(np.abs(acc))),
+                # In the deck band (low-passed at max(30 Hz, 1.5 f1, f3)); unfiltered beside.
+                "acceleration_max": (
+                    evaluation.acceleration_indices(acc, fs, deck)[0]
+                    if deck is not None and deck < 0.5 * fs
+                    else float(np.max(np.abs(acc)))
+                ),
+                "acceleration_max_unfiltered": float(np.max(np.abs(acc))),
+                "acceleration_band_hz": deck,
                 # None for a span the train has not reached.
                 "dynamic_amplification": evaluation.dynamic_amplification(w, ws),
                 # Every running tire has been on the span and has left it: the quasi-static

@@ -540,6 +540,7 @@ fn simulate_inner<'py>(
     d.set_item("speed", rec.speed)?;
     d.set_item("sample_rate", rec.sample_rate)?;
     d.set_item("step", rec.step)?;
+    d.set_item("deck_band", rec.deck_band.clone())?;
     Ok(d)
 }
 

@@ -1,11 +1,16 @@
 //! The coupled train: one integrator step with the six-car train over ten 22 m spans
-//! (10 modes per direction, 40 km/h, the default compound alignment with irregularities), from one fixed state per iteration so the figure does not
-//! drift as the train moves; and a full run until the train has left the last span.
+//! (10 modes per direction, 40 km/h, the default compound alignment with irregularities), from
+//! one fixed state per iteration so the figure does not drift as the train moves; the kernels
+//! of a step (force evaluation, coupling rates, exact beam-block advance); and a full run until
+//! the train has left the last span.
 
 use std::time::{Duration, Instant};
 
+use std::hint::black_box;
+
 use criterion::{Criterion, criterion_group, criterion_main};
-use monorail_integrate::{Integrator, Method};
+use monorail_integrate::exact_blocks::ExactBlocks;
+use monorail_integrate::{Integrator, Method, SecondOrderSystem};
 use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute, simulate};
 
 /// The default scenario's model with the train's front 60 m onto the route (all six cars on
@@ -57,6 +62,31 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The kernels, from the same fixed state: one force evaluation (every tire's contact and
+    // law, every suspension connection, the loads on the beam), the coupling rates the
+    // explicit step uses instead, and the exact advance of the beam's modal blocks.
+    let (mut sys, q, v) = loaded_system("zhai");
+    let n = sys.n_dof();
+    let mut f = vec![0.0; n];
+    let t = 200.0 * Scenario::default().solver.step();
+    c.bench_function("kernels/force_evaluation", |b| {
+        b.iter(|| sys.force(t, black_box(&q), black_box(&v), &mut f))
+    });
+    c.bench_function("kernels/coupling_rates", |b| {
+        b.iter(|| sys.coupling_rates(t, black_box(&q), black_box(&v), &mut f))
+    });
+    sys.force(t, &q, &v, &mut f);
+    sys.solve_mass(&mut f);
+    let blocks = sys.linear_blocks();
+    let mut exact =
+        ExactBlocks::new(&blocks, Scenario::default().solver.step(), &q, &v, &f).unwrap();
+    let (mut qb, mut vb) = (q.clone(), v.clone());
+    c.bench_function("kernels/exact_beam_blocks_step", |b| {
+        b.iter(|| {
+            exact.step(&mut qb, &mut vb, true);
+            exact.take_acceleration(black_box(&f));
+        })
+    });
     let mut group = c.benchmark_group("full_run");
     group.sample_size(10);
     group.bench_function("default_scenario/zhai", |b| {

@@ -1,6 +1,6 @@
 //! Running a scenario and recording its channels.
 
-use monorail_beam::{ModeShapes, PointEntry, Span};
+use monorail_beam::{Direction, ModeShapes, PointEntry, Span, Spectrum};
 use monorail_contact::BODY_DOF;
 use monorail_integrate::{Integrator, Method, ZhaiParams};
 use monorail_vehicle::BodyKind;
@@ -42,6 +42,10 @@ pub struct Record {
     pub sample_rate: f64,
     /// The integration step of the run (s): `solver.dt`, or the automatic step.
     pub step: f64,
+    /// Upper frequency (Hz) of the band in which a deck's acceleration is judged, per span:
+    /// the greatest of 30 Hz, 1.5 times its first vertical bending frequency and its third
+    /// (EN 1990 Annex A2, A2.4.4.2.1).
+    pub deck_band: Vec<f64>,
 }
 
 impl Record {
@@ -225,6 +229,20 @@ pub fn simulate_with_progress(
         speed: b.speed,
         sample_rate,
         step: dt,
+        deck_band: system
+            .route()
+            .spans()
+            .iter()
+            .map(|sp| {
+                let f = sp
+                    .frequencies(Direction::Vertical, Spectrum::Bending)
+                    .unwrap_or_default();
+                let third = f.get(2).copied().unwrap_or(0.0);
+                30f64
+                    .max(1.5 * f.first().copied().unwrap_or(0.0))
+                    .max(third)
+            })
+            .collect(),
     };
     // Each span's mid-span map (the span's point map on the shear-centre axis at L/2),
     // reduced to its non-zeros once: a sample costs a few dot products per span.
