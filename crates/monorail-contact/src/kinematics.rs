@@ -29,24 +29,29 @@ pub fn point_jacobian(r: [f64; 3]) -> PointJacobian {
     ]
 }
 
-/// `G q`: displacement of the point.
+/// `G q`: displacement of the point (`q` the body's five coordinates). Only the non-zeros of
+/// [`point_jacobian`]'s structure are used (a Jacobian from it, or one rotated into a rest
+/// pose by the same construction, has zeros and ones in the same places).
 #[inline]
 pub fn point_motion(g: &PointJacobian, q: &[f64]) -> [f64; 3] {
-    let mut u = [0.0; 3];
-    for (ui, row) in u.iter_mut().zip(g) {
-        *ui = row.iter().zip(q).map(|(a, b)| a * b).sum();
-    }
-    u
+    let q: &[f64; BODY_DOF] = q[..BODY_DOF].try_into().expect("five coordinates");
+    [
+        g[0][3] * q[3] + g[0][4] * q[4],
+        q[0] + g[1][2] * q[2] + g[1][4] * q[4],
+        q[1] + g[2][2] * q[2] + g[2][3] * q[3],
+    ]
 }
 
-/// `f += G' F`: generalized forces of a force `force` applied at the point.
+/// `f += G' F`: generalized forces of a force `force` applied at the point (the non-zeros of
+/// [`point_jacobian`]'s structure, as [`point_motion`]).
 #[inline]
 pub fn add_point_force(g: &PointJacobian, force: [f64; 3], f: &mut [f64]) {
-    for (row, fi) in g.iter().zip(force) {
-        for (fk, gk) in f.iter_mut().zip(row) {
-            *fk += gk * fi;
-        }
-    }
+    let [fx, fy, fz] = force;
+    f[0] += fy;
+    f[1] += fz;
+    f[2] += g[1][2] * fy + g[2][2] * fz;
+    f[3] += g[0][3] * fx + g[2][3] * fz;
+    f[4] += g[0][4] * fx + g[1][4] * fy;
 }
 
 /// A rotation `Rz(heading) Ry(pitch) Rx(roll)` as a 3x3 matrix: the axes of a beam section,
@@ -151,6 +156,26 @@ pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_motion_and_force_are_the_full_products_of_the_jacobian() {
+        // The full matrix products, written out, against the structured forms (equal to
+        // rounding: the dropped terms are exact zeros and ones).
+        let g = point_jacobian([0.8, -1.3, 2.1]);
+        let q = [0.3, -0.7, 0.11, -0.05, 0.02];
+        let full: [f64; 3] = std::array::from_fn(|d| (0..BODY_DOF).map(|k| g[d][k] * q[k]).sum());
+        let u = point_motion(&g, &q);
+        let force = [4.0, -2.5, 7.0];
+        let mut f = [0.0; BODY_DOF];
+        add_point_force(&g, force, &mut f);
+        for d in 0..3 {
+            assert!((u[d] - full[d]).abs() < 1e-15);
+        }
+        for k in 0..BODY_DOF {
+            let fk: f64 = (0..3).map(|d| g[d][k] * force[d]).sum();
+            assert!((f[k] - fk).abs() < 1e-15);
+        }
+    }
 
     #[test]
     fn small_angle_sin_cos_matches_libm() {

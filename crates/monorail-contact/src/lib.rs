@@ -13,7 +13,10 @@ pub mod kinematics;
 pub mod tire;
 
 pub use events::{ContactEvent, ContactMonitor};
-pub use kinematics::{BODY_DOF, PointJacobian, Rotation, cross, point_jacobian, sin_cos};
+pub use kinematics::{
+    BODY_DOF, PointJacobian, Rotation, add_point_force, cross, point_jacobian, point_motion,
+    sin_cos,
+};
 pub use tire::{
     TireKind, TireParams, friction_limited, longitudinal_force, radial_force,
     radial_force_unclipped, side_force_and_moment,

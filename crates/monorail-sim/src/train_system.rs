@@ -29,9 +29,9 @@ use std::sync::Arc;
 
 use monorail_beam::{ModeShapes, PointEntry, PointLoad, Route, SectionMotion};
 use monorail_contact::{
-    BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams, cross,
-    friction_limited, longitudinal_force, point_jacobian, radial_force_unclipped,
-    side_force_and_moment, sin_cos,
+    BODY_DOF, ContactMonitor, PointJacobian, Rotation as Rot, TireKind, TireParams,
+    add_point_force, cross, friction_limited, longitudinal_force, point_jacobian, point_motion,
+    radial_force_unclipped, side_force_and_moment, sin_cos,
 };
 use monorail_integrate::{
     LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
@@ -292,8 +292,7 @@ fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// `G q` for the 5 coordinates of one body starting at `q[o]`.
 #[inline]
 fn motion(g: &PointJacobian, q: &[f64], o: usize) -> [f64; 3] {
-    let x: &[f64; BODY_DOF] = q[o..o + BODY_DOF].try_into().expect("five coordinates");
-    g.map(|row| row[0] * x[0] + row[1] * x[1] + row[2] * x[2] + row[3] * x[3] + row[4] * x[4])
+    point_motion(g, &q[o..o + BODY_DOF])
 }
 
 impl TrainModel {
@@ -1292,9 +1291,10 @@ impl TrainOnRoute {
             // Bogie: G' F - G0' n0 F0 (`G` about the rest pose; the static load on level
             // track, through the level `G0`, is in equilibrium with gravity and the
             // suspension preloads) and the moment about n.
-            for k in 0..BODY_DOF {
-                let x = g.g[0][k] * fvec[0] + g.g[1][k] * fvec[1] + g.g[2][k] * fvec[2];
-                f[ob + k] += x - tire.static_load[k];
+            let fb = &mut f[ob..ob + BODY_DOF];
+            add_point_force(&g.g, fvec, fb);
+            for (x, s) in fb.iter_mut().zip(&tire.static_load) {
+                *x -= s;
             }
             f[ob + 2] += moment * g.n[0];
             f[ob + 3] += moment * g.n[1];

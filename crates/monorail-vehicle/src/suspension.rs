@@ -70,16 +70,10 @@ impl ConnectionFrame {
     }
 }
 
-/// `G q` for the 5 coordinates `q` of one body.
+/// `G q` for the 5 coordinates `q` of one body (the one point map of monorail-contact).
 #[inline]
 fn motion(g: &PointJacobian, q: &[f64]) -> [f64; 3] {
-    let mut u = [0.0; 3];
-    for d in 0..3 {
-        for k in 0..BODY_DOF {
-            u[d] += g[d][k] * q[k];
-        }
-    }
-    u
+    monorail_contact::point_motion(g, q)
 }
 
 impl Connection {
