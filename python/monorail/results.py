@@ -448,9 +448,15 @@ class Result:
             lines.append("contact lost: no tire")
         b = ind["beam"]
         if b.get("deflection_max") is not None:
+            bands = {v["acceleration_band_hz"] for v in b["spans"].values()}
+            band = (
+                f" (deck band, <= {max(bands):.0f} Hz)"
+                if None not in bands and len(bands) == 1
+                else ""
+            )
             lines.append(
                 f"beam mid-span, all {len(b['spans'])} spans: deflection max "
-                f"{1e3 * b['deflection_max']:.3f} mm, acceleration max "
+                f"{1e3 * b['deflection_max']:.3f} mm, acceleration max{band} "
                 f"{b['acceleration_max']:.3f} m/s^2"
             )
             crossed = b["dynamic_amplification_spans"]
