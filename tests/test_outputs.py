@@ -4,6 +4,7 @@ provenance, the compressed NetCDF file, the indices the table prints."""
 from __future__ import annotations
 
 import json
+import math
 import tomllib
 from datetime import UTC, datetime
 
@@ -254,3 +255,21 @@ def test_the_table_has_a_header_every_index_with_units_and_names_lost_wheels() -
     assert {e["tire"] for e in ind["events"] if e["lost"]} == set(lost)
     for tire in lost:
         assert tire.removeprefix("MCF.") in table
+
+
+def test_the_deck_band_is_the_en1990_rule_on_the_closed_form_frequencies() -> None:
+    # Euler beam, simply supported: f_n = (n pi / L)^2 sqrt(E I / (rho A)) / (2 pi), from the
+    # default beam's section by hand (a solid 0.85 m x 1.5 m C55 rectangle, 22 m spans). The
+    # band is max(30 Hz, 1.5 f1, f3) (EN 1990 Annex A2); the modal model's frequencies are the
+    # closed form to rounding, so 1e-9.
+    s = monorail.Scenario.default().replace(
+        train={"cars": 1}, route={"n_spans": 1, "theory": "euler"}, solver={"t_end": 0.2}
+    )
+    r = monorail.simulate(s)
+    b, h, e, rho, length = 0.85, 1.5, 35.5e9, 2600.0, 22.0
+    c = math.sqrt(e * b * h**3 / 12 / (rho * b * h))
+    f = [(n * math.pi / length) ** 2 * c / (2 * math.pi) for n in (1, 3)]
+    expected = max(30.0, 1.5 * f[0], f[1])
+    assert abs(r.deck_band[0] / expected - 1) < 1e-9, (r.deck_band, expected)
+    band = r.indices()["beam"]["spans"][1]["acceleration_band_hz"]
+    assert band == r.deck_band[0]

@@ -1186,13 +1186,9 @@ impl Scenario {
 
     /// What the fields build: presets, vehicle, alignment and irregularity specs.
     fn validate_model(&self) -> Result<(), SimError> {
+        // The scalar ranges (speed, spans, modes, approach, exit) were checked by
+        // `validate_ranges`, which runs first.
         let t = &self.train;
-        check(
-            t.speed_kmh.is_finite() && t.speed_kmh > 0.0 && t.speed_kmh <= 200.0,
-            "train.speed_kmh",
-            "> 0 and <= 200",
-            t.speed_kmh,
-        )?;
         t.load_case.parse::<LoadCase>().map_err(|_| {
             SimError::invalid(
                 "train.load_case",
@@ -1213,18 +1209,6 @@ impl Scenario {
         self.cars()?; // every vehicle parameter, with its field path
         let r = &self.route;
         let beam = BeamPreset::embedded(&r.beam, "route.beam")?;
-        check(
-            (1..=1000).contains(&r.n_spans),
-            "route.n_spans",
-            "in [1, 1000]",
-            r.n_spans,
-        )?;
-        check(
-            (1..=Span::MAX_MODES).contains(&r.n_modes),
-            "route.n_modes",
-            &format!("in [1, {}]", Span::MAX_MODES),
-            r.n_modes,
-        )?;
         r.theory.parse::<Theory>().map_err(|_| {
             SimError::invalid(
                 "route.theory",
@@ -1245,18 +1229,6 @@ impl Scenario {
             "route.span_length",
             &format!("> {bogie} m (longer than a bogie)"),
             length,
-        )?;
-        check(
-            r.approach.is_finite() && r.approach >= 0.0,
-            "route.approach",
-            ">= 0 (m)",
-            r.approach,
-        )?;
-        check(
-            r.exit.is_finite() && r.exit >= 0.0,
-            "route.exit",
-            ">= 0 (m)",
-            r.exit,
         )?;
         self.plan_and_profile()?;
         self.surface_specs()?;

@@ -1145,7 +1145,25 @@ impl TrainOnRoute {
     /// is summed over the modes once per contact station ([`TrainOnRoute::station_motion`])
     /// and read at each tire's point of the section.
     fn contact(&mut self, i: usize, q: &[f64], v: &[f64]) -> (TireResponse, Option<(usize, f64)>) {
-        let located = self.model.route.locate(self.tire_geometry[i].1.station);
+        let located = self.locate_tire(i);
+        (self.contact_at(i, located, q, v), located)
+    }
+
+    /// The span under tire `i` and the local station, at the time of the last
+    /// `update_geometry`.
+    #[inline]
+    fn locate_tire(&self, i: usize) -> Option<(usize, f64)> {
+        self.model.route.locate(self.tire_geometry[i].1.station)
+    }
+
+    /// [`TrainOnRoute::contact`] with the span under the tire already located.
+    fn contact_at(
+        &mut self,
+        i: usize,
+        located: Option<(usize, f64)>,
+        q: &[f64],
+        v: &[f64],
+    ) -> TireResponse {
         if let Some((span, x)) = located {
             self.update_station_motion(span, x, q, v);
         }
@@ -1165,10 +1183,7 @@ impl TrainOnRoute {
             }
             cq = rot.apply(sq);
         }
-        (
-            self.tire_response(i, g, rq, rv, cq, q[ob + 3], q[ob + 4]),
-            located,
-        )
+        self.tire_response(i, g, rq, rv, cq, q[ob + 3], q[ob + 4])
     }
 
     /// The section motion (from `q` and `v`) of span `span` at local station `x`, kept in
@@ -1276,14 +1291,14 @@ impl TrainOnRoute {
         self.station_motion = None;
         let mut pending: Option<((usize, f64), PointLoad)> = None;
         for i in 0..self.model.tires.len() {
-            let key = self.model.route.locate(self.tire_geometry[i].1.station);
+            let located = self.locate_tire(i);
             if let Some((station, load)) = pending
-                && Some(station) != key
+                && Some(station) != located
             {
                 self.flush_station_load(station, &load, f);
                 pending = None;
             }
-            let (response, located) = self.contact(i, q, v);
+            let response = self.contact_at(i, located, q, v);
             let (fvec, moment) = self.tire_force_from(i, response);
             let tire = &self.model.tires[i];
             let (rot, g) = &self.tire_geometry[i];

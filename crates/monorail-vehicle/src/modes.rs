@@ -39,7 +39,7 @@ pub fn rigid_track_modes(train: &Train, gravity: f64) -> Result<Vec<VehicleMode>
     let eq = train.static_equilibrium(gravity)?;
     let (ks, cs) = train.suspension_matrices();
     let k = ks + train.rigid_track_tire_stiffness() + train.static_load_stiffness(&eq);
-    let c = cs + tire_radial_damping(train);
+    let c = cs + train.rigid_track_tire_damping();
     // M^{-1/2} K M^{-1/2}: symmetric, eigenvalues omega^2, eigenvectors in mass-scaled form.
     let a = DMatrix::from_fn(n, n, |i, j| k[(i, j)] / (m[i] * m[j]).sqrt());
     let a = (&a + a.transpose()) * 0.5;
@@ -84,23 +84,4 @@ pub fn rigid_track_modes(train: &Train, gravity: f64) -> Result<Vec<VehicleMode>
         .collect();
     modes.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
     Ok(modes)
-}
-
-/// Radial damping of every tire on rigid track, `sum c n' G' G n` over the tires (dense).
-fn tire_radial_damping(train: &Train) -> DMatrix<f64> {
-    let n = train.n_dof();
-    let mut c = DMatrix::zeros(n, n);
-    for t in train.tires() {
-        let g = monorail_contact::point_jacobian(t.offset);
-        let row: Vec<f64> = (0..BODY_DOF)
-            .map(|j| (0..3).map(|d| t.normal[d] * g[d][j]).sum())
-            .collect();
-        let o = t.body * BODY_DOF;
-        for a in 0..BODY_DOF {
-            for b in 0..BODY_DOF {
-                c[(o + a, o + b)] += t.params.radial_damping * row[a] * row[b];
-            }
-        }
-    }
-    c
 }

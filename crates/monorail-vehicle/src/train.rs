@@ -343,6 +343,17 @@ impl Train {
 
     /// Radial stiffness of every tire on rigid ground, `sum k G' n n' G` (N/m, N m/rad).
     pub fn rigid_track_tire_stiffness(&self) -> DMatrix<f64> {
+        self.rigid_track_tire_matrix(|p| p.radial_stiffness)
+    }
+
+    /// Radial damping of every tire on rigid ground, `sum c G' n n' G` (N s/m, N m s/rad).
+    pub fn rigid_track_tire_damping(&self) -> DMatrix<f64> {
+        self.rigid_track_tire_matrix(|p| p.radial_damping)
+    }
+
+    /// `sum coefficient(tire) G' n n' G` over the tires (dense): the radial spring or damper
+    /// of every tire acting along its normal on rigid ground.
+    fn rigid_track_tire_matrix(&self, coefficient: impl Fn(&TireParams) -> f64) -> DMatrix<f64> {
         let n = self.n_dof();
         let mut k = DMatrix::zeros(n, n);
         for t in &self.tires {
@@ -351,9 +362,10 @@ impl Train {
                 .map(|j| (0..3).map(|d| t.normal[d] * g[d][j]).sum())
                 .collect();
             let o = t.body * BODY_DOF;
+            let c = coefficient(&t.params);
             for a in 0..BODY_DOF {
                 for b in 0..BODY_DOF {
-                    k[(o + a, o + b)] += t.params.radial_stiffness * row[a] * row[b];
+                    k[(o + a, o + b)] += c * row[a] * row[b];
                 }
             }
         }
