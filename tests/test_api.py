@@ -641,7 +641,7 @@ def test_zhai_critical_omega_h_decreases_with_damping_ratio():
 
 
 def test_moving_force_releases_the_gil_during_a_long_run(section):
-    # 250k explicit steps on 20 modes: about half a second of native work
+    # 250k explicit steps on 20 modes per call: a fraction of a second of native work
     long_span = Span(LENGTH, section, n_modes=20)
     count = 0
     started = threading.Event()
@@ -662,15 +662,22 @@ def test_moving_force_releases_the_gil_during_a_long_run(section):
         time.sleep(0.1)
         rate = (count - c0) / (time.perf_counter() - t0)
 
+        # repeat the native call until the window is long enough to judge (a faster build
+        # makes one call shorter; the verdict must not depend on it)
         before, t0 = count, time.perf_counter()
-        res = moving_force(long_span, FORCE, 8.0, 1.0e-5)
-        elapsed = time.perf_counter() - t0
+        calls = 0
+        while True:
+            res = moving_force(long_span, FORCE, 8.0, 1.0e-5)
+            calls += 1
+            elapsed = time.perf_counter() - t0
+            if elapsed > 0.3 or calls >= 50:
+                break
         during = count - before
     finally:
         stop.set()
         worker.join(5.0)
     assert res.t.size > 200_000
-    assert elapsed > 0.2, f"run too short to tell ({elapsed:.3f} s)"
+    assert elapsed > 0.3, f"{calls} runs too short to tell ({elapsed:.3f} s)"
     assert during > 1000, f"counter advanced only {during} times in {elapsed:.3f} s"
     # With the GIL held the thread still gets the switch intervals around the call (measured:
     # ~4 % of its free rate, i.e. far more than 1000 counts), so also demand a real share.

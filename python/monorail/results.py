@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from monorail import evaluation
+from monorail import _native
 
 if TYPE_CHECKING:
     import xarray
@@ -93,9 +93,6 @@ _SUMMARY_ROWS = tuple(
         ("contact loss events", "contact_loss_events", "count", "{:d}"),
     ]
 )
-
-# Tire kinds in channel names, and the index keys they report under.
-_KINDS = {"running": "running_tire", "guide": "guide_wheel", "stabilizing": "stabilizing_wheel"}
 
 
 @dataclass(frozen=True)
@@ -293,81 +290,20 @@ class Result:
             see :meth:`provenance`.
         """
         fs = self.sample_rate
-        cars: dict[str, dict[str, Any]] = {}
-        lost = [e for e in self.events if e.lost]
-        for car in self.cars:
-            out: dict[str, Any] = {}
-            for direction in ("vertical", "lateral"):
-                a = np.asarray(self.channel(f"{car}.car_body.acceleration.{direction}"))
-                peak, rms = evaluation.acceleration_indices(a, fs, lowpass_hz)
-                out[f"{direction}_acceleration_max"] = peak
-                out[f"{direction}_acceleration_rms"] = rms
-                seg = evaluation.sperling_segments(a, fs, direction, method, segment, band)
-                over = [
-                    evaluation.acceleration_indices(
-                        self.channel(f"{car}.car_body.over_bogie{k}.acceleration.{direction}"),
-                        fs,
-                        lowpass_hz,
-                    )
-                    for k in (1, 2)
-                ]
-                out[f"{direction}_acceleration_over_bogies_max"] = max(p for p, _ in over)
-                out[f"{direction}_acceleration_over_bogies_rms"] = max(r for _, r in over)
-                out[f"sperling_{direction}"] = float(seg.max())
-                out[f"sperling_{direction}_segments"] = seg.tolist()
-                out[f"sperling_{direction}_grade"] = evaluation.sperling_grade(seg.max())
-            a_v = np.asarray(self.channel(f"{car}.car_body.acceleration.vertical"))
-            a_l = np.asarray(self.channel(f"{car}.car_body.acceleration.lateral"))
-            out["iso2631_vertical_wk"] = evaluation.iso2631_weighted_rms(a_v, fs, "Wk")
-            out["iso2631_lateral_wd"] = evaluation.iso2631_weighted_rms(a_l, fs, "Wd")
-            for kind, key in _KINDS.items():
-                names = [n for n in self.tires if n.startswith(f"{car}.") and f".{kind}." in n]
-                per = [
-                    evaluation.tire_indices(self.channel(f"{n}.force"), self.static_tire_forces[n])
-                    for n in names
-                ]
-                out[f"{key}_force_max"] = max(t["max"] for t in per)
-                out[f"{key}_force_min"] = min(t["min"] for t in per)
-                if kind == "running":
-                    out["running_tire_dynamic_load_factor"] = max(
-                        t["dynamic_load_factor"] for t in per
-                    )
-                    out["running_tire_unloading_max"] = max(t["unloading"] for t in per)
-            mine = [e for e in lost if e.tire.startswith(f"{car}.")]
-            out["contact_loss"] = bool(mine)
-            out["contact_loss_events"] = len(mine)
-            out["contact_loss_tires"] = sorted({e.tire for e in mine}, key=self.tires.index)
-            cars[car] = out
-        beam: dict[str, Any] = {"spans": {}}
-        for s in self.spans:
-            w = np.asarray(self.channel(f"span{s}.midspan.deflection"))
-            acc = np.asarray(self.channel(f"span{s}.midspan.acceleration"))
-            ws = np.asarray(self.channel(f"span{s}.midspan.static_deflection"))
-            deck = self.deck_band[s - 1] if self.deck_band else None
-            beam["spans"][s] = {
-                "deflection_max": float(np.max(w)),
-                # In the deck band (low-passed at max(30 Hz, 1.5 f1, f3)); unfiltered beside.
-                "acceleration_max": (
-                    evaluation.acceleration_indices(acc, fs, deck)[0]
-                    if deck is not None and deck < 0.5 * fs
-                    else float(np.max(np.abs(acc)))
-                ),
-                "acceleration_max_unfiltered": float(np.max(np.abs(acc))),
-                "acceleration_band_hz": deck,
-                # None for a span the train has not reached.
-                "dynamic_amplification": evaluation.dynamic_amplification(w, ws),
-                # Every running tire has been on the span and has left it: the quasi-static
-                # deflection rose and is exactly 0 again (no tire on the span) at the end.
-                "fully_crossed": bool(np.max(ws) > 0.0 and ws[-1] == 0.0),
-            }
-        spans = beam["spans"]
-        if spans:
-            beam["deflection_max"] = max(v["deflection_max"] for v in spans.values())
-            beam["acceleration_max"] = max(v["acceleration_max"] for v in spans.values())
-            crossed = [k for k, v in spans.items() if v["fully_crossed"]]
-            daf = [spans[k]["dynamic_amplification"] for k in crossed]
-            beam["dynamic_amplification"] = max(daf) if daf else None
-            beam["dynamic_amplification_spans"] = crossed
+        computed = _native.record_indices_of(
+            self.channels,
+            np.ascontiguousarray(self.data, dtype=float),
+            fs,
+            self.cars,
+            list(self.static_tire_forces.items()),
+            self.deck_band,
+            [(e.t, e.tire, e.lost) for e in self.events],
+            segment,
+            tuple(band),
+            method,
+            lowpass_hz,
+        )
+        cars, beam = computed["cars"], computed["beam"]
         return {
             "provenance": self.provenance(),
             "cars": cars,

@@ -14,7 +14,8 @@ pub enum EvalError {
 }
 
 impl EvalError {
-    pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
+    /// An input outside its range: `field: must be {allowed}, got {got}`.
+    pub fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
         Self::InvalidParameter {
             field: field.to_owned(),
             allowed: allowed.to_owned(),

@@ -34,6 +34,16 @@ fn window(w: &str) -> PyResult<Window> {
     }
 }
 
+pub(crate) fn sperling_method(name: &str) -> PyResult<SperlingMethod> {
+    match name {
+        "fft" => Ok(SperlingMethod::Fft),
+        "filter" => Ok(SperlingMethod::Filter),
+        other => Err(PyValueError::new_err(format!(
+            "method: must be one of \"fft\", \"filter\", got {other:?}"
+        ))),
+    }
+}
+
 fn weighting(w: &str) -> PyResult<IsoWeighting> {
     match w {
         "Wk" | "wk" => Ok(IsoWeighting::Wk),
@@ -59,15 +69,7 @@ fn sperling(
     band_high: f64,
     window_name: &str,
 ) -> PyResult<(f64, Vec<f64>, f64)> {
-    let method = match method {
-        "fft" => SperlingMethod::Fft,
-        "filter" => SperlingMethod::Filter,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "method: must be one of \"fft\", \"filter\", got {other:?}"
-            )));
-        }
-    };
+    let method = sperling_method(method)?;
     let settings = SperlingSettings {
         segment,
         band: (band_low, band_high),

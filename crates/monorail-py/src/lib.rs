@@ -1,6 +1,7 @@
 //! PyO3 bindings of monorail: conversion, GIL release and error mapping only. All physics
 //! lives in the core crates.
 
+mod batch;
 mod eval;
 
 use monorail_beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
@@ -866,6 +867,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyAlignment>()?;
     m.add_function(wrap_pyfunction!(irregularity, m)?)?;
     eval::register(m)?;
+    batch::register(m)?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

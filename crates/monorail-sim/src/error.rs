@@ -13,6 +13,9 @@ pub enum SimError {
     Integrate(#[from] IntegrateError),
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
+    /// An index that cannot be evaluated on the record (e.g. a band above its Nyquist rate).
+    #[error(transparent)]
+    Eval(#[from] monorail_eval::EvalError),
     /// The caller stopped the run (e.g. Ctrl-C) at simulated time `t`.
     #[error("run cancelled at t = {t:.3} s")]
     Cancelled { t: f64 },
@@ -83,6 +86,7 @@ impl SimError {
                 | Self::InvalidParameter { .. }
                 | Self::Schema { .. }
                 | Self::Vehicle(_)
+                | Self::Eval(_)
                 | Self::Integrate(
                     IntegrateError::InvalidParameter { .. }
                         | IntegrateError::StepAboveStabilityLimit { .. }

@@ -1,16 +1,20 @@
 //! Assembles and runs coupled systems of monorail beams (and, later, trains) with the
 //! integrators of `monorail-integrate`.
 
+pub mod batch;
 pub mod beam_benchmarks;
 pub mod error;
+pub mod indices;
 pub mod moving_loads;
 pub mod run;
 pub mod scenario;
 pub mod sprung_mass;
 pub mod train_system;
 
+pub use batch::{Batch, KeptChannels, SampleOutcome, SampleOutput, sample_seed};
 pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, moving_sprung_mass};
 pub use error::SimError;
+pub use indices::{IndexSettings, RecordIndices, RecordView, record_indices};
 pub use moving_loads::{MovingLoad, MovingLoads};
 pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario};

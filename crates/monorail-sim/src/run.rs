@@ -5,8 +5,13 @@ use monorail_contact::BODY_DOF;
 use monorail_integrate::{Integrator, Method, ZhaiParams};
 use monorail_vehicle::BodyKind;
 
+use std::sync::Arc;
+
+use monorail_track::Track;
+use monorail_vehicle::StaticEquilibrium;
+
 use crate::error::SimError;
-use crate::scenario::{OutputSection, Scenario};
+use crate::scenario::{BuiltScenario, OutputSection, Scenario};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
 
 /// A contact event with the tire's name.
@@ -131,17 +136,33 @@ pub fn simulate_with_progress(
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
     let b = scenario.build_cancellable(&mut || !progress(0.0))?;
-    let b_gravity = b.gravity;
-    let eq = b
-        .train
+    let eq = static_equilibrium(&b)?;
+    run_built(scenario, &b, Arc::clone(&b.track), &eq, progress)
+}
+
+/// The train's rest state on rigid ground, before the run.
+pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium, SimError> {
+    b.train
         .static_equilibrium(b.gravity)
-        .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))?;
+        .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))
+}
+
+/// Run a built model over `track` (the model's own, or another realization of its
+/// irregularities) from the static equilibrium `eq`.
+pub(crate) fn run_built(
+    scenario: &Scenario,
+    b: &BuiltScenario,
+    track: Arc<Track>,
+    eq: &StaticEquilibrium,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Record, SimError> {
+    let b_gravity = b.gravity;
     let opts = CouplingOptions {
         speed: b.speed,
         front_station: 0.0,
         shear_centre_depth: b.shear_centre_depth,
     };
-    let mut system = TrainOnRoute::new(b.train, b.route, b.track, &eq, opts)?;
+    let mut system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
     let (dt, record_every) = match (scenario.solver.dt, b.method) {
         (None, Method::Zhai(params)) => {
             automatic_explicit_step(&system, params, b.dt, b.record_every)

@@ -487,6 +487,8 @@ pub struct BuiltScenario {
     pub gravity: f64,
     pub t_end: f64,
     pub shear_centre_depth: f64,
+    /// The grid the irregularities were synthesized on (for other seeds' realizations).
+    pub irregularity_grid: Grid,
 }
 
 fn check(
@@ -1627,7 +1629,32 @@ impl Scenario {
             gravity: self.solver.gravity,
             t_end,
             shear_centre_depth: beam.shear_centre_depth,
+            irregularity_grid: grid,
         })
+    }
+
+    /// The built model's track with the irregularities of another seed: the same plan,
+    /// profile, spectra and grid, realized from `seed` (what `irregularity.seed = seed` would
+    /// build). `cancel` is asked as in [`Scenario::build_cancellable`].
+    pub fn track_for_seed(
+        &self,
+        built: &BuiltScenario,
+        seed: u64,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<Arc<Track>, SimError> {
+        let irregularity = TrackIrregularity::generate_cancellable(
+            &self.surface_specs()?,
+            built.irregularity_grid,
+            seed,
+            cancel,
+        )
+        .map_err(SimError::invalid_from)?
+        .ok_or(SimError::Cancelled { t: 0.0 })?;
+        Ok(Arc::new(Track {
+            plan: built.track.plan.clone(),
+            profile: built.track.profile.clone(),
+            irregularity,
+        }))
     }
 }
 

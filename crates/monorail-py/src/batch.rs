@@ -1,0 +1,290 @@
+//! Bindings of the indices and the Monte Carlo batch of `monorail-sim`.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use monorail_eval::SperlingSettings;
+use monorail_sim::{
+    Batch, IndexSettings, KeptChannels, NamedEvent, RecordIndices, RecordView, SampleOutcome,
+    record_indices,
+};
+use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::{PySimError, no_panic, scenario_from_json};
+
+/// Index settings from the arguments of `Result.indices`.
+fn settings(
+    segment: f64,
+    band: (f64, f64),
+    method: &str,
+    lowpass: Option<f64>,
+) -> PyResult<IndexSettings> {
+    Ok(IndexSettings {
+        sperling: SperlingSettings {
+            segment,
+            band,
+            method: crate::eval::sperling_method(method)?,
+            ..SperlingSettings::default()
+        },
+        acceleration_lowpass: lowpass,
+    })
+}
+
+/// The indices as the nested dicts of `Result.indices` (`cars`, `beam`).
+fn indices_dict<'py>(py: Python<'py>, r: &RecordIndices) -> PyResult<Bound<'py, PyDict>> {
+    let cars = PyDict::new(py);
+    for car in &r.cars {
+        let d = PyDict::new(py);
+        for (dir, x) in [("vertical", &car.vertical), ("lateral", &car.lateral)] {
+            d.set_item(format!("{dir}_acceleration_max"), x.max)?;
+            d.set_item(format!("{dir}_acceleration_rms"), x.rms)?;
+            d.set_item(
+                format!("{dir}_acceleration_over_bogies_max"),
+                x.over_bogies_max,
+            )?;
+            d.set_item(
+                format!("{dir}_acceleration_over_bogies_rms"),
+                x.over_bogies_rms,
+            )?;
+            d.set_item(format!("sperling_{dir}"), x.sperling)?;
+            d.set_item(
+                format!("sperling_{dir}_segments"),
+                x.sperling_segments.clone(),
+            )?;
+            d.set_item(
+                format!("sperling_{dir}_grade"),
+                monorail_eval::sperling_grade(x.sperling),
+            )?;
+        }
+        d.set_item("iso2631_vertical_wk", car.vertical.iso2631)?;
+        d.set_item("iso2631_lateral_wd", car.lateral.iso2631)?;
+        for ((_, key), t) in monorail_sim::indices::TIRE_KINDS.iter().zip(&car.tires) {
+            d.set_item(format!("{key}_force_max"), t.force_max)?;
+            d.set_item(format!("{key}_force_min"), t.force_min)?;
+        }
+        d.set_item(
+            "running_tire_dynamic_load_factor",
+            car.tires[0].dynamic_load_factor,
+        )?;
+        d.set_item("running_tire_unloading_max", car.tires[0].unloading)?;
+        d.set_item("contact_loss", car.contact_loss_events > 0)?;
+        d.set_item("contact_loss_events", car.contact_loss_events)?;
+        d.set_item("contact_loss_tires", car.contact_loss_tires.clone())?;
+        cars.set_item(&car.name, d)?;
+    }
+    let beam = PyDict::new(py);
+    let spans = PyDict::new(py);
+    let mut crossed = Vec::new();
+    for (k, s) in r.spans.iter().enumerate() {
+        let d = PyDict::new(py);
+        d.set_item("deflection_max", s.deflection_max)?;
+        d.set_item("acceleration_max", s.acceleration_max)?;
+        d.set_item("acceleration_max_unfiltered", s.acceleration_max_unfiltered)?;
+        d.set_item("acceleration_band_hz", s.acceleration_band)?;
+        d.set_item("dynamic_amplification", s.dynamic_amplification)?;
+        d.set_item("fully_crossed", s.fully_crossed)?;
+        spans.set_item(k + 1, d)?;
+        if s.fully_crossed {
+            crossed.push(k + 1);
+        }
+    }
+    beam.set_item("spans", spans)?;
+    if !r.spans.is_empty() {
+        let max = |f: fn(&monorail_sim::indices::SpanIndices) -> f64| {
+            r.spans.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+        };
+        beam.set_item("deflection_max", max(|s| s.deflection_max))?;
+        beam.set_item("acceleration_max", max(|s| s.acceleration_max))?;
+        beam.set_item("dynamic_amplification", r.dynamic_amplification())?;
+        beam.set_item("dynamic_amplification_spans", crossed)?;
+    }
+    let out = PyDict::new(py);
+    out.set_item("cars", cars)?;
+    out.set_item("beam", beam)?;
+    Ok(out)
+}
+
+/// The indices of a recorded run (`Result.indices`): `data` holds one channel per row.
+#[pyfunction]
+#[pyo3(signature = (channels, data, sample_rate, cars, static_tire_forces, deck_band, events, segment, band, method, lowpass))]
+#[allow(clippy::too_many_arguments)]
+fn record_indices_of<'py>(
+    py: Python<'py>,
+    channels: Vec<String>,
+    data: PyReadonlyArray2<'py, f64>,
+    sample_rate: f64,
+    cars: Vec<String>,
+    static_tire_forces: Vec<(String, f64)>,
+    deck_band: Vec<f64>,
+    events: Vec<(f64, String, bool)>,
+    segment: f64,
+    band: (f64, f64),
+    method: &str,
+    lowpass: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let settings = settings(segment, band, method, lowpass)?;
+    let shape = data.shape();
+    if shape[0] != channels.len() {
+        return Err(PyValueError::new_err(format!(
+            "data: must have one row per channel ({}), got {} rows",
+            channels.len(),
+            shape[0]
+        )));
+    }
+    let n_samples = shape[1];
+    let data = data
+        .as_slice()
+        .map_err(|_| PyValueError::new_err("data: must be a C-contiguous float array"))?;
+    let events: Vec<NamedEvent> = events
+        .into_iter()
+        .map(|(t, tire, lost)| NamedEvent { t, tire, lost })
+        .collect();
+    let view = RecordView {
+        channels: &channels,
+        data,
+        n_samples,
+        sample_rate,
+        cars: &cars,
+        static_tire_forces: &static_tire_forces,
+        deck_band: &deck_band,
+        events: &events,
+    };
+    let r = py
+        .detach(|| record_indices(&view, &settings))
+        .map_err(|e| PyValueError::new_err(crate::one_line(&e.to_string())))?;
+    indices_dict(py, &r)
+}
+
+/// A Monte Carlo model: one scenario built once, its samples run on a thread pool.
+#[pyclass(frozen, name = "Batch", module = "monorail._native")]
+struct PyBatch {
+    inner: Batch,
+}
+
+#[pymethods]
+impl PyBatch {
+    #[new]
+    #[pyo3(signature = (scenario, segment=5.0, band=(0.5, 40.0), method="fft", lowpass=None, channels=Vec::new(), every=1))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scenario: &str,
+        segment: f64,
+        band: (f64, f64),
+        method: &str,
+        lowpass: Option<f64>,
+        channels: Vec<String>,
+        every: usize,
+    ) -> PyResult<Self> {
+        no_panic(|| {
+            let scenario = scenario_from_json(scenario)?;
+            let settings = settings(segment, band, method, lowpass)?;
+            let kept = KeptChannels {
+                names: channels,
+                every,
+            };
+            let inner = py
+                .detach(|| Batch::new(&scenario, settings, kept))
+                .map_err(PySimError::from)?;
+            Ok(Self { inner })
+        })
+    }
+
+    /// Names of the scalar indices, once a sample has succeeded (else None).
+    fn columns(&self) -> Option<Vec<String>> {
+        self.inner.columns()
+    }
+
+    /// Run `samples` of the study seeded `seed` on `threads` threads (0: all cores).
+    /// `on_sample(sample, seed, values or None, error or None, channels)` is called on this
+    /// thread as each sample finishes; an exception from it, or Ctrl-C, stops the study
+    /// (samples then running are dropped) and is raised.
+    fn run(
+        &self,
+        py: Python<'_>,
+        seed: u64,
+        samples: Vec<u64>,
+        threads: usize,
+        on_sample: Py<PyAny>,
+    ) -> PyResult<()> {
+        no_panic(|| {
+            let cancel = AtomicBool::new(false);
+            let mut pending: Option<PyErr> = None;
+            let batch = &self.inner;
+            let done = py.detach(|| {
+                let (tx, rx) = mpsc::channel::<SampleOutcome>();
+                std::thread::scope(|scope| {
+                    let worker = scope.spawn(|| {
+                        let sink = move |o: SampleOutcome| {
+                            // The receiver outlives the pool; a send cannot fail before.
+                            let _ = tx.send(o);
+                        };
+                        batch.run(seed, &samples, threads, &sink, &cancel)
+                    });
+                    // Hand outcomes to Python as they come; look for Ctrl-C every 0.1 s.
+                    loop {
+                        let next = rx.recv_timeout(Duration::from_millis(100));
+                        let disconnected =
+                            matches!(next, Err(mpsc::RecvTimeoutError::Disconnected));
+                        Python::attach(|py| {
+                            let r = match next {
+                                Ok(o) if pending.is_none() => deliver(py, &on_sample, o),
+                                _ => py.check_signals(),
+                            };
+                            if let Err(e) = r
+                                && pending.is_none()
+                            {
+                                pending = Some(e);
+                                cancel.store(true, Ordering::Relaxed);
+                            }
+                        });
+                        if disconnected {
+                            break;
+                        }
+                    }
+                    worker.join()
+                })
+            });
+            if let Some(e) = pending {
+                return Err(e);
+            }
+            match done {
+                Ok(result) => result.map_err(|e| PySimError::from(e).into()),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        })
+    }
+}
+
+/// Call `on_sample` with one outcome.
+fn deliver(py: Python<'_>, on_sample: &Py<PyAny>, o: SampleOutcome) -> PyResult<()> {
+    let (values, error, channels) = match o.output {
+        Ok(out) => {
+            let channels = PyList::empty(py);
+            for c in out.channels {
+                channels.append(c.into_pyarray(py))?;
+            }
+            (Some(out.values.into_pyarray(py)), None, channels)
+        }
+        Err(message) => (None, Some(message), PyList::empty(py)),
+    };
+    on_sample.call1(py, (o.sample, o.seed, values, error, channels))?;
+    Ok(())
+}
+
+/// The irregularity seed of sample `index` of a study seeded `seed`.
+#[pyfunction]
+fn sample_seed(seed: u64, index: u64) -> u64 {
+    monorail_sim::sample_seed(seed, index)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyBatch>()?;
+    m.add_function(wrap_pyfunction!(record_indices_of, m)?)?;
+    m.add_function(wrap_pyfunction!(sample_seed, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,224 @@
+//! Monte Carlo over irregularity realizations: many samples of one model on a thread pool.
+//!
+//! The model (train, route, plan, profile, static equilibrium) is built once and shared
+//! read-only; each sample synthesizes its own irregularities from a seed derived from the
+//! study's seed and the sample's index alone, runs, and is reduced to its indices at once,
+//! so results do not depend on the number of threads or on the order samples run in, and
+//! memory does not grow with the number of samples.
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use monorail_eval::lowpass;
+use monorail_vehicle::{BodyKind, StaticEquilibrium};
+use rayon::prelude::*;
+
+use crate::error::SimError;
+use crate::indices::{IndexSettings, RecordView, record_indices};
+use crate::run::{run_built, static_equilibrium};
+use crate::scenario::{BuiltScenario, Scenario};
+
+/// SplitMix64's output function (Steele, Lea & Flood, OOPSLA 2014): a bijection of u64 with
+/// full avalanche, so nearby inputs give unrelated outputs.
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The irregularity seed of sample `index` of a study seeded with `seed`: a function of the
+/// two numbers only (never of execution order or thread), below 2^63 as `irregularity.seed`
+/// requires. Running the scenario with `irregularity.seed` set to it reproduces the sample.
+pub fn sample_seed(seed: u64, index: u64) -> u64 {
+    splitmix64(splitmix64(seed) ^ index) >> 1
+}
+
+/// Channels to keep from every sample, low-passed and decimated.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct KeptChannels {
+    /// Channel names of the record (e.g. `"MCF.car_body.acceleration.vertical"`).
+    pub names: Vec<String>,
+    /// Keep every `every`-th sample (>= 1), after a zero-phase low-pass at 0.8 times the
+    /// decimated Nyquist frequency (no aliasing of what is dropped).
+    pub every: usize,
+}
+
+/// What one sample gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleOutput {
+    /// The scalar indices in the order of [`Batch::columns`].
+    pub values: Vec<f64>,
+    /// The kept channels, one series each, in the order asked.
+    pub channels: Vec<Vec<f64>>,
+}
+
+/// A finished sample: its index, its irregularity seed, and its output or why it failed
+/// (a diverged run is a result of the study, not an error of it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleOutcome {
+    pub sample: u64,
+    pub seed: u64,
+    pub output: Result<SampleOutput, String>,
+}
+
+/// One model, ready to run any number of samples.
+pub struct Batch {
+    scenario: Scenario,
+    built: BuiltScenario,
+    eq: StaticEquilibrium,
+    cars: Vec<String>,
+    settings: IndexSettings,
+    kept: KeptChannels,
+    columns: Mutex<Option<Vec<String>>>,
+}
+
+impl Batch {
+    /// Validate and build the model once; `kept` names channels to return from each sample.
+    pub fn new(
+        scenario: &Scenario,
+        settings: IndexSettings,
+        kept: KeptChannels,
+    ) -> Result<Self, SimError> {
+        if kept.every == 0 && !kept.names.is_empty() {
+            return Err(SimError::invalid("channels.every", ">= 1", kept.every));
+        }
+        let built = scenario.build()?;
+        let eq = static_equilibrium(&built)?;
+        let train = &built.train;
+        let cars = train
+            .bodies()
+            .iter()
+            .filter(|b| b.kind == BodyKind::CarBody)
+            .map(|b| train.cars()[b.car].name.clone())
+            .collect();
+        Ok(Self {
+            scenario: scenario.clone(),
+            built,
+            eq,
+            cars,
+            settings,
+            kept,
+            columns: Mutex::new(None),
+        })
+    }
+
+    /// The names of the scalar indices (`"MCF.sperling_vertical"`, `"beam.deflection_max"`,
+    /// ...), known once a sample has succeeded.
+    pub fn columns(&self) -> Option<Vec<String>> {
+        self.columns.lock().ok()?.clone()
+    }
+
+    /// Run sample `index` of the study seeded `seed`. `Err` only when `cancel` stopped it
+    /// (a failed run is an `Ok` outcome carrying its message).
+    pub fn run_sample(
+        &self,
+        seed: u64,
+        index: u64,
+        cancel: &AtomicBool,
+    ) -> Result<SampleOutcome, SimError> {
+        let sample_seed = sample_seed(seed, index);
+        let output = match self.evaluate(sample_seed, cancel) {
+            Err(e @ SimError::Cancelled { .. }) => return Err(e),
+            Err(e) => Err(e.to_string()),
+            Ok(out) => Ok(out),
+        };
+        Ok(SampleOutcome {
+            sample: index,
+            seed: sample_seed,
+            output,
+        })
+    }
+
+    fn evaluate(&self, sample_seed: u64, cancel: &AtomicBool) -> Result<SampleOutput, SimError> {
+        let mut stop = || cancel.load(Ordering::Relaxed);
+        let track = self
+            .scenario
+            .track_for_seed(&self.built, sample_seed, &mut stop)?;
+        let mut progress = |_| !cancel.load(Ordering::Relaxed);
+        let record = run_built(&self.scenario, &self.built, track, &self.eq, &mut progress)?;
+        let indices = record_indices(&RecordView::of(&record, &self.cars), &self.settings)?;
+        let (names, values): (Vec<String>, Vec<f64>) = indices.scalars().into_iter().unzip();
+        if let Ok(mut columns) = self.columns.lock() {
+            // Every sample of one model has the same indices; the first one names them.
+            debug_assert!(columns.as_ref().is_none_or(|c| *c == names));
+            columns.get_or_insert(names);
+        }
+        let mut channels = Vec::with_capacity(self.kept.names.len());
+        for name in &self.kept.names {
+            let x = record.channel(name).ok_or_else(|| {
+                SimError::invalid("channels", "names of the run's channels", name)
+            })?;
+            channels.push(decimate(x, record.sample_rate, self.kept.every)?);
+        }
+        Ok(SampleOutput { values, channels })
+    }
+
+    /// Run `samples` of the study seeded `seed` on `threads` threads (0: one per core),
+    /// handing each finished sample to `sink` as it finishes, on the thread that ran it.
+    /// Returns when all are done, or early with [`SimError::Cancelled`] once `cancel` is set
+    /// (samples then running are abandoned, never handed over half-done).
+    pub fn run(
+        &self,
+        seed: u64,
+        samples: &[u64],
+        threads: usize,
+        sink: &(dyn Fn(SampleOutcome) + Sync),
+        cancel: &AtomicBool,
+    ) -> Result<(), SimError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| SimError::invalid("workers", "a thread count the system allows", e))?;
+        pool.install(|| {
+            samples
+                .par_iter()
+                .with_max_len(1)
+                .try_for_each(|&index| self.run_sample(seed, index, cancel).map(sink))
+        })
+    }
+
+    /// [`Batch::run`], collecting the outcomes in the order of `samples`.
+    pub fn run_collect(
+        &self,
+        seed: u64,
+        samples: &[u64],
+        threads: usize,
+    ) -> Result<Vec<SampleOutcome>, SimError> {
+        let out = Mutex::new(Vec::with_capacity(samples.len()));
+        let sink = |o: SampleOutcome| out.lock().expect("no sink panics").push(o);
+        self.run(seed, samples, threads, &sink, &AtomicBool::new(false))?;
+        let mut out = out.into_inner().expect("no sink panics");
+        let position = |s: u64| samples.iter().position(|&x| x == s);
+        out.sort_by_key(|o| position(o.sample));
+        Ok(out)
+    }
+}
+
+/// `x` sampled at `sample_rate`, low-passed at 0.8 of the new Nyquist frequency and every
+/// `every`-th sample kept (the first sample kept).
+fn decimate(x: &[f64], sample_rate: f64, every: usize) -> Result<Vec<f64>, SimError> {
+    if every <= 1 {
+        return Ok(x.to_vec());
+    }
+    let cutoff = 0.8 * 0.5 * sample_rate / every as f64;
+    let filtered = lowpass(x, sample_rate, cutoff)?;
+    Ok(filtered.into_iter().step_by(every).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_seeds_depend_on_seed_and_index_only_and_fit_the_seed_field() {
+        let a: Vec<u64> = (0..1000).map(|i| sample_seed(7, i)).collect();
+        let mut unique = a.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), a.len(), "distinct samples get distinct seeds");
+        assert!(a.iter().all(|&s| s <= i64::MAX as u64));
+        assert_eq!(sample_seed(7, 3), a[3]);
+        assert_ne!(sample_seed(8, 3), a[3]);
+    }
+}
