@@ -8,7 +8,10 @@
   acceleration record; :mod:`monorail.plot`: figures;
 - :mod:`monorail.track`: alignment geometry and irregularity spectra;
 - :mod:`monorail.beam`: beam-only tools (moving force, moving sprung mass);
-- :mod:`monorail.verification`: closed-form references and the beam verification report.
+- :mod:`monorail.verification`: closed-form references and the beam verification report;
+- :func:`monte_carlo` and :func:`sweep` (:mod:`monorail.study`): studies over irregularity
+  realizations and scenario fields, threaded, on executors, resumable;
+  :mod:`monorail.paper`: the parameter studies of Xu et al. (2022) with statistics.
 
 SI units everywhere; km/h and % only in scenario fields that say so (``speed_kmh``, ``_percent``).
 """
@@ -18,25 +21,32 @@ from collections.abc import Callable as _Callable
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _native, beam, evaluation, track, verification
+from monorail import _native, beam, evaluation, study, track, verification
 from monorail._native import SimulationError, __version__
 from monorail.evaluation import sperling, sperling_segments
 from monorail.results import ContactEvent, Result
 from monorail.scenario import Scenario
+from monorail.study import MonteCarloResult, monte_carlo, sample_seed, sweep
 
 __all__ = [
     "ContactEvent",
+    "MonteCarloResult",
     "Result",
     "Scenario",
     "SimulationError",
     "__version__",
     "beam",
     "evaluation",
+    "monte_carlo",
+    "paper",
     "preset_text",
     "presets",
+    "sample_seed",
     "simulate",
     "sperling",
     "sperling_segments",
+    "study",
+    "sweep",
     "track",
     "vehicle_modes",
     "verification",

@@ -9,7 +9,14 @@
 - ``monorail modes [SCENARIO.toml]``: the vehicle's natural frequencies and damping ratios on
   rigid track, identical cars listed once;
 - ``monorail verify [--json]``: the beam, vehicle and coupled-model checks against
-  independent references.
+  independent references;
+- ``monorail mc [SCENARIO.toml] --samples N [--seed S] [--workers K] [--checkpoint DIR]
+  [--out DIR]``: a Monte Carlo study over irregularity realizations, its summary printed and,
+  with ``--out``, every sample as CSV and NetCDF;
+- ``monorail sweep SCENARIO.toml|default PARAM V1 V2 ... [--samples N]``: the same at every
+  value of a dotted scenario field;
+- ``monorail reproduce [--out DIR] [--samples N] [--workers K]``: the paper's Section 3
+  studies with statistics: plots, CSV tables and ``reproduction.md``.
 
 A user mistake (a bad field, a missing file) prints one line and exits with code 2, before
 anything runs; a run that fails numerically exits with code 1; Ctrl-C exits with code 130.
@@ -321,6 +328,166 @@ def _verify(args: argparse.Namespace) -> int:
     return 0 if all(r.passed for r in rows) else 1
 
 
+#: Indices shown by ``mc`` and ``sweep``: those of the leading car and of the beam.
+_SHOWN = (
+    "sperling_vertical",
+    "sperling_lateral",
+    "vertical_acceleration_max",
+    "lateral_acceleration_max",
+    "running_tire_force_max",
+    "guide_wheel_force_max",
+    "stabilizing_wheel_force_max",
+)
+
+
+def _shown_columns(columns: list[str]) -> list[str]:
+    car = next((c.split(".")[0] for c in columns if "." in c), "MCF")
+    picked = [f"{car}.{k}" for k in _SHOWN if f"{car}.{k}" in columns]
+    return picked + [c for c in ("beam.deflection_max", "beam.acceleration_max") if c in columns]
+
+
+_MC_OUTPUTS = ("samples.csv", "summary.csv", "samples.nc")
+
+
+def _mc(args: argparse.Namespace) -> int:
+    from monorail.study import monte_carlo
+
+    scenario = _scenario(args.scenario)
+    created: list[Path] = []
+    if args.out is not None:
+        created = prepare_output_dir(Path(args.out), _MC_OUTPUTS, args.force)
+    try:
+        result = monte_carlo(
+            scenario,
+            args.samples,
+            seed=args.seed,
+            workers=args.workers,
+            progress=not args.quiet,
+            checkpoint=args.checkpoint,
+        )
+    except BaseException:
+        remove_created(created)
+        raise
+    summary = result.summary()
+    name = args.scenario or "the default scenario"
+    print(f"monorail {__version__}: {args.samples} samples of {name}, seed {args.seed}")
+    with _pandas_display():
+        print(
+            summary.loc[_shown_columns(list(summary.index))].to_string(float_format="{:.4g}".format)
+        )
+    if len(result.failed):
+        print(
+            f"{len(result.failed)} samples failed, e.g. sample {result.failed.index[0]}: "
+            f"{result.failed.iloc[0]}"
+        )
+    if args.out is not None:
+        out = Path(args.out)
+        table = result.indices.assign(seed=result.seeds, failed=result.failed)
+        for file, frame in (("samples.csv", table), ("summary.csv", summary)):
+            text = frame.to_csv()
+            atomic_write(out / file, lambda t, text=text: t.write_text(text, encoding="utf-8"))
+        from monorail.results import _netcdf_engine
+
+        ds = result.to_xarray()
+        atomic_write(out / "samples.nc", lambda t: ds.to_netcdf(t, engine=_netcdf_engine()))
+        print(f"wrote {len(_MC_OUTPUTS)} files to {args.out}")
+    return 0
+
+
+def _pandas_display() -> Any:
+    import pandas as pd
+
+    return pd.option_context("display.width", 120, "display.max_columns", 20)
+
+
+def _value(text: str) -> Any:
+    """Return a sweep value from the command line: a number, true/false, or a string."""
+    import tomllib
+
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+_SWEEP_OUTPUTS = ("sweep.csv",)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from monorail.study import sweep
+
+    scenario = _scenario(None if args.scenario == "default" else args.scenario)
+    created: list[Path] = []
+    if args.out is not None:
+        created = prepare_output_dir(Path(args.out), _SWEEP_OUTPUTS, args.force)
+    values = [_value(v) for v in args.values]
+    try:
+        table = sweep(
+            scenario,
+            args.parameter,
+            values,
+            args.samples,
+            seed=args.seed,
+            workers=args.workers,
+            progress=not args.quiet,
+            checkpoint=args.checkpoint,
+        )
+    except BaseException:
+        remove_created(created)
+        raise
+    shown = _shown_columns(list(table.columns))
+    means = table[shown].groupby(level=0).mean()
+    print(
+        f"monorail {__version__}: {args.parameter} over {len(values)} values, "
+        f"{args.samples} samples each (means)"
+    )
+    with _pandas_display():
+        print(means.T.to_string(float_format="{:.4g}".format))
+    failed = int(table["failed"].notna().sum())
+    if failed:
+        print(f"{failed} samples failed (see the 'failed' column of sweep.csv)")
+    if args.out is not None:
+        text = table.to_csv()
+        atomic_write(Path(args.out) / "sweep.csv", lambda t: t.write_text(text, encoding="utf-8"))
+        print(f"wrote sweep.csv to {args.out}")
+    return 0
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from monorail import paper
+
+    out = Path(args.out)
+    created = prepare_output_dir(out, paper.OUTPUTS, args.force)
+    started = time.monotonic()
+    try:
+        paper.reproduce(
+            out,
+            n_samples=args.samples,
+            workers=args.workers,
+            progress=not args.quiet,
+            seed=args.seed,
+            checkpoint=args.checkpoint,
+        )
+    except BaseException:
+        remove_created(created)
+        raise
+    minutes = (time.monotonic() - started) / 60
+    print(
+        f"monorail {__version__}: Section 3 reproduced with {args.samples} samples per case "
+        f"in {minutes:.1f} min; wrote {out / 'reproduction.md'}, figures/ and data/"
+    )
+    return 0
+
+
+def _study_options(p: argparse.ArgumentParser, samples: int) -> None:
+    p.add_argument("--samples", type=int, default=samples, help=f"samples per case ({samples})")
+    p.add_argument("--seed", type=int, default=0, help="the study's seed (0)")
+    p.add_argument("--workers", type=int, help="threads (default: one per core)")
+    p.add_argument("--checkpoint", metavar="DIR", help="keep finished samples here; resume")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="replace existing results in --out")
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="monorail",
@@ -347,6 +514,22 @@ def _parser() -> argparse.ArgumentParser:
     verify = sub.add_parser("verify", help="verification against independent references")
     verify.add_argument("--json", action="store_true", help="print the report as JSON")
     verify.set_defaults(handler=_verify)
+    mc = sub.add_parser("mc", help="Monte Carlo over irregularity realizations")
+    mc.add_argument("scenario", nargs="?", help="scenario TOML (default: the embedded default)")
+    mc.add_argument("--out", metavar="DIR", help="write samples.csv, summary.csv, samples.nc")
+    _study_options(mc, 10)
+    mc.set_defaults(handler=_mc)
+    sw = sub.add_parser("sweep", help="a study at every value of a scenario field")
+    sw.add_argument("scenario", help="scenario TOML, or 'default'")
+    sw.add_argument("parameter", help="dotted field, e.g. alignment.radius")
+    sw.add_argument("values", nargs="+", help="values in the field's unit")
+    sw.add_argument("--out", metavar="DIR", help="write sweep.csv (every sample)")
+    _study_options(sw, 1)
+    sw.set_defaults(handler=_sweep)
+    rep = sub.add_parser("reproduce", help="the paper's Section 3 studies with statistics")
+    rep.add_argument("--out", metavar="DIR", default="reproduction", help="output (reproduction)")
+    _study_options(rep, 10)
+    rep.set_defaults(handler=_reproduce)
     return parser
 
 

@@ -84,6 +84,9 @@ impl Batch {
             return Err(SimError::invalid("channels.every", ">= 1", kept.every));
         }
         let built = scenario.build()?;
+        // Settings the records cannot satisfy are refused now, not as failures per sample
+        // (the automatic step keeps this recording rate).
+        settings.validate(1.0 / (built.dt * built.record_every as f64))?;
         let eq = static_equilibrium(&built)?;
         let train = &built.train;
         let cars = train

@@ -29,6 +29,36 @@ impl Default for IndexSettings {
     }
 }
 
+impl IndexSettings {
+    /// Check the settings against the record's sample rate (Hz) before anything runs: the
+    /// Sperling band and the low-pass must lie below the Nyquist frequency.
+    pub fn validate(&self, sample_rate: f64) -> Result<(), EvalError> {
+        let nyquist = 0.5 * sample_rate;
+        let (lo, hi) = self.sperling.band;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && hi <= nyquist) {
+            return Err(EvalError::invalid(
+                "band",
+                &format!("0 < low < high <= {nyquist} Hz (half the sample rate)"),
+                format!("({lo}, {hi})"),
+            ));
+        }
+        let segment = self.sperling.segment;
+        if !(segment.is_finite() && segment > 0.0 && segment <= 1e4) {
+            return Err(EvalError::invalid("segment", "in (0, 1e4] s", segment));
+        }
+        if let Some(fc) = self.acceleration_lowpass
+            && !(fc.is_finite() && fc > 0.0 && fc < nyquist)
+        {
+            return Err(EvalError::invalid(
+                "lowpass_hz",
+                &format!("in (0, {nyquist}) Hz (below half the sample rate)"),
+                fc,
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// A record's channels as the indices read them: borrowed, so a NumPy array from Python and
 /// a [`Record`] in the batch are evaluated by the same code.
 #[derive(Debug, Clone, Copy)]
@@ -249,6 +279,7 @@ pub fn record_indices(
     view: &RecordView<'_>,
     settings: &IndexSettings,
 ) -> Result<RecordIndices, EvalError> {
+    settings.validate(view.sample_rate)?;
     let mut cars = Vec::with_capacity(view.cars.len());
     for car in view.cars {
         let prefix = format!("{car}.");
