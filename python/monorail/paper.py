@@ -204,7 +204,8 @@ def _plot_study(
             (line,) = ax.plot(x, mean, "o-", label=f"{name} mean" if name else "mean")
             lo, hi = s[(col, "p5")].to_numpy() * scale, s[(col, "p95")].to_numpy() * scale
             if np.any(hi > lo):
-                ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, label="p5-p95")
+                band = f"{name} p5-p95" if name else "p5-p95"
+                ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, label=band)
         ax.set_title(label, fontsize=10)
         ax.set_xlabel(x_label)
         ax.set_ylabel(unit or "index")
@@ -262,7 +263,7 @@ def reproduce(
     dict of str to DataFrame
         The sample tables of ``STUDIES``.
     """
-    from monorail.reproduction import write_report
+    from monorail.reproduction import facts_of, write_report
 
     out = Path(out)
     cases = cases or {}
@@ -285,10 +286,14 @@ def reproduce(
         "offset": offset_study(n_samples, offsets, **options),
     }
     # The Sperling index against the irregularity's amplitude, at D = 0: how large the
-    # irregularities would have to be for the paper's W > 2.5.
+    # irregularities would have to be for the paper's W > 2.5; and Table 1 read per cycle/m.
     base = _base()
     scales = (1.0, 2.0, 4.0)
     tables_scale = sweep(base, "irregularity.running.scale", list(scales), n_samples, **options)
+    per_cycle = base.replace(
+        irregularity={"running": {"psd": "table", "table": _per_cycle_table()}}
+    )
+    alternative = sweep(per_cycle, "alignment.offset_d", [0.0], n_samples, **options)
     elapsed = time.perf_counter() - started
     levels = {
         "radius": "alignment.radius",
@@ -336,8 +341,27 @@ def reproduce(
         out / "reproduction.md",
         summaries,
         summarize(tables_scale, "irregularity.running.scale"),
+        summarize(alternative, "alignment.offset_d"),
         n_samples=n_samples,
         elapsed=elapsed,
         workers=workers,
+        facts=facts_of(base),
     )
     return tables
+
+
+#: The paper's Table 1 for the running surface: gamma, beta, n of gamma / (Omega^n + beta^n).
+TABLE1_RUNNING = (0.0005, 0.35, 3.0)
+
+
+def _per_cycle_table() -> list[list[float]]:
+    """Return Table 1's running-surface PSD read with Omega in cycles/m, as a rad/m table.
+
+    S_c(k) = gamma / (k^n + beta^n) in cm^2/(cycle/m) at k = Omega / 2 pi; per rad/m the
+    density is S_c / (2 pi); in m^2: 1e-4. Over the default band, 0.5-100 m wavelengths.
+    """
+    gamma, beta, n = TABLE1_RUNNING
+    omega = np.geomspace(2 * np.pi / 100.0, 2 * np.pi / 0.5, 200)
+    k = omega / (2 * np.pi)
+    g = 1e-4 * gamma / (k**n + beta**n) / (2 * np.pi)
+    return [[float(o), float(v)] for o, v in zip(omega, g, strict=True)]
