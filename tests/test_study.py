@@ -312,3 +312,70 @@ def test_sample_seed_is_the_documented_derivation():
         assert monorail.sample_seed(s, i) == _splitmix64(_splitmix64(s) ^ i) >> 1
     seeds = {monorail.sample_seed(0, i) for i in range(100)}
     assert len(seeds) == 100 and all(0 <= s < 2**63 for s in seeds)
+
+
+# --- command line and the paper's studies ----------------------------------------------------
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "monorail", *args],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+
+
+def test_cli_mc_prints_the_summary_and_writes_the_threaded_table(tmp_path, threaded):
+    toml = tmp_path / "small.toml"
+    SMALL.to_toml(toml)
+    out = tmp_path / "mc"
+    p = _cli("mc", str(toml), "--samples", str(N), "--seed", "11", "--quiet", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    assert "MCF.sperling_vertical" in p.stdout and "p95" in p.stdout
+    table = pd.read_csv(out / "samples.csv", index_col="sample")
+    assert np.allclose(table[threaded.indices.columns], threaded.indices, rtol=1e-15, atol=0)
+    import xarray as xr
+
+    with xr.open_dataset(out / "samples.nc") as ds:
+        assert np.array_equal(
+            ds["MCF.sperling_vertical"], threaded.indices["MCF.sperling_vertical"]
+        )
+    # existing results are not replaced without --force
+    p = _cli("mc", str(toml), "--samples", "1", "--quiet", "--out", str(out))
+    assert p.returncode == 2 and "--force" in p.stderr
+
+
+def test_cli_sweep_parses_values_and_writes_the_table(tmp_path):
+    toml = tmp_path / "small.toml"
+    SMALL.replace(solver={"t_end": 2.0}).to_toml(toml)
+    p = _cli("sweep", str(toml), "train.speed_kmh", "30", "40", "--quiet", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    table = pd.read_csv(tmp_path / "sweep.csv", index_col=["train.speed_kmh", "sample"])
+    assert list(table.index) == [(30.0, 0), (40.0, 0)]
+    bad = _cli("sweep", str(toml), "train.speedkmh", "30", "--quiet")
+    assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
+    bad = _cli("mc", str(toml), "--samples", "0", "--quiet")
+    assert bad.returncode == 2 and "n_samples: must be an integer in [1, 1000000]" in bad.stderr
+
+
+def test_reproduce_writes_figures_tables_and_a_report_from_its_numbers(tmp_path):
+    from monorail import paper
+
+    cases = {"radii": [100.0, 1000.0], "grades": [1.0, 6.0], "offsets": [0.0, 10.0]}
+    tables = paper.reproduce(tmp_path, n_samples=2, progress=False, cases=cases)
+    for name in paper.OUTPUTS:
+        assert (tmp_path / name).stat().st_size > 0, name
+    report = (tmp_path / "reproduction.md").read_text()
+    # the report's numbers are the tables': the guide force change it quotes
+    gf = tables["radius"]["MCF.guide_wheel_force_max"].groupby(level=0).mean()
+    change = 100 * (gf[1000.0] - gf[100.0]) / gf[100.0]
+    assert f"the guide wheel force {change:+.1f} %" in report
+    # a sharp slope change raises the running tire force far more than a vertical curve
+    sharp = tables["grade-sharp"]["MCF.running_tire_force_max"].groupby(level=0).mean()
+    curve = tables["grade"]["MCF.running_tire_force_max"].groupby(level=0).mean()
+    assert sharp[6.0] - sharp[1.0] > 5 * (curve[6.0] - curve[1.0]) > 0
+    assert tables["compound"].index.names == [
+        "alignment.radius", "alignment.grade_after_percent", "sample"
+    ]  # fmt: skip

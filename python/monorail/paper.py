@@ -294,6 +294,9 @@ def reproduce(
         irregularity={"running": {"psd": "table", "table": _per_cycle_table()}}
     )
     alternative = sweep(per_cycle, "alignment.offset_d", [0.0], n_samples, **options)
+    # The offset study's W_z with one Sperling segment over the whole record: what the 5 s
+    # segments' placement contributes to its variation with D.
+    whole_record = offset_study(n_samples, offsets, segment=1e4, **options)
     elapsed = time.perf_counter() - started
     levels = {
         "radius": "alignment.radius",
@@ -342,6 +345,7 @@ def reproduce(
         summaries,
         summarize(tables_scale, "irregularity.running.scale"),
         summarize(alternative, "alignment.offset_d"),
+        summarize(whole_record, "alignment.offset_d"),
         n_samples=n_samples,
         elapsed=elapsed,
         workers=workers,

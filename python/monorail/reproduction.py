@@ -87,6 +87,7 @@ def write_report(
     summaries: dict[str, pandas.DataFrame],
     scale_summary: pandas.DataFrame,
     alternative_psd: pandas.DataFrame,
+    offset_whole_record: pandas.DataFrame,
     n_samples: int,
     elapsed: float,
     workers: int | None,
@@ -269,6 +270,7 @@ def write_report(
     wz, wy = _mean(d, "sperling_vertical"), _mean(d, "sperling_lateral")
     wz_range, wz_se = _spread(d, "sperling_vertical")
     f_d = _mean(d, "running_tire_force_max")
+    wz_whole = _mean(offset_whole_record, "sperling_vertical")
     add(
         "- **Paper: W first rises then falls with D, its maximum at D = 0 above 2.5; the "
         "slope change and ZH are best 5-15 m apart.** Ours: W_z between "
@@ -282,9 +284,17 @@ def write_report(
             "standard errors."
             if wz_range < 3 * wz_se
             else f"**W_z varies with D by more than its sampling error** (largest at D = "
-            f"{wz.idxmax():g} m); where it alternates from case to case, the reason is the "
-            f"5 s Sperling segments, fixed in time: the transients move by {5 / v:.2f} s per "
-            "5 m of D, so one falls wholly in a segment or is split between two."
+            f"{wz.idxmax():g} m, smallest at {wz.idxmin():g} m)."
+        )
+        + f" With one Sperling segment over the whole record instead of 5 s segments, W_z "
+        f"lies between {wz_whole.min():.2f} and {wz_whole.max():.2f} (largest at D = "
+        f"{wz_whole.idxmax():g} m): the 5 s segments are fixed in time and a transient moves "
+        f"by {5 / v:.2f} s per 5 m of D, so it falls wholly in one segment or is split between "
+        "two, which "
+        + (
+            "accounts for most of the variation."
+            if (wz_whole.max() - wz_whole.min()) < 0.5 * wz_range
+            else "accounts for only part of it."
         )
         + " The lateral index is set by the curve, which "
         "does not move with D. With a vertical curve the slope change adds "
@@ -313,9 +323,17 @@ def write_report(
         + ", ".join(f"{s:g}x" for s in scales)
         + " the running surface's amplitude, fitted by W^10 = a + b s^3 (Sperling's W^10 sums "
         "A^3 over the spectral lines); (c) Table 1 read with Ω in cycles/m instead of rad/m "
-        f"(the PSD then about (2π)^(n-1) larger at short wavelengths) gives W_z = {alt:.2f}. "
-        "The paper states no units for Table 1, so (c) cannot be excluded; its magnitudes "
-        "elsewhere (section 2) point to (a).\n"
+        f"(the PSD about (2π)^(n-1) larger at wavelengths below 1/β, 2π smaller above) gives "
+        f"W_z = {alt:.2f}"
+        + (
+            ": this reading would explain it."
+            if alt >= 2.5
+            else ": not enough, because the car body's bounce and pitch read wavelengths of "
+            f"v / f = {v / facts['bounce_hz']:.0f} m, longer than 1/β, where this reading is "
+            "no larger. A sharp slope change, (a), is also what the paper's grade magnitudes "
+            "point to (section 2)."
+        )
+        + "\n"
     )
 
     add("## 5. The paper's conclusions\n")
@@ -325,8 +343,14 @@ def write_report(
         "where they agree with anything: the curving forces rise as R shrinks, and with a "
         "sharp slope change the vertical indices rise with G.\n"
         "- Conclusion 3 (5-15 m between ZH and the slope-changing point): with vertical curves "
-        "we find no dependence on D beyond the sampling and segment-placement effects above; "
-        "the recommendation is harmless but not supported by this model.\n"
+        f"the smallest mean W_z is at D = {wz.idxmin():g} m and the largest at "
+        f"D = {wz.idxmax():g} m (range {wz_range:.3f}); with one segment over the record, "
+        f"smallest at D = {wz_whole.idxmin():g} m. "
+        + (
+            "Both minima lie in 5-15 m, as the paper recommends.\n"
+            if 5 <= wz.idxmin() <= 15 and 5 <= wz_whole.idxmin() <= 15
+            else "Nothing here singles out 5-15 m.\n"
+        )
     )
     add(
         "## Files\n\n- `figures/reproduction-*.png`: each index against the parameter, mean and "
