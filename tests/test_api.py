@@ -740,7 +740,10 @@ def test_package_namespace_holds_only_the_public_api():
         assert not public & helpers, (module.__name__, public & helpers)
     # Every submodule shows only its __all__ (no json, Path, Any, dataclass, np ...) in dir(),
     # and each name it lists exists.
-    submodules = ("beam", "cli", "evaluation", "plot", "results", "scenario", "template", "track")
+    submodules = (
+        *("beam", "cli", "evaluation", "plot", "results", "scenario", "template", "track"),
+        *("study", "paper", "reproduction"),
+    )
     for name in (*submodules, "verification"):
         module = importlib.import_module(f"monorail.{name}")
         public = {n for n in dir(module) if not n.startswith("_")}

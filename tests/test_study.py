@@ -86,6 +86,28 @@ def test_to_xarray_carries_samples_and_provenance(threaded):
     assert ds.attrs["study_seed"] == 11 and "[train]" in ds.attrs["scenario_toml"]
 
 
+def test_kept_channels_are_the_runs_channels_low_passed_and_decimated(tmp_path):
+    name = "MCF.car_body.acceleration.vertical"
+    r = monorail.monte_carlo(
+        SMALL, 2, seed=11, channels=[name], decimate=10, progress=False, checkpoint=tmp_path
+    )
+    assert r.channel_rate == 100.0
+    full = monorail.simulate(r.scenario(1))
+    # The reference: the plain run's channel through the documented filter, every 10th sample.
+    expected = monorail.evaluation.lowpass(full.channel(name), full.sample_rate, 40.0)[::10]
+    assert r.channels[name].shape == (2, expected.size)
+    assert np.array_equal(r.channels[name][1], expected)
+    ds = r.to_xarray()
+    assert ds[name].dims == ("sample", "time") and ds["time"].values[1] == 0.01
+    # kept channels come back from the checkpoint too
+    again = monorail.monte_carlo(
+        SMALL, 2, seed=11, channels=[name], decimate=10, progress=False, checkpoint=tmp_path
+    )
+    assert np.array_equal(again.channels[name], r.channels[name])
+    with pytest.raises(ValueError, match="channels: must be names of the run's channels"):
+        monorail.monte_carlo(SMALL, 1, channels=["MCF.nothing"], progress=False)
+
+
 def test_process_pool_gives_the_threaded_table(threaded):
     with ProcessPoolExecutor(max_workers=2) as pool:
         r = monorail.monte_carlo(SMALL, N, seed=11, executor=pool, chunk_size=1, progress=False)
@@ -106,8 +128,8 @@ def test_dask_local_cluster_gives_the_threaded_table(threaded):
 
 def test_order_does_not_matter(threaded):
     # A sample's result depends on its index only: run the samples backwards, in one chunk.
-    settings = study._Settings()
-    columns, out = study._run_chunk(SMALL.to_json(), settings, 11, [3, 2, 1, 0])
+    settings = study._settings()
+    columns, out, _rate = study._run_chunk(SMALL.to_json(), settings, 11, [3, 2, 1, 0])
     assert sorted(s.sample for s in out) == [0, 1, 2, 3]
     by_sample = {s.sample: np.array(s.values) for s in out}
     backwards = np.array([by_sample[i] for i in range(N)])
@@ -223,6 +245,9 @@ class _HalfFailingBatch:
     def columns(self) -> list[str]:
         return ["MCF.sperling_vertical"]
 
+    def kept_sample_rate(self) -> float:
+        return 1000.0
+
     def run(self, seed, samples, threads, on_sample) -> None:
         for i in samples:
             self.ran.append(i)
@@ -235,7 +260,7 @@ class _HalfFailingBatch:
 
 def test_a_failing_sample_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch):
     fake = _HalfFailingBatch()
-    key = study._batch_key(SMALL.to_json(), study._Settings())
+    key = study._batch_key(SMALL.to_json(), study._settings())
     monkeypatch.setitem(study._BATCH_CACHE, key, fake)
     r = monorail.monte_carlo(SMALL, 4, seed=5, checkpoint=tmp_path, progress=False)
     assert list(r.failed.index) == [1, 3]

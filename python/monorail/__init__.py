@@ -21,7 +21,7 @@ from collections.abc import Callable as _Callable
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _native, beam, evaluation, study, track, verification
+from monorail import _native, beam, evaluation, paper, study, track, verification
 from monorail._native import SimulationError, __version__
 from monorail.evaluation import sperling, sperling_segments
 from monorail.results import ContactEvent, Result

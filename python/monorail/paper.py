@@ -369,3 +369,8 @@ def _per_cycle_table() -> list[list[float]]:
     k = omega / (2 * np.pi)
     g = 1e-4 * gamma / (k**n + beta**n) / (2 * np.pi)
     return [[float(o), float(v)] for o, v in zip(omega, g, strict=True)]
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

@@ -19,6 +19,8 @@ from monorail._files import atomic_write
 if TYPE_CHECKING:
     import pandas
 
+__all__ = ["facts_of", "write_report"]
+
 CAR = "MCF"
 
 
@@ -294,7 +296,9 @@ def write_report(
         + (
             "accounts for most of the variation."
             if (wz_whole.max() - wz_whole.min()) < 0.5 * wz_range
-            else "accounts for only part of it."
+            else "accounts for only part of it. The rest is not resolved here; presumably the "
+            "vertical curve moving against what is fixed along the line (the span joints every "
+            f"{facts['span_length']:g} m, each seed's irregularities at their stations)."
         )
         + " The lateral index is set by the curve, which "
         "does not move with D. With a vertical curve the slope change adds "
@@ -323,15 +327,14 @@ def write_report(
         + ", ".join(f"{s:g}x" for s in scales)
         + " the running surface's amplitude, fitted by W^10 = a + b s^3 (Sperling's W^10 sums "
         "A^3 over the spectral lines); (c) Table 1 read with Ω in cycles/m instead of rad/m "
-        f"(the PSD about (2π)^(n-1) larger at wavelengths below 1/β, 2π smaller above) gives "
-        f"W_z = {alt:.2f}"
+        f"(per rad/m the PSD becomes γ / ((Ω/2π)^n + β^n) / 2π) gives W_z = {alt:.2f}"
         + (
             ": this reading would explain it."
             if alt >= 2.5
-            else ": not enough, because the car body's bounce and pitch read wavelengths of "
-            f"v / f = {v / facts['bounce_hz']:.0f} m, longer than 1/β, where this reading is "
-            "no larger. A sharp slope change, (a), is also what the paper's grade magnitudes "
-            "point to (section 2)."
+            else ": not enough; at the wavelengths the car body reads (v / f = "
+            f"{v / facts['bounce_hz']:.0f} m for its bounce) the two readings differ little. "
+            "A sharp slope change, (a), is also what the paper's grade magnitudes point to "
+            "(section 2)."
         )
         + "\n"
     )
@@ -361,6 +364,18 @@ def write_report(
     atomic_write(Path(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
+def _span_length(scenario: Any) -> float:
+    from monorail import preset_text
+
+    length = scenario["route"]["span_length"]
+    if length is None:
+        import tomllib
+
+        beam = tomllib.loads(preset_text("beam", scenario["route"]["beam"]))
+        length = beam["span_length"]
+    return float(length)
+
+
 def facts_of(scenario: Any) -> dict[str, float]:
     """Return the quantities the report's reasons use: speed, R_v, the car body's modes."""
     from monorail import vehicle_modes
@@ -373,8 +388,14 @@ def facts_of(scenario: Any) -> dict[str, float]:
     return {
         "speed": float(scenario["train"]["speed_kmh"]) / 3.6,
         "vertical_radius": float(scenario["alignment"]["vertical_radius"]),
+        "span_length": _span_length(scenario),
         "bounce_hz": freq.get("bounce", math.nan),
         "pitch_hz": freq.get("pitch", math.nan),
         "roll_hz": freq.get("roll", math.nan),
         "lateral_hz": freq.get("lateral", math.nan),
     }
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

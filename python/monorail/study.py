@@ -75,6 +75,9 @@ class _Settings:
     band: tuple[float, float] = (0.5, 40.0)
     method: str = "fft"
     lowpass_hz: float | None = None
+    #: Channels kept from every sample, and the decimation factor applied to them.
+    channels: tuple[str, ...] = ()
+    decimate: int = 1
 
     def native(self) -> dict[str, Any]:
         return {
@@ -82,6 +85,8 @@ class _Settings:
             "band": self.band,
             "method": self.method,
             "lowpass": self.lowpass_hz,
+            "channels": list(self.channels),
+            "every": self.decimate,
         }
 
 
@@ -109,6 +114,12 @@ def _batch(scenario_json: str, settings: _Settings) -> Any:
     return batch
 
 
+def _make_sample(sample: int, seed: int, values: Any, error: str | None, channels: Any) -> _Sample:
+    """Return a sample from the core's outcome (NumPy arrays to plain lists)."""
+    kept = [c.tolist() for c in channels] if values is not None and len(channels) else None
+    return _Sample(sample, seed, None if values is None else values.tolist(), error, kept)
+
+
 @dataclass
 class _Sample:
     """One finished sample, as stored in a checkpoint."""
@@ -117,11 +128,12 @@ class _Sample:
     seed: int
     values: list[float] | None
     error: str | None
+    channels: list[list[float]] | None = None
 
 
 def _run_chunk(
     scenario_json: str, settings: _Settings, seed: int, samples: list[int], threads: int = 1
-) -> tuple[list[str] | None, list[_Sample]]:
+) -> tuple[list[str] | None, list[_Sample], float]:
     """Run some samples of a study where this is called (worker process, Dask worker, thread).
 
     Picklable in, picklable out: this is what executors are sent.
@@ -129,11 +141,11 @@ def _run_chunk(
     batch = _batch(scenario_json, settings)
     out: list[_Sample] = []
 
-    def keep(sample: int, s: int, values: Any, error: str | None, _channels: Any) -> None:
-        out.append(_Sample(sample, s, None if values is None else values.tolist(), error))
+    def keep(sample: int, s: int, values: Any, error: str | None, channels: Any) -> None:
+        out.append(_make_sample(sample, s, values, error, channels))
 
     batch.run(seed, samples, threads, keep)
-    return batch.columns(), out
+    return batch.columns(), out, batch.kept_sample_rate()
 
 
 # ------------------------------------------------------------------------------ checkpoint
@@ -182,7 +194,7 @@ class _Checkpoint:
                 continue  # not run yet (atomic writes leave no partial file)
             if d.get("key") != self.key or d.get("sample") != i:
                 continue
-            done[i] = _Sample(i, int(d["seed"]), d["values"], d["error"])
+            done[i] = _Sample(i, int(d["seed"]), d["values"], d["error"], d.get("channels"))
             columns = columns or d.get("columns")
         return columns, done
 
@@ -266,6 +278,11 @@ class MonteCarloResult:
     scenario_base: Scenario
     seed: int
     settings: dict[str, Any] = field(default_factory=dict)
+    #: Kept channels by name, shape (samples, times), low-passed and decimated (NaN rows
+    #: for failed samples); empty unless asked for with ``channels=``.
+    channels: dict[str, FloatArray] = field(default_factory=dict)
+    #: Samples per second of the kept channels (Hz).
+    channel_rate: float | None = None
 
     def summary(self) -> pandas.DataFrame:
         """Return mean, std, p5, p50, p95 (and the count of finished samples) per index.
@@ -300,6 +317,11 @@ class MonteCarloResult:
             coords={"sample": self.indices.index.to_numpy()},
         )
         ds["seed"] = ("sample", self.seeds.reindex(self.indices.index).to_numpy())
+        if self.channels and self.channel_rate:
+            n_t = next(iter(self.channels.values())).shape[1]
+            ds = ds.assign_coords(time=np.arange(n_t) / self.channel_rate)
+            for name, data in self.channels.items():
+                ds[name] = (("sample", "time"), data)
         ds["failed"] = ("sample", self.indices.index.isin(self.failed.index))
         from monorail import __version__
 
@@ -326,6 +348,7 @@ def _assemble(
     samples: Sequence[int],
     columns: list[str] | None,
     done: dict[int, _Sample],
+    channel_rate: float | None = None,
 ) -> MonteCarloResult:
     import pandas as pd
 
@@ -337,6 +360,15 @@ def _assemble(
         if values is not None:
             rows[r] = values
     failed = {i: done[i].error for i in samples if done[i].error is not None}
+    kept: dict[str, FloatArray] = {}
+    series = [done[i].channels for i in samples]
+    length = next((len(c[0]) for c in series if c), 0)
+    for k, name in enumerate(settings.channels):
+        data = np.full((len(samples), length), np.nan)
+        for r, c in enumerate(series):
+            if c:
+                data[r] = c[k]
+        kept[name] = data
     return MonteCarloResult(
         indices=pd.DataFrame(rows, index=index, columns=columns),
         seeds=pd.Series([done[i].seed for i in samples], index=index, name="seed"),
@@ -344,6 +376,8 @@ def _assemble(
         scenario_base=scenario,
         seed=seed,
         settings=settings.native(),
+        channels=kept,
+        channel_rate=channel_rate,
     )
 
 
@@ -378,6 +412,7 @@ class _Study:
         self.columns, self.done = self.store.load(self.samples) if self.store else (None, {})
         self.todo = [i for i in self.samples if i not in self.done]
         self.lock = threading.Lock()
+        self.channel_rate: float | None = None
         if self.done:
             bar.advance(len(self.done))
 
@@ -389,8 +424,8 @@ class _Study:
                 self.store.store(s, self.columns)
             self.bar.advance()
 
-    def on_chunk(self, result: tuple[list[str] | None, list[_Sample]]) -> None:
-        columns, outs = result
+    def on_chunk(self, result: tuple[list[str] | None, list[_Sample], float]) -> None:
+        columns, outs, self.channel_rate = result
         for s in outs:
             self.finished(columns, s)
 
@@ -406,15 +441,21 @@ class _Study:
             return
         batch = _batch(self.json, self.settings)
 
-        def on_sample(i: int, s: int, values: Any, error: str | None, _channels: Any) -> None:
-            vals = None if values is None else values.tolist()
-            self.finished(batch.columns(), _Sample(i, s, vals, error))
+        def on_sample(i: int, s: int, values: Any, error: str | None, channels: Any) -> None:
+            self.finished(batch.columns(), _make_sample(i, s, values, error, channels))
 
+        self.channel_rate = batch.kept_sample_rate()
         batch.run(self.seed, self.todo, workers or 0, on_sample)
 
     def result(self) -> MonteCarloResult:
         return _assemble(
-            self.scenario, self.seed, self.settings, self.samples, self.columns, self.done
+            self.scenario,
+            self.seed,
+            self.settings,
+            self.samples,
+            self.columns,
+            self.done,
+            self.channel_rate,
         )
 
 
@@ -459,6 +500,8 @@ def monte_carlo(
     band: tuple[float, float] = (0.5, 40.0),
     method: str = "fft",
     lowpass_hz: float | None = None,
+    channels: Sequence[str] | None = None,
+    decimate: int = 10,
 ) -> MonteCarloResult:
     """Run ``n_samples`` irregularity realizations of one scenario and keep their indices.
 
@@ -489,6 +532,13 @@ def monte_carlo(
         at most 16 samples).
     segment, band, method, lowpass_hz
         Index settings, as :meth:`monorail.Result.indices`.
+    channels : list of str, optional
+        Channels to keep from every sample (names as :attr:`monorail.Result.channels`), in
+        :attr:`MonteCarloResult.channels`; low-passed at 0.8 times the decimated Nyquist
+        frequency and decimated by ``decimate`` (10: 1 kHz to 100 Hz, the comfort band kept).
+        Memory and checkpoints grow with them; the indices alone do not.
+    decimate : int
+        Keep every ``decimate``-th sample of the kept channels, in [1, 1000].
 
     Returns
     -------
@@ -496,8 +546,9 @@ def monte_carlo(
         A failed (diverged) sample is a row of NaN with its message in ``.failed``; the study
         goes on.
     """
+    settings = _settings(segment, band, method, lowpass_hz, channels, decimate)
     study = _Study(
-        *_study_args(scenario, n_samples, seed, checkpoint, segment, band, method, lowpass_hz),
+        *_study_args(scenario, n_samples, seed, checkpoint, settings),
         _Progress(_count(n_samples, "n_samples", 1, MAX_SAMPLES), progress, "monte carlo"),
     )
     if workers is not None:
@@ -514,17 +565,34 @@ def _study_args(
     n_samples: int,
     seed: int,
     checkpoint: str | Path | None,
-    segment: float,
-    band: tuple[float, float],
-    method: str,
-    lowpass_hz: float | None,
+    settings: _Settings,
 ) -> tuple[Scenario, int, int, _Settings, str | Path | None]:
     """Check a study's arguments (naming the one at fault) and return them for a study."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario: must be a monorail.Scenario, got {type(scenario).__name__}")
     n = _count(n_samples, "n_samples", 1, MAX_SAMPLES)
-    settings = _Settings(float(segment), (float(band[0]), float(band[1])), method, lowpass_hz)
     return scenario, n, _seed(seed), settings, checkpoint
+
+
+def _settings(
+    segment: float = 5.0,
+    band: tuple[float, float] = (0.5, 40.0),
+    method: str = "fft",
+    lowpass_hz: float | None = None,
+    channels: Sequence[str] | None = None,
+    decimate: int = 10,
+) -> _Settings:
+    """Return the reduction settings of a study (ranges are checked by the core)."""
+    names = () if channels is None else tuple(channels)
+    if isinstance(channels, str) or not all(isinstance(c, str) for c in names):
+        raise ValueError(f"channels: must be a list of channel names, got {channels!r:.80}")
+    try:
+        lo, hi = (float(b) for b in band)
+    except (TypeError, ValueError):
+        raise ValueError(f"band: must be (low, high) in Hz, got {band!r:.80}") from None
+    return _Settings(
+        float(segment), (lo, hi), method, lowpass_hz, names, _count(decimate, "decimate", 1, 1000)
+    )
 
 
 # ----------------------------------------------------------------------------------- sweep
@@ -613,16 +681,14 @@ def sweep(
     if unknown:
         raise ValueError(f"sweep: unknown option(s) {sorted(unknown)}")
     bar = _Progress(len(cases) * n, options.get("progress", True), "sweep")
-    study_options = (
-        options.get("seed", 0),
-        options.get("checkpoint"),
-        options.get("segment", 5.0),
-        options.get("band", (0.5, 40.0)),
-        options.get("method", "fft"),
-        options.get("lowpass_hz"),
+    settings = _settings(
+        **{k: options[k] for k in ("segment", "band", "method", "lowpass_hz") if k in options}
     )
     studies = [
-        _Study(*_study_args(sc, n, study_options[0], *study_options[1:]), bar) for sc in scenarios
+        _Study(
+            *_study_args(sc, n, options.get("seed", 0), options.get("checkpoint"), settings), bar
+        )
+        for sc in scenarios
     ]
     workers = options.get("workers")
     executor = options.get("executor")
@@ -648,3 +714,8 @@ def sweep(
         frames.append(frame.reset_index())
     table = pd.concat(frames, ignore_index=True)
     return table.set_index([*names, "sample"])
+
+
+def __dir__() -> list[str]:
+    """Return the module's names for ``dir()``: the public API and underscored names only."""
+    return sorted({*__all__, *(n for n in globals() if n.startswith("_"))})

@@ -194,6 +194,11 @@ impl PyBatch {
         })
     }
 
+    /// Samples per second of the kept channels (Hz).
+    fn kept_sample_rate(&self) -> f64 {
+        self.inner.kept_sample_rate()
+    }
+
     /// Names of the scalar indices, once a sample has succeeded (else None).
     fn columns(&self) -> Option<Vec<String>> {
         self.inner.columns()

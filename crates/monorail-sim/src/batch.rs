@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::error::SimError;
 use crate::indices::{IndexSettings, RecordView, record_indices};
-use crate::run::{run_built, static_equilibrium};
+use crate::run::{channel_names, run_built, static_equilibrium};
 use crate::scenario::{BuiltScenario, Scenario};
 
 /// SplitMix64's output function (Steele, Lea & Flood, OOPSLA 2014): a bijection of u64 with
@@ -88,6 +88,16 @@ impl Batch {
         // (the automatic step keeps this recording rate).
         settings.validate(1.0 / (built.dt * built.record_every as f64))?;
         let eq = static_equilibrium(&built)?;
+        if !kept.names.is_empty() {
+            let known = channel_names(scenario, &built, &eq)?;
+            if let Some(bad) = kept.names.iter().find(|n| !known.contains(n)) {
+                return Err(SimError::invalid(
+                    "channels",
+                    &format!("names of the run's channels (e.g. {})", known[0]),
+                    bad,
+                ));
+            }
+        }
         let train = &built.train;
         let cars = train
             .bodies()
@@ -104,6 +114,11 @@ impl Batch {
             kept,
             columns: Mutex::new(None),
         })
+    }
+
+    /// Samples per second of the kept channels (Hz): the record's rate over `kept.every`.
+    pub fn kept_sample_rate(&self) -> f64 {
+        1.0 / (self.built.dt * self.built.record_every as f64 * self.kept.every.max(1) as f64)
     }
 
     /// The names of the scalar indices (`"MCF.sperling_vertical"`, `"beam.deflection_max"`,

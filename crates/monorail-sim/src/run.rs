@@ -147,6 +147,27 @@ pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium,
         .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))
 }
 
+/// The names of the channels a run of the built model records (without running it).
+pub(crate) fn channel_names(
+    scenario: &Scenario,
+    b: &BuiltScenario,
+    eq: &StaticEquilibrium,
+) -> Result<Vec<String>, SimError> {
+    let opts = CouplingOptions {
+        speed: b.speed,
+        front_station: 0.0,
+        shear_centre_depth: b.shear_centre_depth,
+    };
+    let system = TrainOnRoute::new(
+        b.train.clone(),
+        b.route.clone(),
+        Arc::clone(&b.track),
+        eq,
+        opts,
+    )?;
+    Ok(channel_list(&system, &scenario.output).0)
+}
+
 /// Run a built model over `track` (the model's own, or another realization of its
 /// irregularities) from the static equilibrium `eq`.
 pub(crate) fn run_built(
