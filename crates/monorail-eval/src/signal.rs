@@ -1,5 +1,7 @@
 //! Spectra, a zero-phase low-pass and statistics of a signal.
 
+use std::cell::RefCell;
+
 use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 
@@ -45,10 +47,16 @@ pub fn stats(signal: &[f64]) -> Stats {
     }
 }
 
+thread_local! {
+    /// One planner per thread: it keeps the plans (twiddles, Bluestein kernels) of the lengths
+    /// seen, which cost as much to make as several transforms of a record's length. A plan
+    /// computes the same transform whether new or cached, so results do not depend on it.
+    static PLANNER: RefCell<RealFftPlanner<f64>> = RefCell::new(RealFftPlanner::new());
+}
+
 /// Real FFT of `x` (length n): the n/2 + 1 complex lines, unnormalized.
 pub(crate) fn rfft(x: &[f64]) -> Vec<Complex<f64>> {
-    let mut planner = RealFftPlanner::<f64>::new();
-    let plan = planner.plan_fft_forward(x.len());
+    let plan = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(x.len()));
     let mut input = x.to_vec();
     let mut out = plan.make_output_vec();
     plan.process(&mut input, &mut out)
@@ -58,8 +66,7 @@ pub(crate) fn rfft(x: &[f64]) -> Vec<Complex<f64>> {
 
 /// Inverse of [`rfft`] for a length-`n` signal, normalized (1/n).
 pub(crate) fn irfft(mut spectrum: Vec<Complex<f64>>, n: usize) -> Vec<f64> {
-    let mut planner = RealFftPlanner::<f64>::new();
-    let plan = planner.plan_fft_inverse(n);
+    let plan = PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n));
     // The DC line (and the Nyquist line of an even length) of a real signal are real; the
     // weighting may have left rounding in their imaginary parts.
     spectrum[0].im = 0.0;

@@ -227,6 +227,80 @@ fn decimate(x: &[f64], sample_rate: f64, every: usize) -> Result<Vec<f64>, SimEr
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::simulate;
+
+    fn small() -> Scenario {
+        let mut s = Scenario::default();
+        s.train.cars = Some(1);
+        s.route.n_spans = 2;
+        s.alignment.kind = "straight".into();
+        s.solver.t_end = Some(2.0);
+        s
+    }
+
+    #[test]
+    fn samples_are_plain_runs_and_independent_of_threads() {
+        let scenario = small();
+        let batch = Batch::new(&scenario, IndexSettings::default(), KeptChannels::default())
+            .expect("valid");
+        let one = batch.run_collect(5, &[0, 1, 2], 1).expect("runs");
+        let two = batch.run_collect(5, &[2, 0, 1], 2).expect("runs");
+        let by_sample = |v: &[SampleOutcome], i: u64| v.iter().find(|o| o.sample == i).cloned();
+        // Bit patterns: NaN (an index that does not exist) compares equal to itself.
+        let bits = |o: Option<SampleOutcome>| -> Vec<u64> {
+            let out = o.expect("ran").output.expect("no failure");
+            out.values.iter().map(|v| v.to_bits()).collect()
+        };
+        for i in 0..3 {
+            assert_eq!(
+                bits(by_sample(&one, i)),
+                bits(by_sample(&two, i)),
+                "sample {i}"
+            );
+        }
+        // Sample 1 is the scenario run with its seed, reduced by the same indices.
+        let mut alone = scenario.clone();
+        alone.irregularity.seed = sample_seed(5, 1);
+        let record = simulate(&alone).expect("runs");
+        let cars = vec!["MCF".to_owned()];
+        let direct = record_indices(&RecordView::of(&record, &cars), &IndexSettings::default())
+            .expect("indices");
+        let values: Vec<f64> = direct.scalars().into_iter().map(|(_, v)| v).collect();
+        let from_batch = by_sample(&one, 1)
+            .expect("ran")
+            .output
+            .expect("no failure")
+            .values;
+        assert_eq!(values.len(), from_batch.len());
+        assert!(
+            values
+                .iter()
+                .zip(&from_batch)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+        assert_ne!(
+            one[0].output, one[2].output,
+            "different seeds, different samples"
+        );
+    }
+
+    #[test]
+    fn settings_the_record_cannot_satisfy_are_refused_up_front() {
+        let mut settings = IndexSettings::default();
+        settings.sperling.band = (0.5, 600.0);
+        let e = Batch::new(&small(), settings, KeptChannels::default())
+            .err()
+            .expect("refused");
+        assert!(e.to_string().contains("band"), "{e}");
+        let kept = KeptChannels {
+            names: vec!["nothing".into()],
+            every: 1,
+        };
+        let e = Batch::new(&small(), IndexSettings::default(), kept)
+            .err()
+            .expect("refused");
+        assert!(e.to_string().starts_with("channels:"), "{e}");
+    }
 
     #[test]
     fn sample_seeds_depend_on_seed_and_index_only_and_fit_the_seed_field() {

@@ -12,21 +12,12 @@ use monorail_eval::{
 use crate::run::{NamedEvent, Record};
 
 /// How the indices are computed (the arguments of `Result.indices`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct IndexSettings {
     /// Sperling segments, band, window and method.
     pub sperling: SperlingSettings,
     /// Low-pass cut-off (Hz) of the car-body accelerations before their peaks and RMS.
     pub acceleration_lowpass: Option<f64>,
-}
-
-impl Default for IndexSettings {
-    fn default() -> Self {
-        Self {
-            sperling: SperlingSettings::default(),
-            acceleration_lowpass: None,
-        }
-    }
 }
 
 impl IndexSettings {
