@@ -379,6 +379,12 @@ def test_cli_sweep_parses_values_and_writes_the_table(tmp_path):
     assert p.returncode == 0, p.stderr
     table = pd.read_csv(tmp_path / "sweep.csv", index_col=["train.speed_kmh", "sample"])
     assert list(table.index) == [(30.0, 0), (40.0, 0)]
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "sweep.nc") as ds:
+        assert ds["MCF.sperling_vertical"].dims == ("train.speed_kmh", "sample")
+        got = ds["MCF.sperling_vertical"].sel({"train.speed_kmh": 40.0, "sample": 0})
+        assert float(got) == table.loc[(40.0, 0), "MCF.sperling_vertical"]
     bad = _cli("sweep", str(toml), "train.speedkmh", "30", "--quiet")
     assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
     bad = _cli("mc", str(toml), "--samples", "0", "--quiet")

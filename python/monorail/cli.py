@@ -410,7 +410,7 @@ def _value(text: str) -> Any:
         return text
 
 
-_SWEEP_OUTPUTS = ("sweep.csv",)
+_SWEEP_OUTPUTS = ("sweep.csv", "sweep.nc")
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -447,9 +447,19 @@ def _sweep(args: argparse.Namespace) -> int:
     if failed:
         print(f"{failed} samples failed (see the 'failed' column of sweep.csv)")
     if args.out is not None:
+        import xarray as xr
+
+        from monorail.results import _netcdf_engine
+
         text = table.to_csv()
         atomic_write(Path(args.out) / "sweep.csv", lambda t: t.write_text(text, encoding="utf-8"))
-        print(f"wrote sweep.csv to {args.out}")
+        ds = xr.Dataset.from_dataframe(table.drop(columns="failed"))
+        ds["failed"] = xr.DataArray.from_series(table["failed"].notna())
+        ds.attrs.update({"software": "monorail", "version": __version__, "seed": args.seed})
+        ds.attrs["scenario_toml"] = scenario.to_toml()
+        nc = Path(args.out) / "sweep.nc"
+        atomic_write(nc, lambda t: ds.to_netcdf(t, engine=_netcdf_engine()))
+        print(f"wrote sweep.csv and sweep.nc to {args.out}")
     return 0
 
 
@@ -523,7 +533,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("scenario", help="scenario TOML, or 'default'")
     sw.add_argument("parameter", help="dotted field, e.g. alignment.radius")
     sw.add_argument("values", nargs="+", help="values in the field's unit")
-    sw.add_argument("--out", metavar="DIR", help="write sweep.csv (every sample)")
+    sw.add_argument("--out", metavar="DIR", help="write sweep.csv and sweep.nc (every sample)")
     _study_options(sw, 1)
     sw.set_defaults(handler=_sweep)
     rep = sub.add_parser("reproduce", help="the paper's Section 3 studies with statistics")
