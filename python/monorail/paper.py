@@ -297,6 +297,11 @@ def reproduce(
     # The offset study's W_z with one Sperling segment over the whole record: what the 5 s
     # segments' placement contributes to its variation with D.
     whole_record = offset_study(n_samples, offsets, segment=1e4, **options)
+    # ... and without irregularities (one deterministic run per D): what is left is the
+    # alignment's own interplay of the vertical curve with the curve and the spans.
+    smooth = sweep(
+        base.replace(irregularity={"enabled": False}), "alignment.offset_d", offsets, 1, **options
+    )
     elapsed = time.perf_counter() - started
     levels = {
         "radius": "alignment.radius",
@@ -346,6 +351,7 @@ def reproduce(
         summarize(tables_scale, "irregularity.running.scale"),
         summarize(alternative, "alignment.offset_d"),
         summarize(whole_record, "alignment.offset_d"),
+        summarize(smooth, "alignment.offset_d"),
         n_samples=n_samples,
         elapsed=elapsed,
         workers=workers,

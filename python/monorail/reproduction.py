@@ -90,6 +90,7 @@ def write_report(
     scale_summary: pandas.DataFrame,
     alternative_psd: pandas.DataFrame,
     offset_whole_record: pandas.DataFrame,
+    offset_smooth: pandas.DataFrame,
     n_samples: int,
     elapsed: float,
     workers: int | None,
@@ -273,6 +274,7 @@ def write_report(
     wz_range, wz_se = _spread(d, "sperling_vertical")
     f_d = _mean(d, "running_tire_force_max")
     wz_whole = _mean(offset_whole_record, "sperling_vertical")
+    wz_smooth = _mean(offset_smooth, "sperling_vertical")
     add(
         "- **Paper: W first rises then falls with D, its maximum at D = 0 above 2.5; the "
         "slope change and ZH are best 5-15 m apart.** Ours: W_z between "
@@ -296,9 +298,19 @@ def write_report(
         + (
             "accounts for most of the variation."
             if (wz_whole.max() - wz_whole.min()) < 0.5 * wz_range
-            else "accounts for only part of it. The rest is not resolved here; presumably the "
-            "vertical curve moving against what is fixed along the line (the span joints every "
-            f"{facts['span_length']:g} m, each seed's irregularities at their stations)."
+            else "accounts for only part of it."
+        )
+        + f" Without irregularities (one run per D) W_z lies between {wz_smooth.min():.2f} "
+        f"and {wz_smooth.max():.2f}, largest at D = {wz_smooth.idxmax():g} m: the variation "
+        + (
+            "is the alignment's own, not the irregularities'. The vertical curve's response "
+            "meets the responses excited at stations that do not move with D (the transitions' "
+            f"cant ramps, the span joints every {facts['span_length']:g} m) in the car body's "
+            f"bounce, whose wavelength at this speed is v / f = {v / facts['bounce_hz']:.1f} m: "
+            "they reinforce or cancel as D changes by half of it."
+            if (wz_smooth.max() - wz_smooth.min()) > 0.5 * wz_range
+            else "comes mostly from the irregularities, seen at other stations by the moving "
+            "vertical curve."
         )
         + " The lateral index is set by the curve, which "
         "does not move with D. With a vertical curve the slope change adds "
