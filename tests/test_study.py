@@ -26,6 +26,11 @@ SMALL = monorail.Scenario.default().replace(
     train={"cars": 1}, route={"n_spans": 2}, alignment={"kind": "straight"}
 )
 N = 4
+# An explicit step above the explicit stability limit of a slow train's tire creep: every
+# sample would refuse it, so the study refuses it before running any.
+SLOW_TOO_COARSE = SMALL.replace(
+    train={"speed_kmh": 0.5}, solver={"dt": 0.01, "output_rate": 100.0, "t_end": 1.0}
+)
 
 
 def bits(frame: pd.DataFrame) -> np.ndarray:
@@ -104,6 +109,7 @@ def test_kept_channels_are_the_runs_channels_low_passed_and_decimated(tmp_path):
         SMALL, 2, seed=11, channels=[name], decimate=10, progress=False, checkpoint=tmp_path
     )
     assert np.array_equal(again.channels[name], r.channels[name])
+    assert again.channel_rate == 100.0 and name in again.to_xarray()
     with pytest.raises(ValueError, match="channels: must be names of the run's channels"):
         monorail.monte_carlo(SMALL, 1, channels=["MCF.nothing"], progress=False)
 
@@ -283,14 +289,64 @@ def test_sweep_indexes_rows_by_value_and_sample():
 
 
 def test_sweep_grid_of_two_fields():
+    base = SMALL.replace(solver={"t_end": 2.0})
     t = monorail.sweep(
-        SMALL.replace(solver={"t_end": 2.0}),
+        base,
         ["train.speed_kmh", "irregularity.running.scale"],
         [[30.0, 40.0], [0.5, 1.0, 2.0]],
         progress=False,
     )
     assert t.index.names == ["train.speed_kmh", "irregularity.running.scale", "sample"]
-    assert len(t) == 6
+    assert list(t.index) == [(v, s, 0) for v in (30.0, 40.0) for s in (0.5, 1.0, 2.0)]
+    # each row is the study of its own scenario (the axes are not swapped)
+    one = base.replace(train={"speed_kmh": 30.0}, irregularity={"running": {"scale": 2.0}})
+    alone = monorail.monte_carlo(one, 1, progress=False)
+    assert np.array_equal(
+        bits(t.xs((30.0, 2.0), level=[0, 1]).drop(columns="failed")), bits(alone.indices)
+    )
+
+
+def test_sweep_reaches_list_entries_by_index():
+    # what grade_study sweeps: a field of the first slope change of a custom alignment
+    custom = SMALL.replace(
+        alignment={
+            "kind": "custom",
+            "elements": [{"type": "tangent", "length": 200.0}],
+            "slope_changes": [{"station": 30.0, "grade_percent": 1.0}],
+        },
+        solver={"t_end": 4.0},
+    )
+    field = "alignment.slope_changes.0.grade_percent"
+    t = monorail.sweep(custom, field, [2.0, 4.0], progress=False)
+    assert t.index.names == [field, "sample"]
+    steeper = custom.replace(alignment={"slope_changes": [{"station": 30.0, "grade_percent": 4.0}]})
+    alone = monorail.monte_carlo(steeper, 1, progress=False)
+    assert np.array_equal(bits(t.xs(4.0, level=0).drop(columns="failed")), bits(alone.indices))
+
+
+def test_a_stopped_thread_chunk_ends_within_a_fraction_of_a_second():
+    # Chunks on a thread executor do not see Ctrl-C (signals reach the main thread only):
+    # the study's stop event ends them instead.
+    import threading
+
+    stop = threading.Event()
+    errors: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            study._run_chunk(SMALL.to_json(), study._settings(), 1, list(range(50)), 1, stop)
+        except BaseException as err:  # noqa: BLE001 - inspected below
+            errors.append(err)
+
+    t = threading.Thread(target=work)
+    t.start()
+    time.sleep(0.3)
+    stop.set()
+    t0 = time.monotonic()
+    t.join(10.0)
+    # a sample of SMALL is 0.15 s; 50 of them would take 7 s: the chunk ended on the event
+    assert not t.is_alive() and time.monotonic() - t0 < 2.0
+    assert len(errors) == 1 and isinstance(errors[0], InterruptedError)
 
 
 @pytest.mark.parametrize(
@@ -306,6 +362,21 @@ def test_sweep_grid_of_two_fields():
         (lambda: monorail.sweep(SMALL, "train.speed_kmh", [-5.0]), "train.speed_kmh = -5.0:"),
         (lambda: monorail.sweep(SMALL, "train.speed_kmh", []), "values: must not be empty"),
         (lambda: monorail.sweep(SMALL, "train.speed_kmh", [1], bogus=1), "unknown option"),
+        (lambda: monorail.sweep(SMALL, "train.speed_kmh", [30, 30]), "values: must not repeat"),
+        (lambda: monorail.sweep(SMALL, "irregularity.seed", [1, 2]), "irregularity.seed is set"),
+        (lambda: monorail.sweep(SMALL, "train.speed_kmh", 30.0), "values: must be a list"),
+        (lambda: monorail.sweep(SMALL, ["train.speed_kmh"] * 3, [[1]] * 3), "parameter: must be"),
+        (lambda: monorail.sweep(SMALL, "train.speed_kmh", [30], channels=["x"]), "unknown option"),
+        (lambda: monorail.monte_carlo(SMALL, 1, segment=0.01), "segment: must be long enough"),
+        (lambda: monorail.monte_carlo(SMALL, 1, segment="x"), "segment: must be a number"),
+        (lambda: monorail.monte_carlo(SMALL, 1, band=(0.5, 600.0)), "band: must be below the Nyq"),
+        (lambda: monorail.monte_carlo(SMALL, 1, band=(1, 2, 3)), "band: must be (low, high)"),
+        (lambda: monorail.monte_carlo(SMALL, 1, method="x"), 'method: must be one of "fft"'),
+        (lambda: monorail.monte_carlo(SMALL, 1, lowpass_hz=900.0), "lowpass_hz: must be in (0,"),
+        (lambda: monorail.monte_carlo(SMALL, 1, lowpass_hz="5"), "lowpass_hz: must be a number"),
+        (lambda: monorail.monte_carlo(SMALL, 1, chunk_size=0), "chunk_size: must be an integer"),
+        (lambda: monorail.monte_carlo(SMALL, 1, decimate=0), "decimate: must be an integer in"),
+        (lambda: monorail.monte_carlo(SLOW_TOO_COARSE, 1), "solver.dt: must be <="),
     ],
 )
 def test_bad_arguments_name_the_argument(call, message):

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from monorail.scenario import Scenario
-from monorail.study import monte_carlo, sweep
+from monorail.study import _statistics, sweep
 
 if TYPE_CHECKING:
     import pandas
@@ -82,8 +82,8 @@ def radius_study(
     return sweep(scenario, "alignment.radius", list(radii), n_samples, **options)
 
 
-def _straight_with_slope_change(grade: float, sharp: bool) -> Scenario:
-    change = {"station": _SLOPE_CHANGE_STATION, "grade_percent": grade, "sharp": sharp}
+def _straight_with_slope_change(sharp: bool) -> Scenario:
+    change = {"station": _SLOPE_CHANGE_STATION, "grade_percent": 1.0, "sharp": sharp}
     return _base().replace(
         alignment={
             "kind": "custom",
@@ -104,22 +104,9 @@ def grade_study(
     (1000 m); ``sharp=True``: a kink (the grade jumps). Indexed by ``grade_percent`` and
     ``sample``.
     """
-    import pandas as pd
-
-    frames = []
-    for g in grades:
-        result = monte_carlo(
-            _straight_with_slope_change(float(g), sharp), n_samples, **_mc_options(options)
-        )
-        frame = result.indices.copy()
-        frame["failed"] = [result.failed.get(i) for i in frame.index]
-        frame["grade_percent"] = float(g)
-        frames.append(frame.reset_index())
-    return pd.concat(frames, ignore_index=True).set_index(["grade_percent", "sample"])
-
-
-def _mc_options(options: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in options.items() if k not in {"parameter", "values"}}
+    field = "alignment.slope_changes.0.grade_percent"
+    table = sweep(_straight_with_slope_change(sharp), field, list(grades), n_samples, **options)
+    return table.rename_axis(index={field: "grade_percent"})
 
 
 def compound_study(
@@ -169,15 +156,7 @@ def summarize(table: pandas.DataFrame, by: str | Sequence[str]) -> pandas.DataFr
     by = [by] if isinstance(by, str) else list(by)
     columns = [f"{CAR}.{k}" for k in INDICES]
     groups = table[columns].groupby(level=by)
-    stats = {
-        "mean": groups.mean(),
-        "std": groups.std(ddof=1),
-        "p5": groups.quantile(0.05),
-        "p50": groups.quantile(0.5),
-        "p95": groups.quantile(0.95),
-        "count": groups.count(),
-    }
-    out = pd.concat(stats, axis=1).swaplevel(0, 1, axis=1)
+    out = pd.concat(_statistics(groups), axis=1).swaplevel(0, 1, axis=1)
     return out.sort_index(axis=1, level=0, sort_remaining=False)
 
 
@@ -352,6 +331,7 @@ def reproduce(
         summarize(alternative, "alignment.offset_d"),
         summarize(whole_record, "alignment.offset_d"),
         summarize(smooth, "alignment.offset_d"),
+        tables["offset"],
         n_samples=n_samples,
         elapsed=elapsed,
         workers=workers,

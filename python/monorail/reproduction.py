@@ -43,11 +43,19 @@ def _per_unit(x: np.ndarray, y: np.ndarray) -> float:
     return float(slope / y[0])
 
 
-def _spread(summary: pandas.DataFrame, key: str) -> tuple[float, float]:
-    """Return (range of the case means, largest standard error of a case mean)."""
-    mean = _mean(summary, key)
-    se = (_stat(summary, key, "std") / np.sqrt(_stat(summary, key, "count"))).fillna(0.0)
-    return float(mean.max() - mean.min()), float(se.max())
+def _spread(samples: pandas.DataFrame, key: str) -> tuple[float, float, int]:
+    """Return the case means' range, a difference's largest standard error, samples per case.
+
+    Every case sees the same irregularity seeds (common random numbers), so a difference is
+    judged against the scatter of the paired per-sample differences, not of the cases'
+    own samples: std(x_case - x_ref) / sqrt(n), the largest over the cases (NaN for n < 2).
+    """
+    x = samples[f"{CAR}.{key}"].unstack(level="sample")  # rows: cases, columns: samples
+    n = x.shape[1]
+    means = x.mean(axis=1)
+    ref = means.index[0]
+    se = (x.sub(x.loc[ref], axis=1).std(axis=1, ddof=1) / math.sqrt(n)).max() if n > 1 else np.nan
+    return float(means.max() - means.min()), float(se), n
 
 
 def _verdict(agrees: bool) -> str:
@@ -91,6 +99,7 @@ def write_report(
     alternative_psd: pandas.DataFrame,
     offset_whole_record: pandas.DataFrame,
     offset_smooth: pandas.DataFrame,
+    offset_samples: pandas.DataFrame,
     n_samples: int,
     elapsed: float,
     workers: int | None,
@@ -271,21 +280,24 @@ def write_report(
     )
     add(_table(d, {**_SPERLING, **_FORCES, **_ACCELERATIONS}, "D (m)") + "\n")
     wz, wy = _mean(d, "sperling_vertical"), _mean(d, "sperling_lateral")
-    wz_range, wz_se = _spread(d, "sperling_vertical")
+    wz_range, wz_se, n_d = _spread(offset_samples, "sperling_vertical")
     f_d = _mean(d, "running_tire_force_max")
     wz_whole = _mean(offset_whole_record, "sperling_vertical")
     wz_smooth = _mean(offset_smooth, "sperling_vertical")
     add(
         "- **Paper: W first rises then falls with D, its maximum at D = 0 above 2.5; the "
         "slope change and ZH are best 5-15 m apart.** Ours: W_z between "
-        f"{wz.min():.2f} and {wz.max():.2f} (range {wz_range:.3f}, the largest standard error "
-        f"of a case mean {wz_se:.3f}), W_y {wy.min():.3f}-{wy.max():.3f}; the running tire "
+        f"{wz.min():.2f} and {wz.max():.2f} (range {wz_range:.3f}; the largest standard error "
+        f"of a difference between two cases, from the {n_d} paired samples: {wz_se:.3f}), "
+        f"W_y {wy.min():.3f}-{wy.max():.3f}; the running tire "
         f"force peaks at D = {f_d.idxmax():g} m ({f_d.max() / 1e3:.2f} kN against "
         f"{f_d.min() / 1e3:.2f} kN at D = {f_d.idxmin():g} m, "
         f"{_pct(f_d.min(), f_d.max())}). "
         + (
-            "**We find no optimum of D**: the case means of W_z differ by less than three "
-            "standard errors."
+            "With one sample per case there is no statistical verdict."
+            if n_d < 2
+            else "**We find no optimum of D**: the case means of W_z differ by less than "
+            "three standard errors."
             if wz_range < 3 * wz_se
             else f"**W_z varies with D by more than its sampling error** (largest at D = "
             f"{wz.idxmax():g} m, smallest at {wz.idxmin():g} m)."

@@ -132,11 +132,17 @@ class _Sample:
 
 
 def _run_chunk(
-    scenario_json: str, settings: _Settings, seed: int, samples: list[int], threads: int = 1
+    scenario_json: str,
+    settings: _Settings,
+    seed: int,
+    samples: list[int],
+    threads: int = 1,
+    stop: threading.Event | None = None,
 ) -> tuple[list[str] | None, list[_Sample], float]:
     """Run some samples of a study where this is called (worker process, Dask worker, thread).
 
-    Picklable in, picklable out: this is what executors are sent.
+    Picklable in, picklable out: this is what executors are sent. ``stop`` (thread executors
+    only: signals reach the main thread alone) stops the chunk within 0.1 s once set.
     """
     batch = _batch(scenario_json, settings)
     out: list[_Sample] = []
@@ -144,7 +150,7 @@ def _run_chunk(
     def keep(sample: int, s: int, values: Any, error: str | None, channels: Any) -> None:
         out.append(_make_sample(sample, s, values, error, channels))
 
-    batch.run(seed, samples, threads, keep)
+    batch.run(seed, samples, threads, keep, stop)
     return batch.columns(), out, batch.kept_sample_rate()
 
 
@@ -251,6 +257,22 @@ def _duration(seconds: float) -> str:
 # --------------------------------------------------------------------------------- results
 
 
+def _statistics(data: Any) -> dict[str, Any]:
+    """Return mean, std (ddof = 1), p5, p50, p95 and count of a DataFrame or a groupby.
+
+    Percentiles interpolate linearly between order statistics (NumPy's default); NaN (a
+    failed sample) is left out of each.
+    """
+    return {
+        "mean": data.mean(),
+        "std": data.std(ddof=1),
+        "p5": data.quantile(0.05),
+        "p50": data.quantile(0.5),
+        "p95": data.quantile(0.95),
+        "count": data.count(),
+    }
+
+
 @dataclass
 class MonteCarloResult:
     """The samples of one study.
@@ -293,15 +315,7 @@ class MonteCarloResult:
         import pandas as pd
 
         ok = self.indices.drop(index=self.failed.index, errors="ignore")
-        table = {
-            "mean": ok.mean(),
-            "std": ok.std(ddof=1),
-            "p5": ok.quantile(0.05),
-            "p50": ok.quantile(0.5),
-            "p95": ok.quantile(0.95),
-            "count": ok.count(),
-        }
-        return pd.DataFrame(table)
+        return pd.DataFrame(_statistics(ok))
 
     def scenario(self, sample: int) -> Scenario:
         """Return the scenario of one sample (its irregularity seed set), for a full run."""
@@ -405,6 +419,10 @@ class _Study:
     ) -> None:
         self.scenario, self.seed, self.settings, self.bar = scenario, seed, settings, bar
         self.json = scenario.to_json()
+        # Built here, before anything is created or submitted: what every sample would
+        # refuse (a bad setting, channel or step) is refused now, naming the field.
+        self.batch = _batch(self.json, settings)
+        self.channel_rate: float = self.batch.kept_sample_rate()
         self.samples = list(range(n))
         self.store = (
             None if checkpoint is None else _Checkpoint(Path(checkpoint), scenario, seed, settings)
@@ -412,7 +430,6 @@ class _Study:
         self.columns, self.done = self.store.load(self.samples) if self.store else (None, {})
         self.todo = [i for i in self.samples if i not in self.done]
         self.lock = threading.Lock()
-        self.channel_rate: float | None = None
         if self.done:
             bar.advance(len(self.done))
 
@@ -425,13 +442,16 @@ class _Study:
             self.bar.advance()
 
     def on_chunk(self, result: tuple[list[str] | None, list[_Sample], float]) -> None:
-        columns, outs, self.channel_rate = result
+        columns, outs, _rate = result
         for s in outs:
             self.finished(columns, s)
 
-    def submit(self, executor: Any, size: int, threads: int) -> list[tuple[Any, _Study]]:
+    def submit(
+        self, executor: Any, size: int, threads: int, stop: threading.Event | None
+    ) -> list[tuple[Any, _Study]]:
+        args = (self.json, self.settings, self.seed)
         return [
-            (executor.submit(_run_chunk, self.json, self.settings, self.seed, chunk, threads), self)
+            (executor.submit(_run_chunk, *args, chunk, threads, stop), self)
             for chunk in _chunks(self.todo, size)
         ]
 
@@ -439,12 +459,11 @@ class _Study:
         """Run what is left on the core's thread pool (``None``: one thread per core)."""
         if not self.todo:
             return
-        batch = _batch(self.json, self.settings)
+        batch = self.batch
 
         def on_sample(i: int, s: int, values: Any, error: str | None, channels: Any) -> None:
             self.finished(batch.columns(), _make_sample(i, s, values, error, channels))
 
-        self.channel_rate = batch.kept_sample_rate()
         batch.run(self.seed, self.todo, workers or 0, on_sample)
 
     def result(self) -> MonteCarloResult:
@@ -459,11 +478,13 @@ class _Study:
         )
 
 
-def _wait_all(futures: list[tuple[Any, _Study]]) -> None:
+def _wait_all(futures: list[tuple[Any, _Study]], stop: threading.Event | None = None) -> None:
     """Hand each chunk's result to its study as it finishes.
 
-    concurrent.futures and Dask futures both have ``done()``, ``result()`` and ``cancel()``;
-    on an error or Ctrl-C what has not started is cancelled and the error re-raised.
+    concurrent.futures and Dask futures both have ``done()``, ``result()`` and ``cancel()``.
+    On an error or Ctrl-C: ``stop`` is set (chunks running on threads end within 0.1 s),
+    what has not started is cancelled, every chunk that did finish is still handed over
+    (to its checkpoint), and the first error is re-raised.
     """
     pending = list(futures)
     try:
@@ -475,15 +496,30 @@ def _wait_all(futures: list[tuple[Any, _Study]]) -> None:
             for p in finished:
                 pending.remove(p)
                 p[1].on_chunk(p[0].result())
-    finally:
+    except BaseException:
+        if stop is not None:
+            stop.set()
         for f, _ in pending:
             f.cancel()
+        for f, study in pending:
+            try:
+                if not f.cancelled():
+                    study.on_chunk(f.result(timeout=30))
+            except BaseException:  # noqa: BLE001, S110 - the first error is re-raised below
+                pass
+        raise
 
 
-def _chunk_size(chunk_size: int | None, todo: int) -> int:
-    cores = os.cpu_count() or 1
-    size = chunk_size or max(1, min(16, math.ceil(todo / (4 * cores))))
-    return _count(size, "chunk_size", 1, MAX_SAMPLES)
+def _executor_threads(executor: Any) -> threading.Event | None:
+    """Return a stop event for a thread executor (its chunks do not see Ctrl-C), else None."""
+    return threading.Event() if isinstance(executor, ThreadPoolExecutor) else None
+
+
+def _chunk_size(chunk_size: int | None) -> int:
+    # One sample per chunk by default: a sample is a whole run (about a second), so the
+    # per-chunk cost (a pickled scenario of a few kB, a cached model) is negligible, and each
+    # sample reaches the checkpoint as soon as it finishes.
+    return 1 if chunk_size is None else _count(chunk_size, "chunk_size", 1, MAX_SAMPLES)
 
 
 def monte_carlo(
@@ -528,14 +564,14 @@ def monte_carlo(
         the scenario, seed, settings and package version). Run the same study again and it
         resumes: samples on disk are read, not run again; a changed study never reads them.
     chunk_size : int, optional
-        Samples per submitted chunk with ``executor`` (default: about four chunks per core,
-        at most 16 samples).
+        Samples per submitted chunk with ``executor`` (default 1; a sample is a whole run).
     segment, band, method, lowpass_hz
         Index settings, as :meth:`monorail.Result.indices`.
     channels : list of str, optional
         Channels to keep from every sample (names as :attr:`monorail.Result.channels`), in
         :attr:`MonteCarloResult.channels`; low-passed at 0.8 times the decimated Nyquist
-        frequency and decimated by ``decimate`` (10: 1 kHz to 100 Hz, the comfort band kept).
+        frequency (-3 dB there) and decimated by ``decimate`` (10: 1 kHz to 100 Hz, low-passed
+        at 40 Hz, the top of the comfort band).
         Memory and checkpoints grow with them; the indices alone do not.
     decimate : int
         Keep every ``decimate``-th sample of the kept channels, in [1, 1000].
@@ -546,17 +582,19 @@ def monte_carlo(
         A failed (diverged) sample is a row of NaN with its message in ``.failed``; the study
         goes on.
     """
+    if workers is not None:
+        workers = _count(workers, "workers", 1, 1024)
+    size = _chunk_size(chunk_size)
     settings = _settings(segment, band, method, lowpass_hz, channels, decimate)
     study = _Study(
         *_study_args(scenario, n_samples, seed, checkpoint, settings),
         _Progress(_count(n_samples, "n_samples", 1, MAX_SAMPLES), progress, "monte carlo"),
     )
-    if workers is not None:
-        workers = _count(workers, "workers", 1, 1024)
     if executor is None:
         study.run_threads(workers)
     elif study.todo:
-        _wait_all(study.submit(executor, _chunk_size(chunk_size, len(study.todo)), workers or 1))
+        stop = _executor_threads(executor)
+        _wait_all(study.submit(executor, size, workers or 1, stop), stop)
     return study.result()
 
 
@@ -582,40 +620,75 @@ def _settings(
     channels: Sequence[str] | None = None,
     decimate: int = 10,
 ) -> _Settings:
-    """Return the reduction settings of a study (ranges are checked by the core)."""
+    """Return a study's reduction settings, normalized (equal settings, equal keys).
+
+    Types are checked here, naming the argument; ranges against the record by the core.
+    """
     names = () if channels is None else tuple(channels)
     if isinstance(channels, str) or not all(isinstance(c, str) for c in names):
         raise ValueError(f"channels: must be a list of channel names, got {channels!r:.80}")
-    try:
-        lo, hi = (float(b) for b in band)
-    except (TypeError, ValueError):
-        raise ValueError(f"band: must be (low, high) in Hz, got {band!r:.80}") from None
+    if not isinstance(method, str):
+        raise ValueError(f'method: must be "fft" or "filter", got {method!r:.80}')
+    if isinstance(band, str) or not isinstance(band, Sequence | np.ndarray) or len(band) != 2:
+        raise ValueError(f"band: must be (low, high) in Hz, got {band!r:.80}")
+    lo, hi = _real(band[0], "band"), _real(band[1], "band")
+    cutoff = None if lowpass_hz is None else _real(lowpass_hz, "lowpass_hz")
     return _Settings(
-        float(segment), (lo, hi), method, lowpass_hz, names, _count(decimate, "decimate", 1, 1000)
+        _real(segment, "segment"),
+        (lo, hi),
+        method,
+        cutoff,
+        names,
+        _count(decimate, "decimate", 1, 1000),
     )
+
+
+def _real(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ValueError(f"{name}: must be a number, got {value!r:.80}")
+    return float(value)
 
 
 # ----------------------------------------------------------------------------------- sweep
 
 
 def _set_field(data: dict[str, Any], dotted: str, value: Any) -> None:
-    """Set a dotted scenario field (``"alignment.radius"``, ``"irregularity.running.scale"``)."""
+    """Set a dotted scenario field.
+
+    Tables by name, lists by index: ``"alignment.radius"``, ``"irregularity.running.scale"``,
+    ``"alignment.slope_changes.0.grade_percent"``.
+    """
     if not isinstance(dotted, str) or "." not in dotted:
         raise ValueError(
             f"parameter: must be a dotted field like 'alignment.radius', got {dotted!r:.80}"
         )
+    if dotted == "irregularity.seed":
+        raise ValueError(
+            "parameter: irregularity.seed is set per sample from the study's seed; "
+            "sweep the study's seed instead (monte_carlo(seed=...))"
+        )
     *path, name = dotted.split(".")
-    table = data
+    table: Any = data
     for k, part in enumerate(path):
-        inner = table.get(part) if isinstance(table, dict) else None
-        if not isinstance(inner, dict):
-            where = ".".join(path[: k + 1])
+        where = ".".join(path[: k + 1])
+        if isinstance(table, list) and part.isdigit() and int(part) < len(table):
+            table = table[int(part)]
+        elif isinstance(table, dict) and isinstance(table.get(part), dict | list):
+            table = table[part]
+        else:
             raise ValueError(f"parameter: the scenario has no table {where!r:.80}")
-        table = inner
-    if name not in table:
-        known = ", ".join(sorted(table))
+    if not isinstance(table, dict) or name not in table:
+        known = ", ".join(sorted(table)) if isinstance(table, dict) else "a list"
         raise ValueError(f"parameter: {'.'.join(path)} has no field {name!r:.40} (fields: {known})")
     table[name] = value.item() if isinstance(value, np.generic) else value
+
+
+#: Options of :func:`sweep`, as :func:`monte_carlo` takes them (its kept channels excepted:
+#: a sweep returns one table of indices).
+_SWEEP_OPTIONS = (
+    "seed", "workers", "executor", "progress", "checkpoint", "chunk_size",
+    "segment", "band", "method", "lowpass_hz",
+)  # fmt: skip
 
 
 def sweep(
@@ -633,16 +706,21 @@ def sweep(
         The base scenario.
     parameter : str or list of two str
         Dotted scenario fields, e.g. ``"alignment.radius"``, ``"alignment.grade_after_percent"``,
-        ``"alignment.offset_d"``, ``"train.speed_kmh"``; two for a grid.
+        ``"alignment.offset_d"``, ``"train.speed_kmh"``, ``"irregularity.running.scale"``,
+        ``"alignment.slope_changes.0.grade_percent"`` (lists by index); two for a grid.
+        ``irregularity.seed`` is refused: every sample sets it from the study's seed.
     values : list, or a list of two lists
-        The field's values (in the field's own unit), or one list per field of a grid.
+        The field's values (in the field's own unit, no value twice), or one list per field
+        of a grid.
     n_samples : int
         Samples per value (each case uses the same study seed, so case ``k`` and case ``j``
         see the same irregularities: differences between cases are the parameter's).
     **monte_carlo_options
-        ``seed``, ``workers``, ``executor``, ``progress``, ``checkpoint`` and the index
-        settings, as :func:`monte_carlo`. Without an executor, the cases' samples share one
-        pool of ``workers`` threads.
+        ``seed``, ``workers``, ``executor``, ``progress``, ``checkpoint``, ``chunk_size`` and
+        the index settings ``segment``, ``band``, ``method``, ``lowpass_hz``, as
+        :func:`monte_carlo` (kept channels are not offered: use :func:`monte_carlo` per case).
+        Without an executor, the cases run side by side on a pool of ``workers`` threads
+        (default: one per core), one thread each.
 
     Returns
     -------
@@ -652,15 +730,18 @@ def sweep(
     """
     import pandas as pd
 
-    names = [parameter] if isinstance(parameter, str) else list(parameter)
-    grids = [list(values)] if isinstance(parameter, str) else [list(v) for v in values]
-    if not 1 <= len(names) <= 2 or len(grids) != len(names):
-        raise ValueError(
-            "parameter: must be one field, or a list of two with a list of values each"
-        )
-    for name, grid in zip(names, grids, strict=True):
-        if not grid:
-            raise ValueError(f"values: must not be empty for {name}")
+    names, grids = _sweep_grid(parameter, values)
+    unknown = set(monte_carlo_options) - set(_SWEEP_OPTIONS)
+    if unknown:
+        raise ValueError(f"sweep: unknown option(s) {sorted(unknown)}; allowed: {_SWEEP_OPTIONS}")
+    options = dict(monte_carlo_options)
+    n = _count(n_samples, "n_samples", 1, MAX_SAMPLES)
+    workers = options.get("workers")
+    workers = None if workers is None else _count(workers, "workers", 1, 1024)
+    size = _chunk_size(options.get("chunk_size"))
+    settings = _settings(
+        **{k: options[k] for k in ("segment", "band", "method", "lowpass_hz") if k in options}
+    )
     cases = list(itertools.product(*grids))
     scenarios = []
     for case in cases:
@@ -672,38 +753,21 @@ def sweep(
         except ValueError as err:
             shown = ", ".join(f"{k} = {v!r}" for k, v in zip(names, case, strict=True))
             raise ValueError(f"{shown}: {err}") from None
-    n = _count(n_samples, "n_samples", 1, MAX_SAMPLES)
-    options = dict(monte_carlo_options)
-    unknown = set(options) - {
-        "seed", "workers", "executor", "progress", "checkpoint", "chunk_size",
-        "segment", "band", "method", "lowpass_hz",
-    }  # fmt: skip
-    if unknown:
-        raise ValueError(f"sweep: unknown option(s) {sorted(unknown)}")
     bar = _Progress(len(cases) * n, options.get("progress", True), "sweep")
-    settings = _settings(
-        **{k: options[k] for k in ("segment", "band", "method", "lowpass_hz") if k in options}
-    )
-    studies = [
-        _Study(
-            *_study_args(sc, n, options.get("seed", 0), options.get("checkpoint"), settings), bar
-        )
-        for sc in scenarios
-    ]
-    workers = options.get("workers")
+    seed, checkpoint = options.get("seed", 0), options.get("checkpoint")
+    studies = [_Study(*_study_args(sc, n, seed, checkpoint, settings), bar) for sc in scenarios]
     executor = options.get("executor")
-    todo = sum(len(st.todo) for st in studies)
     if executor is None:
         # The cases are different models: run them side by side, one thread each, on a
         # thread pool (the core releases the GIL), rather than one after another.
-        threads = os.cpu_count() or 1 if workers is None else _count(workers, "workers", 1, 1024)
-        size = _chunk_size(options.get("chunk_size"), todo)
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            _wait_all([f for st in studies for f in st.submit(pool, size, 1)])
+        stop = threading.Event()
+        with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+            _wait_all([f for st in studies for f in st.submit(pool, size, 1, stop)], stop)
     else:
-        threads = 1 if workers is None else _count(workers, "workers", 1, 1024)
-        size = _chunk_size(options.get("chunk_size"), todo)
-        _wait_all([f for st in studies for f in st.submit(executor, size, threads)])
+        stop = _executor_threads(executor)
+        _wait_all(
+            [f for st in studies for f in st.submit(executor, size, workers or 1, stop)], stop
+        )
     frames = []
     for case, study in zip(cases, studies, strict=True):
         result = study.result()
@@ -714,6 +778,33 @@ def sweep(
         frames.append(frame.reset_index())
     table = pd.concat(frames, ignore_index=True)
     return table.set_index([*names, "sample"])
+
+
+def _sweep_grid(parameter: Any, values: Any) -> tuple[list[str], list[list[Any]]]:
+    """Return the swept fields and their value lists, checked (naming what is wrong)."""
+    if isinstance(parameter, str):
+        names, grids = [parameter], [values]
+    elif isinstance(parameter, list | tuple) and len(parameter) == 2:
+        names = list(parameter)
+        if not (isinstance(values, list | tuple) and len(values) == 2):
+            raise ValueError(
+                f"values: must be two lists for the fields {names}, got {values!r:.80}"
+            )
+        grids = list(values)
+    else:
+        raise ValueError(f"parameter: must be one field or a list of two, got {parameter!r:.80}")
+    out = []
+    for name, grid in zip(names, grids, strict=True):
+        if isinstance(grid, str | bytes) or not isinstance(grid, Sequence | np.ndarray):
+            raise ValueError(f"values: must be a list of values for {name}, got {grid!r:.80}")
+        grid = [v.item() if isinstance(v, np.generic) else v for v in grid]
+        if not grid:
+            raise ValueError(f"values: must not be empty for {name}")
+        shown = [json.dumps(v, sort_keys=True, default=str) for v in grid]
+        if len(set(shown)) != len(shown):
+            raise ValueError(f"values: must not repeat a value for {name}, got {grid!r:.80}")
+        out.append(grid)
+    return names, out
 
 
 def __dir__() -> list[str]:

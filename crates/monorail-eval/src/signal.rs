@@ -1,9 +1,11 @@
 //! Spectra, a zero-phase low-pass and statistics of a signal.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::Arc;
 
-use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use crate::error::{EvalError, check_signal};
 use crate::sperling::Window;
@@ -47,16 +49,39 @@ pub fn stats(signal: &[f64]) -> Stats {
     }
 }
 
+/// Plans of the lengths a thread has transformed, forward and inverse, at most
+/// [`PLAN_CACHE`] of each (then the cache starts again).
+type Plans<T> = RefCell<HashMap<usize, Arc<T>>>;
+const PLAN_CACHE: usize = 32;
+
 thread_local! {
-    /// One planner per thread: it keeps the plans (twiddles, Bluestein kernels) of the lengths
-    /// seen, which cost as much to make as several transforms of a record's length. A plan
-    /// computes the same transform whether new or cached, so results do not depend on it.
-    static PLANNER: RefCell<RealFftPlanner<f64>> = RefCell::new(RealFftPlanner::new());
+    // A plan (twiddles, Bluestein kernels) costs as much to make as several transforms of a
+    // record's length. Each is made by a fresh planner, so it depends on its length alone,
+    // never on what the thread planned before (a shared planner builds new plans on the
+    // ones it holds): results stay bitwise the same in any thread and order.
+    static FORWARD: Plans<dyn RealToComplex<f64>> = RefCell::new(HashMap::new());
+    static INVERSE: Plans<dyn ComplexToReal<f64>> = RefCell::new(HashMap::new());
+}
+
+fn cached<T: ?Sized>(
+    cache: &'static std::thread::LocalKey<Plans<T>>,
+    n: usize,
+    make: impl FnOnce() -> Arc<T>,
+) -> Arc<T> {
+    cache.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() >= PLAN_CACHE && !c.contains_key(&n) {
+            c.clear();
+        }
+        Arc::clone(c.entry(n).or_insert_with(make))
+    })
 }
 
 /// Real FFT of `x` (length n): the n/2 + 1 complex lines, unnormalized.
 pub(crate) fn rfft(x: &[f64]) -> Vec<Complex<f64>> {
-    let plan = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(x.len()));
+    let plan = cached(&FORWARD, x.len(), || {
+        RealFftPlanner::<f64>::new().plan_fft_forward(x.len())
+    });
     let mut input = x.to_vec();
     let mut out = plan.make_output_vec();
     plan.process(&mut input, &mut out)
@@ -66,7 +91,9 @@ pub(crate) fn rfft(x: &[f64]) -> Vec<Complex<f64>> {
 
 /// Inverse of [`rfft`] for a length-`n` signal, normalized (1/n).
 pub(crate) fn irfft(mut spectrum: Vec<Complex<f64>>, n: usize) -> Vec<f64> {
-    let plan = PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n));
+    let plan = cached(&INVERSE, n, || {
+        RealFftPlanner::<f64>::new().plan_fft_inverse(n)
+    });
     // The DC line (and the Nyquist line of an even length) of a real signal are real; the
     // weighting may have left rounding in their imaginary parts.
     spectrum[0].im = 0.0;
@@ -169,4 +196,34 @@ pub fn lowpass(signal: &[f64], sample_rate: f64, cutoff: f64) -> Result<Vec<f64>
     let mut y = irfft(spec, m);
     y.truncate(n);
     Ok(y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_transform_does_not_depend_on_what_the_thread_planned_before() {
+        // 30171 = 3 x 89 x 113: a Bluestein length, whose plan is built of smaller ones.
+        let x: Vec<f64> = (0..30171)
+            .map(|k| ((k * 7919) % 1000) as f64 - 500.0)
+            .collect();
+        let fresh = std::thread::spawn({
+            let x = x.clone();
+            move || lowpass(&x, 1000.0, 44.0).expect("valid")
+        })
+        .join()
+        .expect("no panic");
+        for n in [89, 113, 267, 339, 10057, 60342] {
+            let warm: Vec<f64> = (0..n).map(|k| k as f64).collect();
+            let _ = lowpass(&warm, 1000.0, 44.0);
+        }
+        let warmed = lowpass(&x, 1000.0, 44.0).expect("valid");
+        assert!(
+            fresh
+                .iter()
+                .zip(&warmed)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+    }
 }

@@ -60,6 +60,54 @@ impl Default for SperlingSettings {
     }
 }
 
+impl SperlingSettings {
+    /// The samples per segment for a record of `len` samples at `sample_rate` (Hz), after
+    /// checking the settings against it: the band below the Nyquist frequency and a segment
+    /// long enough to resolve the band. What [`sperling`] checks, for callers that must refuse
+    /// settings before a record exists.
+    pub fn segment_samples(&self, len: usize, sample_rate: f64) -> Result<usize, EvalError> {
+        let (lo, hi) = self.band;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            return Err(EvalError::invalid(
+                "band",
+                "0 < low < high (Hz)",
+                format!("({lo}, {hi})"),
+            ));
+        }
+        if hi > 0.5 * sample_rate {
+            return Err(EvalError::invalid(
+                "band",
+                &format!(
+                    "below the Nyquist frequency {} Hz (raise the sample rate)",
+                    0.5 * sample_rate
+                ),
+                format!("({lo}, {hi})"),
+            ));
+        }
+        if !(self.segment.is_finite() && self.segment > 0.0) {
+            return Err(EvalError::invalid(
+                "segment",
+                "finite and > 0 (s)",
+                self.segment,
+            ));
+        }
+        let per = ((self.segment * sample_rate).round() as usize).max(8);
+        let n = if len < per { len } else { per };
+        let df = sample_rate / n as f64;
+        if df > hi - lo {
+            return Err(EvalError::invalid(
+                "segment",
+                &format!(
+                    "long enough to resolve the band (line spacing {df} Hz > band width {} Hz)",
+                    hi - lo
+                ),
+                n as f64 / sample_rate,
+            ));
+        }
+        Ok(n)
+    }
+}
+
 /// The index of every segment and their maximum.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SperlingResult {
@@ -113,48 +161,9 @@ pub fn sperling(
     settings: SperlingSettings,
 ) -> Result<SperlingResult, EvalError> {
     check_signal(acceleration, sample_rate, 8)?;
+    let n = settings.segment_samples(acceleration.len(), sample_rate)?;
     let (lo, hi) = settings.band;
-    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
-        return Err(EvalError::invalid(
-            "band",
-            "0 < low < high (Hz)",
-            format!("({lo}, {hi})"),
-        ));
-    }
-    if hi > 0.5 * sample_rate {
-        return Err(EvalError::invalid(
-            "band",
-            &format!(
-                "below the Nyquist frequency {} Hz (raise the sample rate)",
-                0.5 * sample_rate
-            ),
-            format!("({lo}, {hi})"),
-        ));
-    }
-    if !(settings.segment.is_finite() && settings.segment > 0.0) {
-        return Err(EvalError::invalid(
-            "segment",
-            "finite and > 0 (s)",
-            settings.segment,
-        ));
-    }
-    let per = ((settings.segment * sample_rate).round() as usize).max(8);
-    let n = if acceleration.len() < per {
-        acceleration.len()
-    } else {
-        per
-    };
     let df = sample_rate / n as f64;
-    if df > hi - lo {
-        return Err(EvalError::invalid(
-            "segment",
-            &format!(
-                "long enough to resolve the band (line spacing {df} Hz > band width {} Hz)",
-                hi - lo
-            ),
-            n as f64 / sample_rate,
-        ));
-    }
     let (w, gain) = window(settings.window, n);
     let c = filter_constant();
     let mut segments = Vec::new();

@@ -34,73 +34,53 @@ fn settings(
     })
 }
 
-/// The indices as the nested dicts of `Result.indices` (`cars`, `beam`).
+/// The indices as the nested dicts of `Result.indices` (`cars`, `beam`): the core's key
+/// lists, with the Sperling segments and grades, the contact-loss flag and count as a bool
+/// and an int, and the tires that lost contact added where `Result.indices` has them.
 fn indices_dict<'py>(py: Python<'py>, r: &RecordIndices) -> PyResult<Bound<'py, PyDict>> {
     let cars = PyDict::new(py);
     for car in &r.cars {
         let d = PyDict::new(py);
-        for (dir, x) in [("vertical", &car.vertical), ("lateral", &car.lateral)] {
-            d.set_item(format!("{dir}_acceleration_max"), x.max)?;
-            d.set_item(format!("{dir}_acceleration_rms"), x.rms)?;
-            d.set_item(
-                format!("{dir}_acceleration_over_bogies_max"),
-                x.over_bogies_max,
-            )?;
-            d.set_item(
-                format!("{dir}_acceleration_over_bogies_rms"),
-                x.over_bogies_rms,
-            )?;
-            d.set_item(format!("sperling_{dir}"), x.sperling)?;
-            d.set_item(
-                format!("sperling_{dir}_segments"),
-                x.sperling_segments.clone(),
-            )?;
-            d.set_item(
-                format!("sperling_{dir}_grade"),
-                monorail_eval::sperling_grade(x.sperling),
-            )?;
+        for (key, value) in car.numbers() {
+            // Counts and flags as Python ints and bools, as `Result.indices` gives them.
+            if key == "contact_loss" {
+                d.set_item(&key, car.contact_loss_events > 0)?;
+                continue;
+            }
+            if key == "contact_loss_events" {
+                d.set_item(&key, car.contact_loss_events)?;
+                continue;
+            }
+            d.set_item(&key, value)?;
+            for (dir, x) in [("vertical", &car.vertical), ("lateral", &car.lateral)] {
+                if key == format!("sperling_{dir}") {
+                    d.set_item(format!("{key}_segments"), x.sperling_segments.clone())?;
+                    d.set_item(
+                        format!("{key}_grade"),
+                        monorail_eval::sperling_grade(x.sperling),
+                    )?;
+                }
+            }
         }
-        d.set_item("iso2631_vertical_wk", car.vertical.iso2631)?;
-        d.set_item("iso2631_lateral_wd", car.lateral.iso2631)?;
-        for ((_, key), t) in monorail_sim::indices::TIRE_KINDS.iter().zip(&car.tires) {
-            d.set_item(format!("{key}_force_max"), t.force_max)?;
-            d.set_item(format!("{key}_force_min"), t.force_min)?;
-        }
-        d.set_item(
-            "running_tire_dynamic_load_factor",
-            car.tires[0].dynamic_load_factor,
-        )?;
-        d.set_item("running_tire_unloading_max", car.tires[0].unloading)?;
-        d.set_item("contact_loss", car.contact_loss_events > 0)?;
-        d.set_item("contact_loss_events", car.contact_loss_events)?;
         d.set_item("contact_loss_tires", car.contact_loss_tires.clone())?;
         cars.set_item(&car.name, d)?;
     }
     let beam = PyDict::new(py);
     let spans = PyDict::new(py);
-    let mut crossed = Vec::new();
     for (k, s) in r.spans.iter().enumerate() {
         let d = PyDict::new(py);
-        d.set_item("deflection_max", s.deflection_max)?;
-        d.set_item("acceleration_max", s.acceleration_max)?;
-        d.set_item("acceleration_max_unfiltered", s.acceleration_max_unfiltered)?;
-        d.set_item("acceleration_band_hz", s.acceleration_band)?;
-        d.set_item("dynamic_amplification", s.dynamic_amplification)?;
+        for (key, value) in s.numbers() {
+            d.set_item(key, value)?;
+        }
         d.set_item("fully_crossed", s.fully_crossed)?;
         spans.set_item(k + 1, d)?;
-        if s.fully_crossed {
-            crossed.push(k + 1);
-        }
     }
     beam.set_item("spans", spans)?;
+    for (key, value) in r.beam_numbers() {
+        beam.set_item(key, value)?;
+    }
     if !r.spans.is_empty() {
-        let max = |f: fn(&monorail_sim::indices::SpanIndices) -> f64| {
-            r.spans.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
-        };
-        beam.set_item("deflection_max", max(|s| s.deflection_max))?;
-        beam.set_item("acceleration_max", max(|s| s.acceleration_max))?;
-        beam.set_item("dynamic_amplification", r.dynamic_amplification())?;
-        beam.set_item("dynamic_amplification_spans", crossed)?;
+        beam.set_item("dynamic_amplification_spans", r.crossed_spans())?;
     }
     let out = PyDict::new(py);
     out.set_item("cars", cars)?;
@@ -126,37 +106,39 @@ fn record_indices_of<'py>(
     method: &str,
     lowpass: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let settings = settings(segment, band, method, lowpass)?;
-    let shape = data.shape();
-    if shape[0] != channels.len() {
-        return Err(PyValueError::new_err(format!(
-            "data: must have one row per channel ({}), got {} rows",
-            channels.len(),
-            shape[0]
-        )));
-    }
-    let n_samples = shape[1];
-    let data = data
-        .as_slice()
-        .map_err(|_| PyValueError::new_err("data: must be a C-contiguous float array"))?;
-    let events: Vec<NamedEvent> = events
-        .into_iter()
-        .map(|(t, tire, lost)| NamedEvent { t, tire, lost })
-        .collect();
-    let view = RecordView {
-        channels: &channels,
-        data,
-        n_samples,
-        sample_rate,
-        cars: &cars,
-        static_tire_forces: &static_tire_forces,
-        deck_band: &deck_band,
-        events: &events,
-    };
-    let r = py
-        .detach(|| record_indices(&view, &settings))
-        .map_err(|e| PyValueError::new_err(crate::one_line(&e.to_string())))?;
-    indices_dict(py, &r)
+    no_panic(|| {
+        let settings = settings(segment, band, method, lowpass)?;
+        let shape = data.shape();
+        if shape[0] != channels.len() {
+            return Err(PyValueError::new_err(format!(
+                "data: must have one row per channel ({}), got {} rows",
+                channels.len(),
+                shape[0]
+            )));
+        }
+        let n_samples = shape[1];
+        let data = data
+            .as_slice()
+            .map_err(|_| PyValueError::new_err("data: must be a C-contiguous float array"))?;
+        let events: Vec<NamedEvent> = events
+            .into_iter()
+            .map(|(t, tire, lost)| NamedEvent { t, tire, lost })
+            .collect();
+        let view = RecordView {
+            channels: &channels,
+            data,
+            n_samples,
+            sample_rate,
+            cars: &cars,
+            static_tire_forces: &static_tire_forces,
+            deck_band: &deck_band,
+            events: &events,
+        };
+        let r = py
+            .detach(|| record_indices(&view, &settings))
+            .map_err(|e| PyValueError::new_err(crate::one_line(&e.to_string())))?;
+        indices_dict(py, &r)
+    })
 }
 
 /// A Monte Carlo model: one scenario built once, its samples run on a thread pool.
@@ -206,8 +188,11 @@ impl PyBatch {
 
     /// Run `samples` of the study seeded `seed` on `threads` threads (0: all cores).
     /// `on_sample(sample, seed, values or None, error or None, channels)` is called on this
-    /// thread as each sample finishes; an exception from it, or Ctrl-C, stops the study
-    /// (samples then running are dropped) and is raised.
+    /// thread as each sample finishes; an exception from it, Ctrl-C (on the main thread), or
+    /// `stop.is_set()` becoming true (e.g. a `threading.Event`, for calls from other
+    /// threads, where signals are not seen) stops the study within 0.1 s: samples then
+    /// running are dropped and the error is raised (`InterruptedError` for `stop`).
+    #[pyo3(signature = (seed, samples, threads, on_sample, stop=None))]
     fn run(
         &self,
         py: Python<'_>,
@@ -215,6 +200,7 @@ impl PyBatch {
         samples: Vec<u64>,
         threads: usize,
         on_sample: Py<PyAny>,
+        stop: Option<Py<PyAny>>,
     ) -> PyResult<()> {
         no_panic(|| {
             let cancel = AtomicBool::new(false);
@@ -237,8 +223,10 @@ impl PyBatch {
                             matches!(next, Err(mpsc::RecvTimeoutError::Disconnected));
                         Python::attach(|py| {
                             let r = match next {
-                                Ok(o) if pending.is_none() => deliver(py, &on_sample, o),
-                                _ => py.check_signals(),
+                                Ok(o) if pending.is_none() => {
+                                    deliver(py, &on_sample, o).and_then(|()| stopped(py, &stop))
+                                }
+                                _ => py.check_signals().and_then(|()| stopped(py, &stop)),
                             };
                             if let Err(e) = r
                                 && pending.is_none()
@@ -262,6 +250,16 @@ impl PyBatch {
                 Err(panic) => std::panic::resume_unwind(panic),
             }
         })
+    }
+}
+
+/// `Err(InterruptedError)` once `stop.is_set()` is true.
+fn stopped(py: Python<'_>, stop: &Option<Py<PyAny>>) -> PyResult<()> {
+    match stop {
+        Some(s) if s.call_method0(py, "is_set")?.is_truthy(py)? => Err(
+            pyo3::exceptions::PyInterruptedError::new_err("study stopped"),
+        ),
+        _ => Ok(()),
     }
 }
 

@@ -74,11 +74,7 @@ pub(crate) fn one_line(message: &str) -> String {
 /// one line) instead of letting it cross into Python.
 fn no_panic<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|payload| {
-        let what = payload
-            .downcast_ref::<&str>()
-            .map(|s| (*s).to_owned())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
+        let what = monorail_sim::error::panic_message(payload.as_ref());
         Err(SimulationError::new_err(one_line(&format!(
             "internal error (please report it with the scenario): {what}"
         ))))

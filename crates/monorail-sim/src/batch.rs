@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::error::SimError;
 use crate::indices::{IndexSettings, RecordView, record_indices};
-use crate::run::{channel_names, run_built, static_equilibrium};
+use crate::run::{check_start, run_built, static_equilibrium};
 use crate::scenario::{BuiltScenario, Scenario};
 
 /// SplitMix64's output function (Steele, Lea & Flood, OOPSLA 2014): a bijection of u64 with
@@ -40,7 +40,7 @@ pub struct KeptChannels {
     /// Channel names of the record (e.g. `"MCF.car_body.acceleration.vertical"`).
     pub names: Vec<String>,
     /// Keep every `every`-th sample (>= 1), after a zero-phase low-pass at 0.8 times the
-    /// decimated Nyquist frequency (no aliasing of what is dropped).
+    /// decimated Nyquist frequency (-3 dB there, about -16 dB at the Nyquist frequency).
     pub every: usize,
 }
 
@@ -84,19 +84,17 @@ impl Batch {
             return Err(SimError::invalid("channels.every", ">= 1", kept.every));
         }
         let built = scenario.build()?;
-        // Settings the records cannot satisfy are refused now, not as failures per sample
-        // (the automatic step keeps this recording rate).
-        settings.validate(1.0 / (built.dt * built.record_every as f64))?;
         let eq = static_equilibrium(&built)?;
-        if !kept.names.is_empty() {
-            let known = channel_names(scenario, &built, &eq)?;
-            if let Some(bad) = kept.names.iter().find(|n| !known.contains(n)) {
-                return Err(SimError::invalid(
-                    "channels",
-                    &format!("names of the run's channels (e.g. {})", known[0]),
-                    bad,
-                ));
-            }
+        // What every sample's run would refuse is refused now, once, as an input error:
+        // the step, the integrator, the index settings against the record, the channels.
+        let (known, n_samples) = check_start(scenario, &built, &eq)?;
+        settings.validate(n_samples, 1.0 / (built.dt * built.record_every as f64))?;
+        if let Some(bad) = kept.names.iter().find(|n| !known.contains(n)) {
+            return Err(SimError::invalid(
+                "channels",
+                &format!("names of the run's channels (e.g. {})", known[0]),
+                bad,
+            ));
         }
         let train = &built.train;
         let cars = train
@@ -127,8 +125,10 @@ impl Batch {
         self.columns.lock().ok()?.clone()
     }
 
-    /// Run sample `index` of the study seeded `seed`. `Err` only when `cancel` stopped it
-    /// (a failed run is an `Ok` outcome carrying its message).
+    /// Run sample `index` of the study seeded `seed`. A run that fails numerically (or a
+    /// bug that panics in it) is an `Ok` outcome carrying its message: the study goes on.
+    /// `Err` when `cancel` stopped it, or for an input error, which would be every sample's
+    /// and is a mistake to report rather than a result to keep.
     pub fn run_sample(
         &self,
         seed: u64,
@@ -136,10 +136,19 @@ impl Batch {
         cancel: &AtomicBool,
     ) -> Result<SampleOutcome, SimError> {
         let sample_seed = sample_seed(seed, index);
-        let output = match self.evaluate(sample_seed, cancel) {
-            Err(e @ SimError::Cancelled { .. }) => return Err(e),
-            Err(e) => Err(e.to_string()),
-            Ok(out) => Ok(out),
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.evaluate(sample_seed, cancel)
+        }));
+        let output = match run {
+            Ok(Ok(out)) => Ok(out),
+            Ok(Err(e)) if matches!(e, SimError::Cancelled { .. }) || e.is_input_error() => {
+                return Err(e);
+            }
+            Ok(Err(e)) => Err(e.to_string()),
+            Err(payload) => Err(format!(
+                "internal error (please report it with the scenario): {}",
+                crate::error::panic_message(payload.as_ref())
+            )),
         };
         Ok(SampleOutcome {
             sample: index,

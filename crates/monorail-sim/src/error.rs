@@ -112,3 +112,12 @@ pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, SimError> {
         Err(SimError::invalid(field, "finite and >= 0", value))
     }
 }
+
+/// The message of a caught panic (`&str` or `String` payloads; others say so).
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}

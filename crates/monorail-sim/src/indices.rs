@@ -21,22 +21,12 @@ pub struct IndexSettings {
 }
 
 impl IndexSettings {
-    /// Check the settings against the record's sample rate (Hz) before anything runs: the
-    /// Sperling band and the low-pass must lie below the Nyquist frequency.
-    pub fn validate(&self, sample_rate: f64) -> Result<(), EvalError> {
+    /// Check the settings against a record of `n_samples` at `sample_rate` (Hz) before
+    /// anything runs: the Sperling band and segment as [`monorail_eval::sperling`] checks
+    /// them, the low-pass below the Nyquist frequency.
+    pub fn validate(&self, n_samples: usize, sample_rate: f64) -> Result<(), EvalError> {
+        self.sperling.segment_samples(n_samples, sample_rate)?;
         let nyquist = 0.5 * sample_rate;
-        let (lo, hi) = self.sperling.band;
-        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && hi <= nyquist) {
-            return Err(EvalError::invalid(
-                "band",
-                &format!("0 < low < high <= {nyquist} Hz (half the sample rate)"),
-                format!("({lo}, {hi})"),
-            ));
-        }
-        let segment = self.sperling.segment;
-        if !(segment.is_finite() && segment > 0.0 && segment <= 1e4) {
-            return Err(EvalError::invalid("segment", "in (0, 1e4] s", segment));
-        }
         if let Some(fc) = self.acceleration_lowpass
             && !(fc.is_finite() && fc > 0.0 && fc < nyquist)
         {
@@ -130,8 +120,8 @@ pub struct CarIndices {
     pub name: String,
     pub vertical: RideIndices,
     pub lateral: RideIndices,
-    /// In the order of [`TIRE_KINDS`].
-    pub tires: [TireKindIndices; 3],
+    /// In the order of [`TIRE_KINDS`]; `None` for a kind the car does not have.
+    pub tires: [Option<TireKindIndices>; 3],
     /// The car's tires that lost contact (in the train's order) and the number of losses.
     pub contact_loss_tires: Vec<String>,
     pub contact_loss_events: usize,
@@ -162,68 +152,108 @@ pub struct RecordIndices {
     pub spans: Vec<SpanIndices>,
 }
 
+impl CarIndices {
+    /// The car's numeric indices by key, in the order `Result.indices` lists them (`None`
+    /// for a tire kind the car does not have; `contact_loss` as 0 or 1). The one list of
+    /// keys: the Monte Carlo columns and the Python dicts are both made from it.
+    pub fn numbers(&self) -> Vec<(String, Option<f64>)> {
+        let mut out: Vec<(String, Option<f64>)> = Vec::with_capacity(28);
+        for (dir, r) in [("vertical", &self.vertical), ("lateral", &self.lateral)] {
+            out.push((format!("{dir}_acceleration_max"), Some(r.max)));
+            out.push((format!("{dir}_acceleration_rms"), Some(r.rms)));
+            out.push((
+                format!("{dir}_acceleration_over_bogies_max"),
+                Some(r.over_bogies_max),
+            ));
+            out.push((
+                format!("{dir}_acceleration_over_bogies_rms"),
+                Some(r.over_bogies_rms),
+            ));
+            out.push((format!("sperling_{dir}"), Some(r.sperling)));
+        }
+        out.push(("iso2631_vertical_wk".into(), Some(self.vertical.iso2631)));
+        out.push(("iso2631_lateral_wd".into(), Some(self.lateral.iso2631)));
+        for ((kind, key), t) in TIRE_KINDS.iter().zip(&self.tires) {
+            out.push((format!("{key}_force_max"), t.map(|t| t.force_max)));
+            out.push((format!("{key}_force_min"), t.map(|t| t.force_min)));
+            if *kind == "running" {
+                let dlf = t.map(|t| t.dynamic_load_factor);
+                out.push((format!("{key}_dynamic_load_factor"), dlf));
+                out.push((format!("{key}_unloading_max"), t.map(|t| t.unloading)));
+            }
+        }
+        let lost = self.contact_loss_events;
+        out.push(("contact_loss".into(), Some(f64::from(u8::from(lost > 0)))));
+        out.push(("contact_loss_events".into(), Some(lost as f64)));
+        out
+    }
+}
+
+impl SpanIndices {
+    /// The span's numeric indices by key (`None` where one does not exist).
+    pub fn numbers(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            ("deflection_max", Some(self.deflection_max)),
+            ("acceleration_max", Some(self.acceleration_max)),
+            (
+                "acceleration_max_unfiltered",
+                Some(self.acceleration_max_unfiltered),
+            ),
+            ("acceleration_band_hz", self.acceleration_band),
+            ("dynamic_amplification", self.dynamic_amplification),
+        ]
+    }
+}
+
 impl RecordIndices {
-    /// The overall beam amplification: the largest over the fully crossed spans (`None` when
-    /// there are none: a span the train only began to cross has not seen its peak).
-    pub fn dynamic_amplification(&self) -> Option<f64> {
-        self.spans
+    /// The spans the train fully crossed, 1-based.
+    pub fn crossed_spans(&self) -> Vec<usize> {
+        (1..=self.spans.len())
+            .filter(|&k| self.spans[k - 1].fully_crossed)
+            .collect()
+    }
+
+    /// The beam's indices over all spans by key (empty without spans): the largest peak
+    /// deflection and deck acceleration, and the largest amplification over the fully
+    /// crossed spans (`None` when there are none: a span the train only began to cross has
+    /// not seen its peak).
+    pub fn beam_numbers(&self) -> Vec<(&'static str, Option<f64>)> {
+        let max = |f: fn(&SpanIndices) -> f64| self.spans.iter().map(f).reduce(f64::max);
+        if self.spans.is_empty() {
+            return Vec::new();
+        }
+        let daf = self
+            .spans
             .iter()
             .filter(|s| s.fully_crossed)
             .filter_map(|s| s.dynamic_amplification)
-            .reduce(f64::max)
+            .reduce(f64::max);
+        vec![
+            ("deflection_max", max(|s| s.deflection_max)),
+            ("acceleration_max", max(|s| s.acceleration_max)),
+            ("dynamic_amplification", daf),
+        ]
     }
 
     /// Every scalar index as `(name, value)`, the columns of a Monte Carlo table: per car
-    /// `"{car}.{index}"` (e.g. `"MCF.sperling_vertical"`; `contact_loss` as 0 or 1), then
-    /// `"beam.{index}"` over all spans and `"span{k}.{index}"` per span (NaN where an index
-    /// does not exist, e.g. the amplification of a span not reached).
+    /// `"{car}.{key}"` (e.g. `"MCF.sperling_vertical"`), then `"beam.{key}"` and
+    /// `"span{k}.{key}"`; NaN where an index does not exist (the amplification of a span not
+    /// reached).
     pub fn scalars(&self) -> Vec<(String, f64)> {
+        let value = |v: Option<f64>| v.unwrap_or(f64::NAN);
         let mut out = Vec::new();
         for car in &self.cars {
-            let mut push = |what: &str, v: f64| out.push((format!("{}.{what}", car.name), v));
-            for (dir, r) in [("vertical", &car.vertical), ("lateral", &car.lateral)] {
-                push(&format!("{dir}_acceleration_max"), r.max);
-                push(&format!("{dir}_acceleration_rms"), r.rms);
-                push(
-                    &format!("{dir}_acceleration_over_bogies_max"),
-                    r.over_bogies_max,
-                );
-                push(
-                    &format!("{dir}_acceleration_over_bogies_rms"),
-                    r.over_bogies_rms,
-                );
-                push(&format!("sperling_{dir}"), r.sperling);
+            for (key, v) in car.numbers() {
+                out.push((format!("{}.{key}", car.name), value(v)));
             }
-            push("iso2631_vertical_wk", car.vertical.iso2631);
-            push("iso2631_lateral_wd", car.lateral.iso2631);
-            for ((_, key), t) in TIRE_KINDS.iter().zip(&car.tires) {
-                push(&format!("{key}_force_max"), t.force_max);
-                push(&format!("{key}_force_min"), t.force_min);
-            }
-            push(
-                "running_tire_dynamic_load_factor",
-                car.tires[0].dynamic_load_factor,
-            );
-            push("running_tire_unloading_max", car.tires[0].unloading);
-            push(
-                "contact_loss",
-                f64::from(u8::from(car.contact_loss_events > 0)),
-            );
-            push("contact_loss_events", car.contact_loss_events as f64);
         }
-        let max = |f: fn(&SpanIndices) -> f64| self.spans.iter().map(f).fold(f64::NAN, f64::max);
-        if !self.spans.is_empty() {
-            out.push(("beam.deflection_max".into(), max(|s| s.deflection_max)));
-            out.push(("beam.acceleration_max".into(), max(|s| s.acceleration_max)));
-            let daf = self.dynamic_amplification().unwrap_or(f64::NAN);
-            out.push(("beam.dynamic_amplification".into(), daf));
+        for (key, v) in self.beam_numbers() {
+            out.push((format!("beam.{key}"), value(v)));
         }
         for (k, s) in self.spans.iter().enumerate() {
-            let name = |what: &str| format!("span{}.{what}", k + 1);
-            out.push((name("deflection_max"), s.deflection_max));
-            out.push((name("acceleration_max"), s.acceleration_max));
-            let daf = s.dynamic_amplification.unwrap_or(f64::NAN);
-            out.push((name("dynamic_amplification"), daf));
+            for (key, v) in s.numbers() {
+                out.push((format!("span{}.{key}", k + 1), value(v)));
+            }
         }
         out
     }
@@ -270,16 +300,11 @@ pub fn record_indices(
     view: &RecordView<'_>,
     settings: &IndexSettings,
 ) -> Result<RecordIndices, EvalError> {
-    settings.validate(view.sample_rate)?;
+    settings.validate(view.n_samples, view.sample_rate)?;
     let mut cars = Vec::with_capacity(view.cars.len());
     for car in view.cars {
         let prefix = format!("{car}.");
-        let mut tires = [TireKindIndices {
-            force_max: f64::NEG_INFINITY,
-            force_min: f64::INFINITY,
-            dynamic_load_factor: f64::NEG_INFINITY,
-            unloading: f64::NEG_INFINITY,
-        }; 3];
+        let mut tires: [Option<TireKindIndices>; 3] = [None; 3];
         for (i, (kind, _)) in TIRE_KINDS.iter().enumerate() {
             let infix = format!(".{kind}.");
             for (name, f_static) in view.static_tire_forces {
@@ -287,7 +312,12 @@ pub fn record_indices(
                     continue;
                 }
                 let t = tire_indices(view.channel(&format!("{name}.force"))?, *f_static)?;
-                let acc = &mut tires[i];
+                let acc = tires[i].get_or_insert(TireKindIndices {
+                    force_max: t.max,
+                    force_min: t.min,
+                    dynamic_load_factor: t.dynamic_load_factor,
+                    unloading: t.unloading,
+                });
                 acc.force_max = acc.force_max.max(t.max);
                 acc.force_min = acc.force_min.min(t.min);
                 acc.dynamic_load_factor = acc.dynamic_load_factor.max(t.dynamic_load_factor);

@@ -147,25 +147,42 @@ pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium,
         .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))
 }
 
-/// The names of the channels a run of the built model records (without running it).
-pub(crate) fn channel_names(
+/// The coupled system of a built model over `track`, from the static equilibrium `eq`, with
+/// the step and recording interval it runs at.
+fn start(
     scenario: &Scenario,
     b: &BuiltScenario,
+    track: Arc<Track>,
     eq: &StaticEquilibrium,
-) -> Result<Vec<String>, SimError> {
+) -> Result<(TrainOnRoute, f64, usize), SimError> {
     let opts = CouplingOptions {
         speed: b.speed,
         front_station: 0.0,
         shear_centre_depth: b.shear_centre_depth,
     };
-    let system = TrainOnRoute::new(
-        b.train.clone(),
-        b.route.clone(),
-        Arc::clone(&b.track),
-        eq,
-        opts,
-    )?;
-    Ok(channel_list(&system, &scenario.output).0)
+    let system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
+    let (dt, record_every) = match (scenario.solver.dt, b.method) {
+        (None, Method::Zhai(params)) => {
+            automatic_explicit_step(&system, params, b.dt, b.record_every)
+        }
+        _ => (b.dt, b.record_every),
+    };
+    Ok((system, dt, record_every))
+}
+
+/// Everything a run of the built model would refuse at its start (the step against the
+/// explicit stability limit, the integrator's settings), checked without running; returns
+/// the names of the channels it would record and their number of samples.
+pub(crate) fn check_start(
+    scenario: &Scenario,
+    b: &BuiltScenario,
+    eq: &StaticEquilibrium,
+) -> Result<(Vec<String>, usize), SimError> {
+    let (mut system, dt, record_every) = start(scenario, b, Arc::clone(&b.track), eq)?;
+    let (q0, v0) = system.initial_state();
+    Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
+    let n_samples = ((b.t_end / dt).ceil() as usize) / record_every.max(1) + 1;
+    Ok((channel_list(&system, &scenario.output).0, n_samples))
 }
 
 /// Run a built model over `track` (the model's own, or another realization of its
@@ -178,18 +195,7 @@ pub(crate) fn run_built(
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
     let b_gravity = b.gravity;
-    let opts = CouplingOptions {
-        speed: b.speed,
-        front_station: 0.0,
-        shear_centre_depth: b.shear_centre_depth,
-    };
-    let mut system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
-    let (dt, record_every) = match (scenario.solver.dt, b.method) {
-        (None, Method::Zhai(params)) => {
-            automatic_explicit_step(&system, params, b.dt, b.record_every)
-        }
-        _ => (b.dt, b.record_every),
-    };
+    let (mut system, dt, record_every) = start(scenario, b, track, eq)?;
     // Sizes in checked arithmetic: a step count that does not fit, or a product that would
     // wrap, is refused naming the field (validation bounds both well before).
     let steps = (b.t_end / dt).ceil();
@@ -266,7 +272,7 @@ pub(crate) fn run_built(
         events: Vec::new(),
         static_tire_forces,
         car_offsets,
-        front_station: opts.front_station,
+        front_station: 0.0,
         tire_offsets,
         speed: b.speed,
         sample_rate,
