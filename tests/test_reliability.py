@@ -472,10 +472,13 @@ def test_out_is_replaced_only_with_force_atomically_and_without_following_links(
 # --- interrupts --------------------------------------------------------------------------
 
 # Imports first, then "ready", then the CLI: the test knows when the command itself starts.
+# SIGINT gets Python's usual handler: a shell that starts the tests in the background hands
+# its children SIGINT ignored, and Python then installs no KeyboardInterrupt handler.
 DRIVER = textwrap.dedent(
     """
-    import sys
+    import signal, sys
     import monorail.cli
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     print("ready", flush=True)
     sys.exit(monorail.cli.main(sys.argv[1:]))
     """

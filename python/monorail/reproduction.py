@@ -210,8 +210,13 @@ def write_report(
         "- **Paper: every +1 % of grade raises the running wheel force by 10.8 %.** Ours, "
         f"least-squares slope over {grades[0]:g}-{grades[-1]:g} % relative to the "
         f"{grades[0]:g} % value: vertical curve {100 * rc:+.2f} % per 1 %; sharp change "
-        f"{100 * rs:+.1f} % per 1 %. **The paper's magnitude is that of a sharp slope change, "
-        "not of a vertical curve.** On a vertical curve the extra normal load is the "
+        f"{100 * rs:+.1f} % per 1 %. "
+        + (
+            "**The paper's magnitude is that of a sharp slope change, not of a vertical curve.**"
+            if abs(rs - 0.108) < abs(rc - 0.108)
+            else "**Neither reading reaches the paper's magnitude.**"
+        )
+        + " On a vertical curve the extra normal load is the "
         f"centripetal m v²/R_v, {100 * sag:.2f} % of the weight at {v * 3.6:.0f} km/h whatever "
         "G (only the curve's length, R_v G, grows), and the grade itself lowers the normal load "
         "by a factor cos(atan G). At a kink the tires' vertical velocity jumps by v ΔG "
@@ -219,13 +224,19 @@ def write_report(
     )
     add(
         f"- **Paper: +8.2 % vertical car-body acceleration per +1 %.** Ours: vertical curve "
-        f"{ac.min():.3f}-{ac.max():.3f} m/s², not monotonic; sharp change {as_[0]:.2f} to "
+        f"{ac.min():.3f}-{ac.max():.3f} m/s², "
+        + ("rising with G" if np.all(np.diff(ac) > 0) else "not monotonic in G")
+        + f"; sharp change {as_[0]:.2f} to "
         f"{as_[-1]:.2f} m/s² ({_per_unit(grades, as_) * 100:+.0f} % per 1 %). On the vertical "
         "curve the two ends of the curve (a step of v²/R_v in, one out, R_v ΔG apart: "
         f"{facts['vertical_radius'] * 0.01 / v:.2f} s per 1 % at this speed) reinforce or "
         f"cancel in the car body's bounce and pitch ({facts['bounce_hz']:.2f} Hz, "
-        f"{facts['pitch_hz']:.2f} Hz) as the curve lengthens, hence the alternation with G. "
-        "Neither reading gives the paper's modest, steady 8.2 %.\n"
+        f"{facts['pitch_hz']:.2f} Hz) as the curve lengthens. "
+        + (
+            "Neither reading gives the paper's modest, steady 8.2 %.\n"
+            if not (np.all(np.diff(ac) > 0) and 0.04 < _per_unit(grades, ac) < 0.16)
+            else "The vertical curve comes close to the paper's 8.2 %.\n"
+        )
     )
     lat = _mean(g, "lateral_acceleration_max")
     add(
