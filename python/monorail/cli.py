@@ -26,10 +26,12 @@ Output files are written atomically: never a truncated file under its final name
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +43,30 @@ __all__ = ["main"]
 
 class _UserError(Exception):
     """A mistake of the user's: reported in one line, exit code 2."""
+
+
+@contextlib.contextmanager
+def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterator[None]:
+    """Check ``out`` for the files ``names`` before the work rather than after it.
+
+    If the work fails or is interrupted, the directories this created are removed again.
+    """
+    created = [] if out is None else prepare_output_dir(Path(out), names, force)
+    try:
+        yield
+    except BaseException:
+        remove_created(created)
+        raise
+
+
+def _study_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """Return the options ``mc``, ``sweep`` and ``reproduce`` share, as keyword arguments."""
+    return {
+        "seed": args.seed,
+        "workers": args.workers,
+        "progress": not args.quiet,
+        "checkpoint": args.checkpoint,
+    }
 
 
 def _scenario(path: str | None) -> Any:
@@ -146,15 +172,10 @@ def _run(args: argparse.Namespace) -> int:
     from monorail import simulate
 
     scenario = _scenario(args.scenario)
-    created: list[Path] = []
-    if args.out is not None:  # refused now rather than after the run
-        created = prepare_output_dir(Path(args.out), _OUTPUTS, args.force)
     progress = _Progress(not args.quiet)
     try:
-        result = simulate(scenario, progress=progress)
-    except BaseException:
-        remove_created(created)  # a failed or interrupted run leaves nothing behind
-        raise
+        with _output_dir(args.out, _OUTPUTS, args.force):
+            result = simulate(scenario, progress=progress)
     finally:
         progress.close()
     indices = result.indices()
@@ -353,21 +374,8 @@ def _mc(args: argparse.Namespace) -> int:
     from monorail.study import monte_carlo
 
     scenario = _scenario(args.scenario)
-    created: list[Path] = []
-    if args.out is not None:
-        created = prepare_output_dir(Path(args.out), _MC_OUTPUTS, args.force)
-    try:
-        result = monte_carlo(
-            scenario,
-            args.samples,
-            seed=args.seed,
-            workers=args.workers,
-            progress=not args.quiet,
-            checkpoint=args.checkpoint,
-        )
-    except BaseException:
-        remove_created(created)
-        raise
+    with _output_dir(args.out, _MC_OUTPUTS, args.force):
+        result = monte_carlo(scenario, args.samples, **_study_kwargs(args))
     summary = result.summary()
     name = args.scenario or "the default scenario"
     print(f"monorail {__version__}: {args.samples} samples of {name}, seed {args.seed}")
@@ -417,24 +425,9 @@ def _sweep(args: argparse.Namespace) -> int:
     from monorail.study import sweep
 
     scenario = _scenario(None if args.scenario == "default" else args.scenario)
-    created: list[Path] = []
-    if args.out is not None:
-        created = prepare_output_dir(Path(args.out), _SWEEP_OUTPUTS, args.force)
     values = [_value(v) for v in args.values]
-    try:
-        table = sweep(
-            scenario,
-            args.parameter,
-            values,
-            args.samples,
-            seed=args.seed,
-            workers=args.workers,
-            progress=not args.quiet,
-            checkpoint=args.checkpoint,
-        )
-    except BaseException:
-        remove_created(created)
-        raise
+    with _output_dir(args.out, _SWEEP_OUTPUTS, args.force):
+        table = sweep(scenario, args.parameter, values, args.samples, **_study_kwargs(args))
     shown = _shown_columns(list(table.columns))
     means = table[shown].groupby(level=0).mean()
     print(
@@ -467,20 +460,9 @@ def _reproduce(args: argparse.Namespace) -> int:
     from monorail import paper
 
     out = Path(args.out)
-    created = prepare_output_dir(out, paper.OUTPUTS, args.force)
     started = time.monotonic()
-    try:
-        paper.reproduce(
-            out,
-            n_samples=args.samples,
-            workers=args.workers,
-            progress=not args.quiet,
-            seed=args.seed,
-            checkpoint=args.checkpoint,
-        )
-    except BaseException:
-        remove_created(created)
-        raise
+    with _output_dir(args.out, paper.OUTPUTS, args.force):
+        paper.reproduce(out, n_samples=args.samples, **_study_kwargs(args))
     minutes = (time.monotonic() - started) / 60
     print(
         f"monorail {__version__}: Section 3 reproduced with {args.samples} samples per case "
