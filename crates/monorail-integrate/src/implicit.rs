@@ -16,7 +16,7 @@
 
 use crate::error::IntegrateError;
 use crate::exact_blocks::flush;
-use crate::sparse::SparseLu;
+use crate::sparse::LinearSolver;
 use crate::state::{State, check_finite};
 use crate::system::TangentSystem;
 
@@ -111,7 +111,7 @@ pub struct Implicit {
     newton: NewtonSettings,
     dt: f64,
     state: State,
-    lu: Option<SparseLu>,
+    lu: Option<LinearSolver>,
     pattern_key: Option<u64>,
     q_new: Vec<f64>,
     a_new: Vec<f64>,
@@ -209,15 +209,19 @@ impl Implicit {
         // accelerations (constant acceleration on the first step), which leaves the Newton
         // iteration an initial error of order h^4 instead of h^3.
         let (c2, c3) = (0.5 * h * h, h * h / 6.0);
-        let started = self.state.step > 0;
-        for i in 0..self.q_new.len() {
+        let c3 = if self.state.step > 0 { c3 } else { 0.0 };
+        {
             let s = &self.state;
-            let jerk_h = if started {
-                s.a[i] - self.a_prev[i]
-            } else {
-                0.0
-            };
-            self.q_new[i] = s.q[i] + h * s.v[i] + c2 * s.a[i] + c3 * jerk_h;
+            for ((((qn, q), v), a), ap) in self
+                .q_new
+                .iter_mut()
+                .zip(&s.q)
+                .zip(&s.v)
+                .zip(&s.a)
+                .zip(&self.a_prev)
+            {
+                *qn = q + h * v + c2 * a + c3 * (a - ap);
+            }
         }
         let linear = system.is_linear();
         let constant = system.tangent_is_constant();
@@ -231,13 +235,17 @@ impl Implicit {
         for _ in 0..self.newton.max_iterations.max(1) {
             self.kinematics(a0, a2, a3, a6, a7, af);
             // residual = M [(1-am) a_new + am a_n] - f(t_mid, q_mid, v_mid)
-            for i in 0..self.scratch.len() {
-                self.scratch[i] = (1.0 - am) * self.a_new[i] + am * self.state.a[i];
+            if am == 0.0 {
+                system.mass_times(&self.a_new, &mut self.residual);
+            } else {
+                for ((x, an), a) in self.scratch.iter_mut().zip(&self.a_new).zip(&self.state.a) {
+                    *x = (1.0 - am) * an + am * a;
+                }
+                system.mass_times(&self.scratch, &mut self.residual);
             }
-            system.mass_times(&self.scratch, &mut self.residual);
             system.force(t_mid, &self.q_mid, &self.v_mid, &mut self.scratch);
-            for i in 0..self.residual.len() {
-                self.residual[i] = self.scratch[i] - self.residual[i]; // = -g
+            for (r, f) in self.residual.iter_mut().zip(&self.scratch) {
+                *r = f - *r; // = -g
             }
             if need_factor {
                 self.refactor(system, t_mid, cm, cc, ck)?;
@@ -247,10 +255,10 @@ impl Implicit {
             let lu = self.lu.as_mut().expect("factorized above");
             lu.solve_in_place(&mut self.residual);
             let (mut dmax, mut qmax) = (0.0f64, 0.0f64);
-            for i in 0..self.q_new.len() {
-                self.q_new[i] += self.residual[i];
-                dmax = dmax.max(self.residual[i].abs());
-                qmax = qmax.max(self.q_new[i].abs());
+            for (q, d) in self.q_new.iter_mut().zip(&self.residual) {
+                *q += d;
+                dmax = dmax.max(d.abs());
+                qmax = qmax.max(q.abs());
             }
             if !dmax.is_finite() {
                 break;
@@ -275,13 +283,18 @@ impl Implicit {
         }
         self.kinematics(a0, a2, a3, a6, a7, af);
         let s = &mut self.state;
-        s.q.copy_from_slice(&self.q_new);
-        s.v.copy_from_slice(&self.v_new);
+        // The new state, with decayed modes flushed to zero (they would otherwise sink into
+        // the subnormal range, exact_blocks::flush); the old acceleration kept for the
+        // predictor.
         std::mem::swap(&mut self.a_prev, &mut s.a);
-        s.a.copy_from_slice(&self.a_new);
-        // Decayed modes would otherwise sink into the subnormal range (exact_blocks::flush).
-        for x in s.q.iter_mut().chain(s.v.iter_mut()).chain(s.a.iter_mut()) {
-            *x = flush(*x);
+        for (x, y) in s.q.iter_mut().zip(&self.q_new) {
+            *x = flush(*y);
+        }
+        for (x, y) in s.v.iter_mut().zip(&self.v_new) {
+            *x = flush(*y);
+        }
+        for (x, y) in s.a.iter_mut().zip(&self.a_new) {
+            *x = flush(*y);
         }
         s.step += 1;
         s.t = t_new;
@@ -291,13 +304,20 @@ impl Implicit {
     /// a_new, v_new from q_new; the interpolated q_mid, v_mid.
     fn kinematics(&mut self, a0: f64, a2: f64, a3: f64, a6: f64, a7: f64, af: f64) {
         let s = &self.state;
-        for i in 0..s.q.len() {
-            let a = a0 * (self.q_new[i] - s.q[i]) - a2 * s.v[i] - a3 * s.a[i];
-            let v = s.v[i] + a6 * s.a[i] + a7 * a;
-            self.a_new[i] = a;
-            self.v_new[i] = v;
-            self.q_mid[i] = (1.0 - af) * self.q_new[i] + af * s.q[i];
-            self.v_mid[i] = (1.0 - af) * v + af * s.v[i];
+        let old = s.q.iter().zip(&s.v).zip(&s.a);
+        let new = self
+            .q_new
+            .iter()
+            .zip(self.a_new.iter_mut())
+            .zip(self.v_new.iter_mut());
+        let mid = self.q_mid.iter_mut().zip(self.v_mid.iter_mut());
+        for ((((q, v), a), ((qn, an), vn)), (qm, vm)) in old.zip(new).zip(mid) {
+            let acc = a0 * (qn - q) - a2 * v - a3 * a;
+            let vel = v + a6 * a + a7 * acc;
+            *an = acc;
+            *vn = vel;
+            *qm = (1.0 - af) * qn + af * q;
+            *vm = (1.0 - af) * vel + af * v;
         }
     }
 
@@ -316,7 +336,7 @@ impl Implicit {
         self.pattern.sort_unstable();
         self.pattern.dedup();
         if self.lu.is_none() || self.pattern != self.analysed {
-            let lu = SparseLu::new(system.n_dof(), &self.pattern)
+            let lu = LinearSolver::new(system.n_dof(), &self.pattern, self.partition.as_deref())
                 .map_err(|message| IntegrateError::LinearSolver { t, message })?;
             self.lu = Some(lu);
             std::mem::swap(&mut self.analysed, &mut self.pattern);
@@ -356,7 +376,12 @@ impl Implicit {
         }
         self.pattern_key = Some(key);
         self.assemble(system, t, cm, cc, ck);
-        if self.lu.as_ref().is_some_and(SparseLu::has_missing_entry) && keep {
+        if self
+            .lu
+            .as_ref()
+            .is_some_and(LinearSolver::has_missing_entry)
+            && keep
+        {
             self.analyse(system, t)?;
             self.assemble(system, t, cm, cc, ck);
         }
