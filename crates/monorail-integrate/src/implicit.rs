@@ -226,7 +226,11 @@ impl Implicit {
         let linear = system.is_linear();
         let constant = system.tangent_is_constant();
         let reuse = !linear && self.newton.reuse_jacobian;
-        let pattern_changed = self.pattern_key != Some(system.pattern_key(t_mid));
+        // A partitioned Jacobian's pattern does not depend on where the coupling acts, and it
+        // is an approximation by design (modified Newton refactorises when it contracts
+        // poorly): the tires' positions are not watched for it.
+        let pattern_changed =
+            self.partition.is_none() && self.pattern_key != Some(system.pattern_key(t_mid));
         let mut need_factor = self.lu.is_none() || pattern_changed || !(constant || reuse);
         let mut fresh = false;
         let mut previous = f64::INFINITY;
@@ -366,15 +370,17 @@ impl Implicit {
         cc: f64,
         ck: f64,
     ) -> Result<(), IntegrateError> {
-        let key = system.pattern_key(t);
         // A partitioned Jacobian keeps only entries within the blocks and within the rest,
-        // which do not depend on where the coupling acts: its pattern is kept when the key
-        // changes, and rebuilt only if an assembly actually falls outside it.
+        // which do not depend on where the coupling acts: its pattern is kept, and rebuilt
+        // only if an assembly actually falls outside it.
         let keep = self.partition.is_some() && self.lu.is_some();
-        if (self.pattern_key != Some(key) && !keep) || self.lu.is_none() {
-            self.analyse(system, t)?;
+        if !keep {
+            let key = system.pattern_key(t);
+            if self.pattern_key != Some(key) || self.lu.is_none() {
+                self.analyse(system, t)?;
+            }
+            self.pattern_key = Some(key);
         }
-        self.pattern_key = Some(key);
         self.assemble(system, t, cm, cc, ck);
         if self
             .lu
