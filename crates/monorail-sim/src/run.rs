@@ -200,11 +200,26 @@ pub(crate) fn run_built(
     // wrap, is refused naming the field (validation bounds both well before).
     let steps = (b.t_end / dt).ceil();
     if !(steps.is_finite() && (0.0..=crate::scenario::MAX_STEPS).contains(&steps)) {
-        return Err(SimError::invalid(
-            "solver.dt",
-            "large enough for at most 5e7 steps over solver.t_end",
-            dt,
-        ));
+        // Name what the user set: the end time if given, else the step (the end time is then
+        // the time to cross the route).
+        return Err(match scenario.solver.t_end {
+            Some(t_end) => SimError::invalid(
+                "solver.t_end",
+                &format!(
+                    "at most 5e7 steps of {dt} s, i.e. <= {} s",
+                    crate::scenario::MAX_STEPS * dt
+                ),
+                t_end,
+            ),
+            None => SimError::invalid(
+                "solver.dt",
+                &format!(
+                    "large enough for at most 5e7 steps over the {} s run",
+                    b.t_end
+                ),
+                dt,
+            ),
+        });
     }
     let n_steps = steps as usize;
     let n_samples = n_steps / record_every.max(1) + 1;
@@ -219,7 +234,11 @@ pub(crate) fn run_built(
     {
         return Err(SimError::invalid(
             "solver.output_rate",
-            "low enough for at most 4e8 recorded values",
+            &format!(
+                "low enough for at most 4e8 recorded values ({} channels x {n_samples} \
+                 samples here; else shorten solver.t_end or record fewer spans/cars)",
+                channels.len()
+            ),
             scenario.solver.output_rate,
         ));
     }

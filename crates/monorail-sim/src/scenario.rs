@@ -631,13 +631,22 @@ fn locate(doc: &serde_json::Value) -> Option<SimError> {
         Scenario::deserialize(&v).err().map(|e| e.to_string())
     }
     fn name(path: &[PathStep]) -> String {
+        // A key is the user's text: a long one is cut, so the message stays one short line
+        // with the reason still in it.
+        let key = |k: &str| {
+            if k.chars().count() > 40 {
+                format!("{}...", k.chars().take(37).collect::<String>())
+            } else {
+                k.to_owned()
+            }
+        };
         let mut out = String::new();
         for step in path {
             match step {
-                PathStep::Key(k) if out.is_empty() => out.push_str(k),
+                PathStep::Key(k) if out.is_empty() => out.push_str(&key(k)),
                 PathStep::Key(k) => {
                     out.push('.');
-                    out.push_str(k);
+                    out.push_str(&key(k));
                 }
                 PathStep::Index(i) => out.push_str(&format!("[{i}]")),
             }
@@ -1199,6 +1208,13 @@ impl Scenario {
             )
         })?;
         let preset = self.train_preset()?;
+        if preset.formation.is_empty() {
+            return Err(SimError::invalid(
+                "train.formation",
+                "at least one car",
+                "[]",
+            ));
+        }
         if let Some(n) = t.cars {
             let max = preset.formation.len();
             check(
@@ -1394,6 +1410,40 @@ impl Scenario {
                 custom_only("slope_changes", a.slope_changes.is_empty())?;
             }
             _ => {}
+        }
+        if a.kind != "compound" {
+            // The compound case's fields mean nothing for another kind: a value other than
+            // the default was meant for something this kind ignores, so refuse it rather
+            // than run without it.
+            let d = AlignmentSection::default();
+            for (field, unchanged) in [
+                ("radius", a.radius == d.radius),
+                (
+                    "transition_length",
+                    a.transition_length == d.transition_length,
+                ),
+                ("arc_length", a.arc_length == d.arc_length),
+                ("lead_tangent", a.lead_tangent == d.lead_tangent),
+                ("exit_tangent", a.exit_tangent == d.exit_tangent),
+                (
+                    "grade_before_percent",
+                    a.grade_before_percent == d.grade_before_percent,
+                ),
+                (
+                    "grade_after_percent",
+                    a.grade_after_percent == d.grade_after_percent,
+                ),
+                ("offset_d", a.offset_d == d.offset_d),
+                ("cant_percent", a.cant_percent.is_none()),
+                ("design_speed_kmh", a.design_speed_kmh.is_none()),
+            ] {
+                check(
+                    unchanged,
+                    &format!("alignment.{field}"),
+                    &format!("given only with kind = \"compound\" (kind is {:?})", a.kind),
+                    "a value",
+                )?;
+            }
         }
         match a.kind.as_str() {
             "straight" => Ok((
@@ -1592,7 +1642,11 @@ impl Scenario {
         let route = Route::new(vec![span; self.route.n_spans], self.route.approach)?;
         let speed = self.train.speed_kmh / 3.6;
         let dt = self.solver.step();
-        let record_every = ((1.0 / (self.solver.output_rate * dt)).round() as usize).max(1);
+        // Every k-th step is recorded with k rounded down, so the recorded rate is at least
+        // `output_rate` (the indices' band up to 40 Hz needs 80 Hz): 80 Hz at 1 ms records
+        // every 12th step (83.3 Hz), not every 13th (76.9 Hz). The tolerance keeps an exact
+        // ratio such as 1000 Hz at 1 ms from falling to the integer below by round-off.
+        let record_every = ((1.0 / (self.solver.output_rate * dt) + 1e-9).floor() as usize).max(1);
         let train_length: f64 = train.cars().iter().map(|c| c.length).sum();
         let t_end = self
             .solver
@@ -1818,6 +1872,19 @@ mod tests {
                 "alignment.lead_tangent: ",
             ),
             ("[alignment]\noffset_d = 1e308\n", "alignment.offset_d: "),
+            // Fields another kind would ignore.
+            (
+                "[alignment]\nkind = \"straight\"\ncant_percent = 10\n",
+                "alignment.cant_percent: must be given only with kind = \"compound\"",
+            ),
+            (
+                "[alignment]\nkind = \"straight\"\ndesign_speed_kmh = 80\n",
+                "alignment.design_speed_kmh: ",
+            ),
+            (
+                "[alignment]\nkind = \"custom\"\nradius = 300\n[[alignment.elements]]\ntype = \"tangent\"\nlength = 100\n",
+                "alignment.radius: ",
+            ),
             (
                 "[alignment]\nvertical_radius = 1e308\n",
                 "alignment.vertical_radius: ",
@@ -1848,6 +1915,13 @@ mod tests {
             assert!(e.starts_with(field), "{toml:?}: {e}");
             assert!(!e.contains('\n') && e.len() < 400, "{e}");
         }
+        // A huge key is named cut short, with the reason kept.
+        let e = err(&format!("[solver]\n{} = 1\n", "k".repeat(900_000)));
+        assert!(
+            e.starts_with("solver.kkk") && e.contains("unknown field") && e.len() < 400,
+            "{}",
+            &e[..e.len().min(500)]
+        );
         // A huge value is echoed cut short.
         let e = err(&format!(
             "[train]\nload_case = \"{}\"\n",

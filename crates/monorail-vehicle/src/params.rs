@@ -202,7 +202,11 @@ impl TrainPreset {
     /// The cars of the formation in one load case, validated.
     pub fn cars(&self, load_case: LoadCase) -> Result<Vec<CarParams>, VehicleError> {
         if self.formation.is_empty() {
-            return Err(VehicleError::invalid("formation", "at least one car", "[]"));
+            return Err(VehicleError::invalid(
+                "train.formation",
+                "at least one car",
+                "[]",
+            ));
         }
         let s = &self.suspension;
         let cars = self
@@ -211,14 +215,14 @@ impl TrainPreset {
             .map(|name| {
                 let type_name = self.car_types.get(name).ok_or_else(|| {
                     VehicleError::invalid(
-                        &format!("car_types.{name}"),
+                        &format!("train.car_types.{name}"),
                         "a car type for every car of the formation",
                         "missing",
                     )
                 })?;
                 let t = self.car.get(type_name).ok_or_else(|| {
                     VehicleError::invalid(
-                        &format!("car_types.{name}"),
+                        &format!("train.car_types.{name}"),
                         &format!("one of {:?}", self.car.keys().collect::<Vec<_>>()),
                         format!("{type_name:?}"),
                     )
@@ -264,42 +268,72 @@ impl TrainPreset {
     }
 }
 
+/// A range bound as a person writes it: `0.01`, `200`, `1e+06` style only for the large.
+fn bound(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 impl CarParams {
     /// Check every value; errors name the field path under `train.<car name>`.
     pub fn validate(&self) -> Result<(), VehicleError> {
         let p = format!("train.{}", self.name);
-        // Magnitudes in [1e-6, 1e12] (SI): every parameter of a car lies well inside, and the
-        // products of the model (masses times accelerations, stiffnesses times squared
-        // lengths) stay far from overflow and from subnormal numbers.
-        let magnitude = |v: f64| (1e-6..=1e12).contains(&v);
-        let pos = |field: &str, v: f64| -> Result<(), VehicleError> {
-            if v.is_finite() && v > 0.0 && magnitude(v) {
+        // Physical ranges: each spans the cars of straddle monorails (the presets' values lie
+        // one to two decades inside) and keeps a value out that would only make the model
+        // diverge or fall below the explicit method's resolution (a 1 g bogie, a 1e12 N
+        // preload); the products of the model stay far from overflow and subnormals.
+        let within = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if v.is_finite() && (lo..=hi).contains(&v) {
                 Ok(())
             } else {
                 Err(VehicleError::invalid(
                     &format!("{p}.{field}"),
-                    "finite and > 0, in [1e-6, 1e12] (SI)",
+                    &format!("in [{}, {}] ({unit})", bound(lo), bound(hi)),
                     v,
                 ))
             }
         };
-        let nonneg = |field: &str, v: f64| -> Result<(), VehicleError> {
-            if v.is_finite() && (v == 0.0 || magnitude(v)) {
+        // Lengths of the car's geometry (m): positive, below 20 m.
+        let pos = |field: &str, v: f64| within(field, v, 0.01, 20.0, "m");
+        // Damping: 0 (none) or a physical value.
+        let damping = |field: &str, v: f64| {
+            if v == 0.0 {
                 Ok(())
             } else {
-                Err(VehicleError::invalid(
-                    &format!("{p}.{field}"),
-                    "finite and >= 0, 0 or in [1e-6, 1e12] (SI)",
-                    v,
-                ))
+                within(field, v, 10.0, 1e7, "N s/m; or 0")
             }
         };
-        pos("length", self.length)?;
-        for (name, b) in [("car_body", &self.car_body), ("bogie", &self.bogie)] {
-            pos(&format!("{name}.mass"), b.mass)?;
-            pos(&format!("{name}.roll_inertia"), b.roll_inertia)?;
-            pos(&format!("{name}.pitch_inertia"), b.pitch_inertia)?;
-            pos(&format!("{name}.yaw_inertia"), b.yaw_inertia)?;
+        within("length", self.length, 5.0, 40.0, "m")?;
+        within("car_body.mass", self.car_body.mass, 2e3, 2e5, "kg")?;
+        within("bogie.mass", self.bogie.mass, 200.0, 5e4, "kg")?;
+        for (name, b, lo, hi) in [
+            ("car_body", &self.car_body, 1e3, 1e8),
+            ("bogie", &self.bogie, 50.0, 1e6),
+        ] {
+            within(
+                &format!("{name}.roll_inertia"),
+                b.roll_inertia,
+                lo,
+                hi,
+                "kg m^2",
+            )?;
+            within(
+                &format!("{name}.pitch_inertia"),
+                b.pitch_inertia,
+                lo,
+                hi,
+                "kg m^2",
+            )?;
+            within(
+                &format!("{name}.yaw_inertia"),
+                b.yaw_inertia,
+                lo,
+                hi,
+                "kg m^2",
+            )?;
         }
         let g = &self.geometry;
         pos("geometry.bogie_half_spacing", g.bogie_half_spacing)?;
@@ -354,12 +388,18 @@ impl CarParams {
         }
         let axis = ["longitudinal", "lateral", "vertical"];
         for (i, k) in self.air_spring_stiffness.iter().enumerate() {
-            pos(&format!("suspension.air_spring_{}_stiffness", axis[i]), *k)?;
+            within(
+                &format!("suspension.air_spring_{}_stiffness", axis[i]),
+                *k,
+                1e3,
+                1e8,
+                "N/m",
+            )?;
         }
         for (i, c) in self.air_spring_damping.iter().enumerate() {
-            nonneg(&format!("suspension.air_spring_{}_damping", axis[i]), *c)?;
+            damping(&format!("suspension.air_spring_{}_damping", axis[i]), *c)?;
         }
-        nonneg("lateral_damper", self.lateral_damper)?;
+        damping("lateral_damper", self.lateral_damper)?;
         for (name, t) in [
             ("running_tire", &self.running_tire),
             ("guide_wheel", &self.guide_wheel),
@@ -371,6 +411,37 @@ impl CarParams {
                     allowed: e.allowed,
                     got: e.got.to_string(),
                 })?;
+            // A rubber tire's laws: stiffnesses and damping of tires from a car to a truck,
+            // a preload below 100 t, friction of rubber on concrete.
+            for (field, v, lo, hi, unit) in [
+                ("radial_stiffness", t.radial_stiffness, 1e4, 1e9, "N/m"),
+                ("radial_damping", t.radial_damping, 0.0, 1e6, "N s/m"),
+                (
+                    "cornering_stiffness",
+                    t.cornering_stiffness,
+                    0.0,
+                    1e7,
+                    "N/rad",
+                ),
+                (
+                    "aligning_stiffness",
+                    t.aligning_stiffness,
+                    0.0,
+                    1e6,
+                    "N m/rad",
+                ),
+                (
+                    "longitudinal_stiffness",
+                    t.longitudinal_stiffness,
+                    0.0,
+                    1e8,
+                    "N",
+                ),
+                ("preload", t.preload, 0.0, 1e6, "N"),
+                ("friction", t.friction, 0.05, 2.0, "-"),
+            ] {
+                within(&format!("{name}.{field}"), v, lo, hi, unit)?;
+            }
         }
         Ok(())
     }
@@ -449,7 +520,22 @@ mod tests {
         p.bogie.mass = -4000.0;
         let err = p.cars(LoadCase::AW0).unwrap_err().to_string();
         assert!(
-            err.starts_with("train.MCF.bogie.mass: must be finite and > 0"),
+            err.starts_with("train.MCF.bogie.mass: must be in [200, 50000] (kg), got -4000"),
+            "{err}"
+        );
+        // Physical ranges, not just signs: a 1 g bogie or a 1e12 N preload is refused.
+        let mut p = TrainPreset::embedded("chongqing-line2").unwrap();
+        p.bogie.roll_inertia = 1e-6;
+        let err = p.cars(LoadCase::AW0).unwrap_err().to_string();
+        assert!(
+            err.starts_with("train.MCF.bogie.roll_inertia: must be in [50, 1e6]"),
+            "{err}"
+        );
+        let mut p = TrainPreset::embedded("chongqing-line2").unwrap();
+        p.guide_wheel.preload = 1e12;
+        let err = p.cars(LoadCase::AW0).unwrap_err().to_string();
+        assert!(
+            err.starts_with("train.MCF.guide_wheel.preload: must be in [0, 1e6]"),
             "{err}"
         );
         let mut p = TrainPreset::embedded("chongqing-line2").unwrap();
