@@ -1,6 +1,7 @@
 //! Fixed-step integrators for second-order systems `M q'' = f(t, q, q')`:
 //! Zhai's explicit two-step method, and the implicit Newmark and generalized-alpha methods
-//! solved with faer's sparse LU (symbolic analysis reused while the pattern is unchanged).
+//! solved with faer's sparse LU (symbolic analysis reused while the pattern is unchanged), or,
+//! for a partitioned Jacobian, with dense diagonal blocks.
 //!
 //! The formulas, their stability and accuracy are in `docs/integrators.md`.
 

@@ -484,6 +484,21 @@ impl HorizontalAlignment {
     /// `chord' = cos(dpsi) - 1 + kappa_a offset`, `offset' = sin(dpsi) - kappa_a chord`,
     /// `dpsi' = kappa_b - kappa_a` (derivation: `docs/alignment.md`).
     pub fn relative_motion(&self, s_a: f64, s_b: f64) -> Relative {
+        // Both stations strictly inside one element (a tire and its bogie, mostly): one
+        // lookup instead of three, the same arithmetic as the general walk below.
+        if let Some((g, u)) = self.locate(s_a)
+            && u > 0.0
+            && u < g.length
+            && s_b > g.s0
+            && s_b < g.s0 + g.length
+        {
+            let (ka, kb) = (g.curvature(u), g.curvature(s_b - g.s0));
+            let k1 = (g.kappa1 - g.kappa0) / g.length;
+            let l = s_b - s_a;
+            let (x, y) = heading_integral(0.0, ka, k1, l);
+            let h = ka * l + 0.5 * k1 * l * l;
+            return Self::relative_from(x, y, h, ka, kb);
+        }
         let dir = if s_b >= s_a { 1.0 } else { -1.0 };
         let (mut x, mut y, mut h) = (0.0, 0.0, 0.0);
         let mut p = s_a;
@@ -497,7 +512,12 @@ impl HorizontalAlignment {
             h += k0 * l + 0.5 * k1 * l * l;
             p = e;
         }
-        let (ka, kb) = (self.curvature(s_a), self.curvature(s_b));
+        Self::relative_from(x, y, h, self.curvature(s_a), self.curvature(s_b))
+    }
+
+    /// The relative geometry from the chord `x`, offset `y` and heading `h` of `s_b` seen
+    /// from `s_a`, with the curvatures `ka`, `kb` at the two stations.
+    fn relative_from(x: f64, y: f64, h: f64, ka: f64, kb: f64) -> Relative {
         let (sn, cs) = sin_cos(h);
         Relative {
             chord: x,
