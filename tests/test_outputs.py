@@ -194,9 +194,12 @@ def test_netcdf_is_compressed_float32_chunked_with_stations_and_provenance(
     assert ds.attrs["seed"] == r.scenario["irregularity"]["seed"]
     created = datetime.fromisoformat(ds.attrs["created"])
     assert before.timestamp() - 3600 < created.timestamp() <= datetime.now(UTC).timestamp()
+    # The step and end time the run used (the scenario may leave both automatic).
+    assert ds.attrs["step"] == r.step and ds.attrs["t_end"] == r.t[-1]
     ind = r.indices()
     assert ind["provenance"]["created"] == ds.attrs["created"]
     assert ind["provenance"]["scenario_toml"] == ds.attrs["scenario_toml"]
+    assert ind["provenance"]["step"] == r.step and ind["provenance"]["t_end"] == r.t[-1]
     json.dumps(ind)  # all of it serializes
     ds.close()
 
@@ -273,3 +276,22 @@ def test_the_deck_band_is_the_en1990_rule_on_the_closed_form_frequencies() -> No
     assert abs(r.deck_band[0] / expected - 1) < 1e-9, (r.deck_band, expected)
     band = r.indices()["beam"]["spans"][1]["acceleration_band_hz"]
     assert band == r.deck_band[0]
+
+
+def test_written_files_get_the_mode_a_plain_open_gives(groups_run, tmp_path) -> None:
+    # Written through a private temporary file and renamed: the result must still be as
+    # readable as any file the user's umask allows (not 0600), so it can be shared.
+    path = tmp_path / "r.nc"
+    groups_run.to_netcdf(path)
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    assert (path.stat().st_mode & 0o777) == (plain.stat().st_mode & 0o777)
+
+
+def test_recorded_times_are_the_decimal_sample_times(groups_run) -> None:
+    # At an exact rate the k-th sample is at k / rate, the time a user types (7.906 s, not
+    # 7.906000000000001 s), within an ulp of the steps' own times.
+    r = groups_run
+    k = np.arange(len(r.t))
+    assert np.array_equal(r.t, k / r.sample_rate)
+    assert np.allclose(r.t, k * r.step, rtol=1e-15, atol=0.0)

@@ -89,6 +89,21 @@ def test_to_xarray_carries_samples_and_provenance(threaded):
         ds["MCF.sperling_vertical"].values, threaded.indices["MCF.sperling_vertical"]
     )
     assert ds.attrs["study_seed"] == 11 and "[train]" in ds.attrs["scenario_toml"]
+    assert ds.attrs["created"] == threaded.created and "T" in threaded.created
+
+
+def test_a_span_not_fully_crossed_has_no_amplification_in_the_table():
+    # Stopped while the car is still on span 2: each span's column says whether it was
+    # crossed, and an uncrossed span's amplification is NaN like the whole beam's, not the
+    # peak of a response still building up.
+    t_end = 6.0  # the car (14.8 m, 40 km/h) has left span 1 and is still on span 2
+    t = monorail.monte_carlo(SMALL.replace(solver={"t_end": t_end}), 2, progress=False).indices
+    for k in (1, 2):
+        crossed = t[f"span{k}.fully_crossed"]
+        assert set(crossed.unique()) <= {0.0, 1.0}
+        daf = t[f"span{k}.dynamic_amplification"]
+        assert daf[crossed == 0.0].isna().all() and daf[crossed == 1.0].notna().all()
+    assert (t["span1.fully_crossed"] == 1.0).all() and (t["span2.fully_crossed"] == 0.0).all()
 
 
 def test_kept_channels_are_the_runs_channels_low_passed_and_decimated(tmp_path):

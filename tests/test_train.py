@@ -129,7 +129,11 @@ def test_vehicle_modes_are_labelled_and_include_body_bounce() -> None:
 @pytest.mark.parametrize(
     ("old", "new", "message"),
     [
-        ("mass = 4000.0", "mass = -4000.0", "train.MCF.bogie.mass: must be finite and > 0"),
+        (
+            "mass = 4000.0",
+            "mass = -4000.0",
+            "train.MCF.bogie.mass: must be in [200, 50000] (kg), got -4000",
+        ),
         (
             "radial_stiffness = 1.2e6",
             "radial_stiffness = -1.2e6",

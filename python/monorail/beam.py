@@ -17,13 +17,12 @@ that diverges raises :class:`monorail.SimulationError` saying when and in which 
 """
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _native
-from monorail._native import Section, Span
+from monorail import _checks, _native
 
 __all__ = [
     "Integrator",
@@ -38,6 +37,370 @@ __all__ = [
 
 Integrator = Literal["zhai", "newmark", "generalized_alpha"]
 FloatArray = _npt.NDArray[_np.float64]
+
+# Physical ranges of the arguments: a concrete or steel track beam, or a laboratory model of
+# one. Each bound keeps out what has no meaning (NaN, infinities, signs) and magnitudes that
+# only look like numbers (a 5e-324 Pa modulus, a 1e308 m span), which the core would accept
+# and which end as a run that "diverged" or frequencies [0, 0].
+
+#: Young's modulus E (Pa): from 0.1 GPa (polymers, timber across the grain) to 1 TPa, above
+#: every structural material (concrete 30-45 GPa, steel 210 GPa, carbon fibre ~600 GPa).
+_YOUNGS_MODULUS_PA = (1e8, 1e12)
+#: Shear modulus G (Pa): E / (2 (1 + nu)) lies in (E / 3, E / 2] for nu in [0, 0.5); the
+#: range of E with a decade's margin below for orthotropic or cracked sections.
+_SHEAR_MODULUS_PA = (1e7, 1e12)
+#: Density (kg/m^3): from 100 (a hollow section's mass smeared over a solid outline, foams)
+#: to 2e4, above the densest structural metals (steel 7850, lead 11300).
+_DENSITY_KG_M3 = (100.0, 2e4)
+#: Cross-section dimensions (m): from 1 cm (a laboratory model, a plate) to 100 m, ten times
+#: the deepest box girder.
+_DIMENSION_M = (0.01, 100.0)
+#: Area (m^2): the squares of the dimension bounds.
+_AREA_M2 = (1e-4, 1e4)
+#: Second moments, torsion and polar constants (m^4): the fourth powers of the dimension
+#: bounds, with a decade more below for thin walls and a rectangle's 1/12
+#: (0.01^4 / 12 = 8e-10).
+_INERTIA_M4 = (1e-10, 1e8)
+#: Warping constant (m^6): 0 (compact sections) to the sixth power of the largest dimension.
+_WARPING_M6 = (0.0, 1e12)
+#: Timoshenko shear coefficient (-): from 0.1 (thin-walled sections, the web's share of the
+#: area) to 1.5 (the core's bound); 5/6 for a solid rectangle.
+_SHEAR_COEFFICIENT = (0.1, 1.5)
+#: Poisson's ratio (-): [0, 0.5); concrete ~0.2, steel 0.3. Negative ratios are auxetic foams,
+#: not beams; 0.5 is an incompressible material.
+_POISSON = (0.0, 0.5)
+#: Modal damping ratio (-): [0, 1), the under-damped modes the model integrates.
+_DAMPING_RATIO = (0.0, 1.0)
+#: Shear-centre offset (m): within the largest section dimension.
+_OFFSET_M = (-100.0, 100.0)
+#: Span length (m): from 10 cm (a laboratory model) to 1 km, above every simply supported
+#: span (the longest are ~300 m).
+_LENGTH_M = (0.1, 1000.0)
+#: Modes per direction: the core's bound (``Span.MAX_MODES``).
+_MAX_MODES = 200
+#: Moving force (N): from 1 N (the problem is linear: a smaller force is the same run scaled
+#: down) to 1e8 N (ten thousand tonnes, a hundred trains' axle loads on one point).
+_FORCE_N = (1.0, 1e8)
+#: Speed (m/s): from 0.1 km/h (the scenario's slowest train) to 1000 m/s. Not 200 m/s (above
+#: every rail vehicle): the moving-load benchmarks are run in terms of the beam's critical
+#: speed 2 f1 L, up to and past it, and that is 220 m/s for the 22 m concrete span of
+#: :mod:`monorail.verification` (its alpha = 0.9 case runs at 206 m/s) and more for
+#: shorter, stiffer spans.
+_SPEED_M_S = (0.1 / 3.6, 1000.0)
+#: Time step (s): from 1e-7 s (the scenario's smallest step: 10 MHz, above every beam mode
+#: kept) to 1 s (slower than a span's lowest mode, ~0.1 Hz for 1 km).
+_DT_S = (1e-7, 1.0)
+#: End time (s): from 1 us (a step or a few) to 1e4 s (the scenario's longest run).
+_T_END_S = (1e-6, 1e4)
+#: Sprung mass (kg): from 1 kg (a laboratory model) to 1000 t (five loaded six-car trains).
+_MASS_KG = (1.0, 1e6)
+#: Spring stiffness (N/m): from 1 kN/m (softer than any suspension: 1 t on it bounces at
+#: 0.16 Hz) to 1e10 N/m (a rigid contact).
+_STIFFNESS_N_M = (1e3, 1e10)
+#: Dashpot coefficient (N s/m): 0 to 1e9, five times the largest critical damping
+#: 2 sqrt(k m) of the mass and stiffness ranges (2e8).
+_DAMPING_N_S_M = (0.0, 1e9)
+#: Gravity (m/s^2): 0 (no weight: the dynamic problem alone) to 100, ten g (the alignment's
+#: bound).
+_GRAVITY_M_S2 = (0.0, 100.0)
+#: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
+#: vanishes to rounding) to 1; 1/2 is the method's recommended value.
+_ZHAI_PARAMETER = (0.01, 1.0)
+
+_THEORIES = ("timoshenko", "euler")
+_DIRECTIONS = ("vertical", "lateral", "torsion", "longitudinal")
+_SPECTRA = ("bending", "shear")
+_INTEGRATORS = ("zhai", "newmark", "generalized_alpha")
+
+
+def _damping_ratio(value: float) -> float:
+    return _checks.number(value, "damping_ratio", *_DAMPING_RATIO, high_open=True)
+
+
+class Section:
+    """Material and cross-section of a track beam (SI units), immutable.
+
+    Axes: ``x`` along the beam, ``y`` lateral (left), ``z`` up. "Vertical" bending is in the
+    x-z plane (second moment ``inertia_vertical``), "lateral" bending in the x-y plane.
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        Young's modulus E (Pa), in [1e8, 1e12].
+    shear_modulus : float
+        Shear modulus G (Pa), in [1e7, 1e12].
+    density : float
+        Density (kg/m^3), in [100, 2e4].
+    area : float
+        Area (m^2), in [1e-4, 1e4].
+    inertia_vertical, inertia_lateral : float
+        Second moments for vertical and lateral bending (m^4), in [1e-10, 1e8].
+    torsion_constant : float
+        Saint-Venant torsion constant J (m^4), in [1e-10, 1e8].
+    warping_constant : float
+        Warping constant (m^6), in [0, 1e12].
+    polar_inertia : float, optional
+        Polar second moment about the centroid (m^4), in [1e-10, 1e8]; by default
+        ``inertia_vertical + inertia_lateral``.
+    shear_coefficient : float
+        Timoshenko shear coefficient (-), in [0.1, 1.5].
+    damping_ratio : float
+        Modal damping ratio of every mode (-), in [0, 1).
+    shear_centre_offset : float
+        ``z_centroid - z_shear_centre`` (m), in [-100, 100].
+
+    Raises
+    ------
+    ValueError
+        A bad argument, named, with its allowed range and the value given.
+    """
+
+    __slots__ = ("_native",)
+
+    _native: _native.Section
+
+    def __init__(
+        self,
+        youngs_modulus: float,
+        shear_modulus: float,
+        density: float,
+        area: float,
+        inertia_vertical: float,
+        inertia_lateral: float,
+        torsion_constant: float,
+        warping_constant: float = 0.0,
+        polar_inertia: float | None = None,
+        shear_coefficient: float = 5.0 / 6.0,
+        damping_ratio: float = 0.0,
+        shear_centre_offset: float = 0.0,
+    ) -> None:
+        num = _checks.number
+        native = _native.Section(
+            num(youngs_modulus, "youngs_modulus", *_YOUNGS_MODULUS_PA, unit="Pa"),
+            num(shear_modulus, "shear_modulus", *_SHEAR_MODULUS_PA, unit="Pa"),
+            num(density, "density", *_DENSITY_KG_M3, unit="kg/m^3"),
+            num(area, "area", *_AREA_M2, unit="m^2"),
+            num(inertia_vertical, "inertia_vertical", *_INERTIA_M4, unit="m^4"),
+            num(inertia_lateral, "inertia_lateral", *_INERTIA_M4, unit="m^4"),
+            num(torsion_constant, "torsion_constant", *_INERTIA_M4, unit="m^4"),
+            num(warping_constant, "warping_constant", *_WARPING_M6, unit="m^6"),
+            None
+            if polar_inertia is None
+            else num(polar_inertia, "polar_inertia", *_INERTIA_M4, unit="m^4"),
+            num(shear_coefficient, "shear_coefficient", *_SHEAR_COEFFICIENT),
+            _damping_ratio(damping_ratio),
+            num(shear_centre_offset, "shear_centre_offset", *_OFFSET_M, unit="m"),
+        )
+        object.__setattr__(self, "_native", native)
+
+    @classmethod
+    def rectangle(
+        cls,
+        width: float,
+        height: float,
+        youngs_modulus: float,
+        poisson: float,
+        density: float,
+        damping_ratio: float = 0.0,
+    ) -> "Section":
+        """Return a solid rectangle ``width`` (lateral, y) x ``height`` (vertical, z).
+
+        ``G = E / (2 (1 + nu))``, ``I_v = b h^3 / 12``, ``I_l = h b^3 / 12``, Roark's torsion
+        constant, no warping, shear coefficient 5/6.
+
+        Parameters
+        ----------
+        width, height : float
+            Sides (m), in [0.01, 100].
+        youngs_modulus : float
+            Young's modulus E (Pa), in [1e8, 1e12].
+        poisson : float
+            Poisson's ratio (-), in [0, 0.5).
+        density : float
+            Density (kg/m^3), in [100, 2e4].
+        damping_ratio : float
+            Modal damping ratio (-), in [0, 1).
+        """
+        num = _checks.number
+        native = _native.Section.rectangle(
+            num(width, "width", *_DIMENSION_M, unit="m"),
+            num(height, "height", *_DIMENSION_M, unit="m"),
+            num(youngs_modulus, "youngs_modulus", *_YOUNGS_MODULUS_PA, unit="Pa"),
+            num(poisson, "poisson", *_POISSON, high_open=True),
+            num(density, "density", *_DENSITY_KG_M3, unit="kg/m^3"),
+            _damping_ratio(damping_ratio),
+        )
+        return cls._wrap(native)
+
+    @classmethod
+    def _wrap(cls, native: _native.Section) -> "Section":
+        section = cls.__new__(cls)
+        object.__setattr__(section, "_native", native)
+        return section
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Section is immutable: cannot set {name!r}")
+
+    @property
+    def youngs_modulus(self) -> float:
+        """Young's modulus E (Pa)."""
+        return self._native.youngs_modulus
+
+    @property
+    def shear_modulus(self) -> float:
+        """Shear modulus G (Pa)."""
+        return self._native.shear_modulus
+
+    @property
+    def density(self) -> float:
+        """Density (kg/m^3)."""
+        return self._native.density
+
+    @property
+    def area(self) -> float:
+        """Area (m^2)."""
+        return self._native.area
+
+    @property
+    def inertia_vertical(self) -> float:
+        """Second moment for vertical bending (m^4)."""
+        return self._native.inertia_vertical
+
+    @property
+    def inertia_lateral(self) -> float:
+        """Second moment for lateral bending (m^4)."""
+        return self._native.inertia_lateral
+
+    @property
+    def torsion_constant(self) -> float:
+        """Saint-Venant torsion constant J (m^4)."""
+        return self._native.torsion_constant
+
+    @property
+    def warping_constant(self) -> float:
+        """Warping constant (m^6)."""
+        return self._native.warping_constant
+
+    @property
+    def polar_inertia(self) -> float:
+        """Polar second moment about the centroid (m^4)."""
+        return self._native.polar_inertia
+
+    @property
+    def shear_coefficient(self) -> float:
+        """Timoshenko shear coefficient (-)."""
+        return self._native.shear_coefficient
+
+    @property
+    def damping_ratio(self) -> float:
+        """Modal damping ratio (-)."""
+        return self._native.damping_ratio
+
+    @property
+    def shear_centre_offset(self) -> float:
+        """Shear-centre offset ``z_centroid - z_shear_centre`` (m)."""
+        return self._native.shear_centre_offset
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+class Span:
+    """A simply supported span solved by modal superposition, immutable.
+
+    Parameters
+    ----------
+    length : float
+        Span length (m), in [0.1, 1000].
+    section : Section
+        Material and cross-section.
+    theory : {"timoshenko", "euler"}
+        Beam theory of the bending modes.
+    n_modes : int
+        Modes per direction, an integer in [1, 200].
+
+    Raises
+    ------
+    ValueError
+        A bad argument, named, with its allowed range and the value given.
+    """
+
+    __slots__ = ("_native", "_section")
+
+    _native: _native.Span
+    _section: Section
+
+    def __init__(
+        self, length: float, section: Section, theory: str = "timoshenko", n_modes: int = 10
+    ) -> None:
+        if not isinstance(section, Section):
+            raise ValueError(
+                f"section: must be a monorail.beam.Section, got {type(section).__name__}"
+            )
+        native = _native.Span(
+            _checks.number(length, "length", *_LENGTH_M, unit="m"),
+            section._native,
+            _checks.text(theory, "theory", _THEORIES),
+            _checks.integer(n_modes, "n_modes", 1, _MAX_MODES),
+        )
+        object.__setattr__(self, "_native", native)
+        object.__setattr__(self, "_section", section)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Span is immutable: cannot set {name!r}")
+
+    @property
+    def length(self) -> float:
+        """Span length (m)."""
+        return self._native.length
+
+    @property
+    def section(self) -> Section:
+        """The section."""
+        return self._section
+
+    @property
+    def theory(self) -> str:
+        """``"timoshenko"`` or ``"euler"``."""
+        return self._native.theory
+
+    @property
+    def n_modes(self) -> int:
+        """Modes per direction."""
+        return self._native.n_modes
+
+    @property
+    def n_dof(self) -> int:
+        """Modal coordinates in total."""
+        return self._native.n_dof
+
+    def frequencies(self, direction: str, spectrum: str = "bending") -> FloatArray:
+        """Return the natural frequencies (Hz, ascending) of one direction.
+
+        Parameters
+        ----------
+        direction : {"vertical", "lateral", "torsion", "longitudinal"}
+            Which modes.
+        spectrum : {"bending", "shear"}
+            ``"shear"``: the Timoshenko upper spectrum (vertical and lateral of a Timoshenko
+            span only).
+        """
+        return self._native.frequencies(
+            _checks.text(direction, "direction", _DIRECTIONS),
+            _checks.text(spectrum, "spectrum", _SPECTRA),
+        )
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+def _span(span: Any) -> _native.Span:
+    """Return the core's span of ``span`` (a :class:`Span`)."""
+    if isinstance(span, Span):
+        return span._native
+    if isinstance(span, _native.Span):
+        return span
+    raise ValueError(f"span: must be a monorail.beam.Span, got {type(span).__name__}")
 
 
 @dataclass(frozen=True)
@@ -104,17 +467,18 @@ def moving_force(
     span : Span
         The span, with its theory and number of modes.
     force : float
-        Magnitude of the force (N), > 0.
+        Magnitude of the force (N), in [1, 1e8].
     speed : float
-        Speed of the force (m/s), > 0.
+        Speed of the force (m/s), in [0.1 km/h = 0.0278, 1000].
     dt : float
-        Fixed time step (s), > 0; for ``"zhai"`` below its stability limit, which is set by
-        the highest mode kept (for Timoshenko spans the shear spectrum).
+        Fixed time step (s), in [1e-7, 1] and at most 5e7 steps to ``t_end``; for ``"zhai"``
+        below its stability limit, which is set by the highest mode kept (for Timoshenko
+        spans the shear spectrum).
     integrator : {"zhai", "newmark", "generalized_alpha"}
         Explicit Zhai (psi = phi = 1/2), Newmark average acceleration, or generalized-alpha
         (rho_inf = 0.8).
     t_end : float, optional
-        End time (s); by default the time at which the force leaves the span.
+        End time (s), in [1e-6, 1e4]; by default the time at which the force leaves the span.
     direction : {"vertical", "lateral"}
         Plane of the force.
 
@@ -130,7 +494,16 @@ def moving_force(
     monorail.SimulationError
         The run diverged.
     """
-    out = _native.moving_force(span, force, speed, dt, integrator, t_end, direction)
+    num = _checks.number
+    out = _native.moving_force(
+        _span(span),
+        num(force, "force", *_FORCE_N, unit="N"),
+        num(speed, "speed", *_SPEED_M_S, unit="m/s"),
+        num(dt, "dt", *_DT_S, unit="s"),
+        _checks.text(integrator, "integrator", _INTEGRATORS),
+        None if t_end is None else num(t_end, "t_end", *_T_END_S, unit="s"),
+        _checks.text(direction, "direction", ("vertical", "lateral")),
+    )
     return MovingForceResult(**out)
 
 
@@ -155,19 +528,20 @@ def moving_sprung_mass(
     span : Span
         The span.
     mass : float
-        Sprung mass (kg), > 0.
+        Sprung mass (kg), in [1, 1e6].
     stiffness : float
-        Spring stiffness (N/m), > 0.
+        Spring stiffness (N/m), in [1e3, 1e10].
     speed : float
-        Speed (m/s), > 0.
+        Speed (m/s), in [0.1 km/h = 0.0278, 1000].
     dt : float
-        Fixed time step (s), > 0.
+        Fixed time step (s), in [1e-7, 1] and at most 5e7 steps across the span.
     damping : float
-        Dashpot coefficient (N s/m), >= 0.
+        Dashpot coefficient (N s/m), in [0, 1e9].
     integrator : {"zhai", "newmark", "generalized_alpha"}
         Time integrator.
     gravity : float
-        Gravitational acceleration (m/s^2), >= 0; the weight ``mass * gravity`` loads the beam.
+        Gravitational acceleration (m/s^2), in [0, 100]; the weight ``mass * gravity`` loads
+        the beam.
 
     Returns
     -------
@@ -181,7 +555,17 @@ def moving_sprung_mass(
     monorail.SimulationError
         The run diverged.
     """
-    out = _native.moving_sprung_mass(span, mass, stiffness, speed, dt, damping, integrator, gravity)
+    num = _checks.number
+    out = _native.moving_sprung_mass(
+        _span(span),
+        num(mass, "mass", *_MASS_KG, unit="kg"),
+        num(stiffness, "stiffness", *_STIFFNESS_N_M, unit="N/m"),
+        num(speed, "speed", *_SPEED_M_S, unit="m/s"),
+        num(dt, "dt", *_DT_S, unit="s"),
+        num(damping, "damping", *_DAMPING_N_S_M, unit="N s/m"),
+        _checks.text(integrator, "integrator", _INTEGRATORS),
+        num(gravity, "gravity", *_GRAVITY_M_S2, unit="m/s^2"),
+    )
     return SprungMassResult(**out)
 
 
@@ -193,14 +577,18 @@ def zhai_critical_omega_h(damping_ratio: float, psi: float = 0.5, phi: float = 0
     damping_ratio : float
         Damping ratio of the mode, in [0, 1).
     psi, phi : float
-        Zhai's parameters, in (0, 1].
+        Zhai's parameters, in [0.01, 1].
 
     Returns
     -------
     float
         The critical ``omega * dt`` (2 for an undamped mode with the default parameters).
     """
-    return _native.zhai_critical_omega_h(damping_ratio, psi, phi)
+    return _native.zhai_critical_omega_h(
+        _damping_ratio(damping_ratio),
+        _checks.number(psi, "psi", *_ZHAI_PARAMETER),
+        _checks.number(phi, "phi", *_ZHAI_PARAMETER),
+    )
 
 
 def __dir__() -> list[str]:

@@ -18,9 +18,17 @@
 - ``monorail reproduce [--out DIR] [--samples N] [--workers K]``: the paper's Section 3
   studies with statistics: plots, CSV tables and ``reproduction.md``.
 
-A user mistake (a bad field, a missing file) prints one line and exits with code 2, before
-anything runs; a run that fails numerically exits with code 1; Ctrl-C exits with code 130.
-Output files are written atomically: never a truncated file under its final name.
+A user mistake (a bad field, a missing file, an ``--out`` that cannot take the results)
+prints one line and exits with code 2, before anything runs; so does a result file that cannot
+be written after the run (a full disk), naming the file. A run that fails numerically exits
+with code 1; Ctrl-C exits with code 130 and SIGTERM with code 143, without a traceback.
+
+A command's output files are one set: written to a hidden staging directory inside ``--out``
+and moved into place together when all are complete, so ``--out`` holds either the whole new
+set or, after any failure or interrupt, exactly what it held before (a directory the command
+created is removed again). With ``--force`` the new set replaces the previous one whole: a
+file of the command's that the new set lacks is removed. Checkpoints (``--checkpoint``)
+are written as each sample finishes and survive an interrupt, to resume from.
 """
 
 from __future__ import annotations
@@ -29,14 +37,16 @@ import argparse
 import contextlib
 import json
 import os
+import signal
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from monorail import __version__
-from monorail._files import atomic_write, prepare_output_dir, remove_created
+from monorail._files import StagedOutputs, atomic_write, shown, write_netcdf
 
 __all__ = ["main"]
 
@@ -45,18 +55,77 @@ class _UserError(Exception):
     """A mistake of the user's: reported in one line, exit code 2."""
 
 
-@contextlib.contextmanager
-def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterator[None]:
-    """Check ``out`` for the files ``names`` before the work rather than after it.
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that it takes the same clean way out (exit code 143).
 
-    If the work fails or is interrupted, the directories this created are removed again.
+    A ``KeyboardInterrupt``: everything that stops cleanly on Ctrl-C (the core's loops, a
+    study's workers, its checkpoint) stops the same way on it.
     """
-    created = [] if out is None else prepare_output_dir(Path(out), names, force)
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Turn SIGTERM into :class:`_Terminated` while the command runs (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous is not signal.SIG_DFL:  # ignored, or someone else's handler: leave it
+        yield
+        return
+    signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+@contextlib.contextmanager
+def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterator[Path | None]:
+    """Check ``out`` for the files ``names`` before the work; stage the work's files.
+
+    Yields the staging directory (None without ``out``): the work writes every output there,
+    by its name. When the work is done the files are moved into ``out`` as one set
+    (:meth:`StagedOutputs.commit`); if it fails or is interrupted they are dropped and the
+    directories this created are removed, so ``out`` is left as it was.
+    """
+    if out is None:
+        yield None
+        return
+    staged: StagedOutputs | None = None
+    try:
+        staged = StagedOutputs(Path(out), names, force)
+        yield staged.dir
+    except OSError as err:
+        if staged is None:
+            raise
+        staged.discard()
+        final = staged.final(err.filename)
+        if final is None:
+            raise
+        raise _UserError(f"--out: cannot write {shown(final)} ({_reason(err)})") from None
     except BaseException:
-        remove_created(created)
+        if staged is not None:
+            staged.discard()
         raise
+    try:
+        staged.commit()
+    except OSError as err:
+        raise _UserError(
+            f"--out: cannot move the results into {shown(out)} ({_reason(err)})"
+        ) from None
+
+
+def _reason(err: OSError) -> str:
+    """Return why a write failed, in a few words (HDF5's own messages run to lines)."""
+    if err.errno:
+        return os.strerror(err.errno)
+    text = " ".join(str(err.strerror or err).split())
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _study_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -131,7 +200,6 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
 
     from monorail import plot
 
-    out.mkdir(parents=True, exist_ok=True)
     written = []
     text = json.dumps(indices, indent=2)
     written.append(
@@ -172,23 +240,24 @@ def _run(args: argparse.Namespace) -> int:
     from monorail import simulate
 
     scenario = _scenario(args.scenario)
-    progress = _Progress(not args.quiet)
-    try:
-        with _output_dir(args.out, _OUTPUTS, args.force):
+    written: list[Path] = []
+    with _output_dir(args.out, _OUTPUTS, args.force) as staging:
+        progress = _Progress(not args.quiet)
+        try:
             result = simulate(scenario, progress=progress)
-    finally:
-        progress.close()
-    indices = result.indices()
-    if args.json:
-        print(json.dumps(indices, indent=2))
-    else:
-        name = args.scenario or "the default scenario (the paper's compound case)"
-        print(f"monorail {__version__}: {name}")
-        print(result.summary())
-    if args.out is not None:
-        written = _write_outputs(result, indices, Path(args.out))
-        if not args.json:
-            print(f"wrote {len(written)} files to {args.out}")
+        finally:
+            progress.close()
+        indices = result.indices()
+        if args.json:
+            print(json.dumps(indices, indent=2))
+        else:
+            name = args.scenario or "the default scenario (the paper's compound case)"
+            print(f"monorail {__version__}: {name}")
+            print(result.summary())
+        if staging is not None:
+            written = _write_outputs(result, indices, staging)
+    if args.out is not None and not args.json:
+        print(f"wrote {len(written)} files to {args.out}")
     return 0
 
 
@@ -374,32 +443,37 @@ def _mc(args: argparse.Namespace) -> int:
     from monorail.study import monte_carlo
 
     scenario = _scenario(args.scenario)
-    with _output_dir(args.out, _MC_OUTPUTS, args.force):
+    with _output_dir(args.out, _MC_OUTPUTS, args.force) as staging:
         result = monte_carlo(scenario, args.samples, **_study_kwargs(args))
-    summary = result.summary()
-    name = args.scenario or "the default scenario"
-    print(f"monorail {__version__}: {args.samples} samples of {name}, seed {args.seed}")
-    with _pandas_display():
-        print(
-            summary.loc[_shown_columns(list(summary.index))].to_string(float_format="{:.4g}".format)
-        )
-    if len(result.failed):
-        print(
-            f"{len(result.failed)} samples failed, e.g. sample {result.failed.index[0]}: "
-            f"{result.failed.iloc[0]}"
-        )
+        summary = result.summary()
+        name = args.scenario or "the default scenario"
+        print(f"monorail {__version__}: {args.samples} samples of {name}, seed {args.seed}")
+        with _pandas_display():
+            picked = summary.loc[_shown_columns(list(summary.index))]
+            print(picked.to_string(float_format="{:.4g}".format))
+        if len(result.failed):
+            print(
+                f"{len(result.failed)} samples failed, e.g. sample {result.failed.index[0]}: "
+                f"{result.failed.iloc[0]}"
+            )
+        if staging is not None:
+            table = result.indices.assign(seed=result.seeds, failed=result.failed)
+            for file, frame in (("samples.csv", table), ("summary.csv", summary)):
+                _write_text(staging / file, frame.to_csv())
+            _write_netcdf(staging / "samples.nc", result.to_xarray())
     if args.out is not None:
-        out = Path(args.out)
-        table = result.indices.assign(seed=result.seeds, failed=result.failed)
-        for file, frame in (("samples.csv", table), ("summary.csv", summary)):
-            text = frame.to_csv()
-            atomic_write(out / file, lambda t, text=text: t.write_text(text, encoding="utf-8"))
-        from monorail.results import _netcdf_engine
-
-        ds = result.to_xarray()
-        atomic_write(out / "samples.nc", lambda t: ds.to_netcdf(t, engine=_netcdf_engine()))
         print(f"wrote {len(_MC_OUTPUTS)} files to {args.out}")
     return 0
+
+
+def _write_text(path: Path, text: str) -> None:
+    atomic_write(path, lambda t: t.write_text(text, encoding="utf-8"))
+
+
+def _write_netcdf(path: Path, ds: Any) -> None:
+    from monorail.results import _netcdf_engine
+
+    write_netcdf(path, ds, engine=_netcdf_engine())
 
 
 def _pandas_display() -> Any:
@@ -426,32 +500,29 @@ def _sweep(args: argparse.Namespace) -> int:
 
     scenario = _scenario(None if args.scenario == "default" else args.scenario)
     values = [_value(v) for v in args.values]
-    with _output_dir(args.out, _SWEEP_OUTPUTS, args.force):
+    with _output_dir(args.out, _SWEEP_OUTPUTS, args.force) as staging:
         table = sweep(scenario, args.parameter, values, args.samples, **_study_kwargs(args))
-    shown = _shown_columns(list(table.columns))
-    means = table[shown].groupby(level=0).mean()
-    print(
-        f"monorail {__version__}: {args.parameter} over {len(values)} values, "
-        f"{args.samples} samples each (means)"
-    )
-    with _pandas_display():
-        print(means.T.to_string(float_format="{:.4g}".format))
-    failed = int(table["failed"].notna().sum())
-    if failed:
-        print(f"{failed} samples failed (see the 'failed' column of sweep.csv)")
+        picked = _shown_columns(list(table.columns))
+        means = table[picked].groupby(level=0).mean()
+        print(
+            f"monorail {__version__}: {args.parameter} over {len(values)} values, "
+            f"{args.samples} samples each (means)"
+        )
+        with _pandas_display():
+            print(means.T.to_string(float_format="{:.4g}".format))
+        failed = int(table["failed"].notna().sum())
+        if failed:
+            print(f"{failed} samples failed (see the 'failed' column of sweep.csv)")
+        if staging is not None:
+            import xarray as xr
+
+            _write_text(staging / "sweep.csv", table.to_csv())
+            ds = xr.Dataset.from_dataframe(table.drop(columns="failed"))
+            ds["failed"] = xr.DataArray.from_series(table["failed"].notna())
+            ds.attrs.update({"software": "monorail", "version": __version__, "seed": args.seed})
+            ds.attrs["scenario_toml"] = scenario.to_toml()
+            _write_netcdf(staging / "sweep.nc", ds)
     if args.out is not None:
-        import xarray as xr
-
-        from monorail.results import _netcdf_engine
-
-        text = table.to_csv()
-        atomic_write(Path(args.out) / "sweep.csv", lambda t: t.write_text(text, encoding="utf-8"))
-        ds = xr.Dataset.from_dataframe(table.drop(columns="failed"))
-        ds["failed"] = xr.DataArray.from_series(table["failed"].notna())
-        ds.attrs.update({"software": "monorail", "version": __version__, "seed": args.seed})
-        ds.attrs["scenario_toml"] = scenario.to_toml()
-        nc = Path(args.out) / "sweep.nc"
-        atomic_write(nc, lambda t: ds.to_netcdf(t, engine=_netcdf_engine()))
         print(f"wrote sweep.csv and sweep.nc to {args.out}")
     return 0
 
@@ -461,8 +532,9 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     out = Path(args.out)
     started = time.monotonic()
-    with _output_dir(args.out, paper.OUTPUTS, args.force):
-        paper.reproduce(out, n_samples=args.samples, **_study_kwargs(args))
+    with _output_dir(args.out, paper.OUTPUTS, args.force) as staging:
+        assert staging is not None  # --out has a default
+        paper.reproduce(staging, n_samples=args.samples, **_study_kwargs(args))
     minutes = (time.monotonic() - started) / 60
     print(
         f"monorail {__version__}: Section 3 reproduced with {args.samples} samples per case "
@@ -535,13 +607,17 @@ def main(argv: list[str] | None = None) -> int:
     from monorail import SimulationError
 
     try:
-        return args.handler(args)
+        with _sigterm_as_interrupt():
+            return args.handler(args)
     except (_UserError, ValueError, OSError) as err:  # a user mistake: one line, exit 2
         print(f"monorail: error: {err}", file=sys.stderr)
         return 2
     except SimulationError as err:
         print(f"monorail: simulation failed: {err}", file=sys.stderr)
         return 1
+    except _Terminated:
+        print("monorail: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("monorail: interrupted", file=sys.stderr)
         return 130

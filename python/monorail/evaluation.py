@@ -2,14 +2,19 @@
 
 The kernels run in the Rust core (``monorail-eval``); this module gives them NumPy arrays in
 and floats out. Definitions, defaults and their sources: ``docs/evaluation.md``.
+
+Every bad argument raises :class:`ValueError` in one line naming it, its allowed range and
+the value given (records: 1-D, real, finite; rates, bands and cut-offs: the physical ranges
+below). The weightings take a frequency or an array of them: a scalar gives a float.
 """
 
-from typing import Literal
+from collections.abc import Sequence
+from typing import Literal, overload
 
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _native
+from monorail import _checks, _native
 
 __all__ = [
     "acceleration_indices",
@@ -28,21 +33,123 @@ __all__ = [
 FloatArray = _npt.NDArray[_np.float64]
 Direction = Literal["vertical", "lateral"]
 
+# Physical ranges of the settings (each bound's reason beside it). They keep out what has no
+# meaning (NaN, infinities, negative or zero rates) and what only looks like a number (a
+# subnormal cut-off of 5e-324 Hz, a 1e308 Hz band) but silently changes or breaks a result.
 
-def _array(x: _npt.ArrayLike, name: str) -> FloatArray:
-    """Return ``x`` as a contiguous 1-D float array; refuse complex and multi-dimensional input.
+#: Sample rate of a vibration record (Hz). At least 1 Hz: the lowest band edges of the
+#: indices (ISO 2631's 0.4 Hz high-pass, Sperling's 0.5 Hz) need a Nyquist frequency above
+#: them. At most 1 MHz: a thousand times the highest band edge allowed (1 kHz).
+_SAMPLE_RATE_HZ = (1.0, 1e6)
+#: Band edges and low-pass cut-offs (Hz). From 0.1 Hz (below it lies quasi-static motion --
+#: curving, grades -- not vibration; a cut-off near 0 would remove the signal itself) to
+#: 1 kHz (structure-borne noise, above every comfort weighting: Sperling's F(f) is flat from
+#: 26 Hz, ISO 2631's band ends at 100 Hz).
+_FREQUENCY_HZ = (0.1, 1000.0)
+#: Sperling segment length (s). At least 1 ms (a thousand samples at the highest rate; the
+#: core also requires the segment's line spacing to resolve the band, 0.025 s for the
+#: default one); at most 1e4 s, the longest run, so that one segment can span a record.
+_SEGMENT_S = (1e-3, 1e4)
+#: A tire's static force (N). From 1 mN (far below any tire, and a ratio max / static that
+#: stays finite for every finite record) to 1e8 N (ten thousand tonnes on one tire).
+_STATIC_FORCE_N = (1e-3, 1e8)
 
-    A record is one channel over time: a 2-D array would be flattened into one meaningless
-    signal and a complex one would lose its imaginary part, so both are errors naming ``name``.
+_DIRECTIONS = ("vertical", "lateral")
+_METHODS = ("fft", "filter")
+_WINDOWS = ("rectangular", "hann")
+_WEIGHTINGS = ("Wk", "Wd")
+
+
+def _array(x: _npt.ArrayLike, name: str, min_size: int = 1) -> FloatArray:
+    """Return a record as a contiguous 1-D float array, checked (:func:`monorail._checks.array`).
+
+    A record is one channel over time, finite everywhere and of at least ``min_size`` samples;
+    2-D, complex, boolean, object and string input is refused naming ``name``.
     """
-    a = _np.asarray(x)
-    if _np.iscomplexobj(a):
-        raise ValueError(f"{name}: must be real, got a complex array")
-    if a.ndim != 1:
-        raise ValueError(f"{name}: must be a 1-D array, got shape {a.shape}")
-    if a.dtype.kind not in "biuf":
-        raise ValueError(f"{name}: must be numbers, got dtype {a.dtype}")
-    return _np.ascontiguousarray(a, dtype=float)
+    return _checks.array(x, name, ndim=1, min_size=min_size)
+
+
+def _sample_rate(value: float) -> float:
+    """Return a record's sample rate (Hz), in ``_SAMPLE_RATE_HZ``."""
+    return _checks.number(value, "sample_rate", *_SAMPLE_RATE_HZ, unit="Hz")
+
+
+def _band(band: tuple[float, float], sample_rate: float | None = None) -> tuple[float, float]:
+    """Return a frequency band ``(low, high)`` (Hz), 0.1 <= low < high <= 1000.
+
+    With ``sample_rate`` (Hz, > 0), the band must also lie below its Nyquist frequency: a
+    record sampled too slowly for the band is the band's fault, as the core reports it.
+    """
+    lo_hz, hi_hz = _FREQUENCY_HZ
+    allowed = f"(low, high) with {lo_hz:g} <= low < high <= {hi_hz:g} (Hz)"
+    sequence = isinstance(band, Sequence) or (isinstance(band, _np.ndarray) and band.ndim == 1)
+    if isinstance(band, str) or not sequence or len(band) != 2:
+        raise ValueError(f"band: must be {allowed}, got {_checks.echo(band)}")
+    try:
+        lo = _checks.number(band[0], "band", *_FREQUENCY_HZ, unit="Hz")
+        hi = _checks.number(band[1], "band", *_FREQUENCY_HZ, unit="Hz")
+    except ValueError:
+        raise ValueError(f"band: must be {allowed}, got {_checks.echo(tuple(band))}") from None
+    if not lo < hi:
+        raise ValueError(f"band: must be {allowed}, got ({lo}, {hi})")
+    if sample_rate is not None and 0 < sample_rate < 2 * hi:
+        raise ValueError(
+            f"band: must be below the Nyquist frequency {_checks.fmt(0.5 * sample_rate)} Hz "
+            f"(raise the sample rate), got ({lo}, {hi})"
+        )
+    return lo, hi
+
+
+def _segment(value: float) -> float:
+    """Return a Sperling segment length (s), in ``_SEGMENT_S``."""
+    return _checks.number(value, "segment", *_SEGMENT_S, unit="s")
+
+
+def _cutoff(value: float, name: str, sample_rate: float | None) -> float:
+    """Return a low-pass cut-off (Hz): at least 0.1 Hz and below the Nyquist frequency.
+
+    Without ``sample_rate`` (a study, before its record exists) only the lower bound is
+    checked here; the core checks the Nyquist frequency against the record.
+    """
+    if sample_rate is None:
+        return _checks.number(value, name, _FREQUENCY_HZ[0], unit="Hz")
+    nyquist = 0.5 * sample_rate
+    return _checks.number(
+        value,
+        name,
+        _FREQUENCY_HZ[0],
+        nyquist,
+        high_open=True,
+        unit="Hz, below half the sample rate",
+    )
+
+
+def _sperling_args(
+    acceleration: _npt.ArrayLike,
+    sample_rate: float,
+    direction: str,
+    method: str,
+    segment: float,
+    band: tuple[float, float],
+    window: str,
+) -> tuple[FloatArray, float, str, str, float, float, float, str]:
+    """Check the arguments of :func:`sperling_segments`; return them as the core takes them."""
+    a = _array(acceleration, "acceleration", min_size=8)
+    # A positive rate too low for the band names the band (as the core does), so the band
+    # is checked against it before the rate's own range.
+    given = float(sample_rate) if _checks.is_number(sample_rate) else None
+    lo, hi = _band(band, given)
+    fs = _sample_rate(sample_rate)
+    return (
+        a,
+        fs,
+        _checks.text(direction, "direction", _DIRECTIONS),
+        _checks.text(method, "method", _METHODS),
+        _segment(segment),
+        lo,
+        hi,
+        _checks.text(window, "window", _WINDOWS),
+    )
 
 
 def sperling_segments(
@@ -59,9 +166,10 @@ def sperling_segments(
     Parameters
     ----------
     acceleration : array_like
-        Car-body acceleration (m/s^2), uniformly sampled.
+        Car-body acceleration (m/s^2), uniformly sampled: 1-D, real, finite, at least 8
+        samples.
     sample_rate : float
-        Samples per second (Hz); the band must lie below half of it.
+        Samples per second (Hz), in [1, 1e6]; the band must lie below half of it.
     direction : {"vertical", "lateral"}
         Selects the frequency weighting ``F(f)``.
     method : {"fft", "filter"}
@@ -69,10 +177,11 @@ def sperling_segments(
         with ``W_i = 3.57 (A_i^3 F(f_i) / f_i)^0.1``; ``"filter"``: ``W = 4.42 a_w^0.3``
         with the weighted RMS ``a_w``.
     segment : float
-        Segment length (s), non-overlapping (GB/T 5599-2019: 5 s). A signal shorter than one
-        segment is one segment.
+        Segment length (s), in [0.001, 1e4], non-overlapping (GB/T 5599-2019: 5 s). A signal
+        shorter than one segment is one segment; a segment must be long enough for its line
+        spacing to resolve the band.
     band : (float, float)
-        Frequency band (Hz).
+        Frequency band (Hz), ``0.1 <= low < high <= 1000``.
     window : {"rectangular", "hann"}
         Spectral window of the FFT method (amplitude-corrected).
 
@@ -80,9 +189,14 @@ def sperling_segments(
     -------
     ndarray
         One index per segment.
+
+    Raises
+    ------
+    ValueError
+        A bad argument, named, with its allowed range and the value given.
     """
-    args = (sample_rate, direction, method, segment, band[0], band[1], window)
-    _, segments, _ = _native.sperling(_array(acceleration, "acceleration"), *args)
+    args = _sperling_args(acceleration, sample_rate, direction, method, segment, band, window)
+    _, segments, _ = _native.sperling(*args)
     return _np.asarray(segments)
 
 
@@ -104,14 +218,38 @@ def sperling_grade(index: float) -> str:
     """Return the grade of a Sperling index.
 
     Excellent (< 2.5), good (< 2.75), qualified (<= 3.0) or failed.
+
+    Parameters
+    ----------
+    index : float
+        A Sperling index: a finite real number >= 0 (``W`` is a power of a sum of squares).
     """
-    return _native.sperling_grade(float(index))
+    return _native.sperling_grade(_checks.number(index, "index", 0.0))
 
 
-def sperling_weighting(direction: Direction, frequency: _npt.ArrayLike) -> FloatArray:
-    """Return the Sperling frequency weighting ``F(f)`` at ``frequency`` (Hz)."""
-    f = _np.asarray(frequency, dtype=float)
-    return _native.sperling_weighting(direction, f.ravel().tolist()).reshape(f.shape)
+@overload
+def sperling_weighting(direction: Direction, frequency: float) -> float: ...
+@overload
+def sperling_weighting(direction: Direction, frequency: _npt.ArrayLike) -> FloatArray: ...
+def sperling_weighting(direction: Direction, frequency: _npt.ArrayLike) -> FloatArray | float:
+    """Return the Sperling frequency weighting ``F(f)`` at ``frequency`` (Hz).
+
+    Parameters
+    ----------
+    direction : {"vertical", "lateral"}
+        Which weighting.
+    frequency : float or array_like
+        Frequencies (Hz), finite and >= 0 (``F(0) = 0``).
+
+    Returns
+    -------
+    float or ndarray
+        A float for a scalar frequency, else an array of the frequencies' shape.
+    """
+    d = _checks.text(direction, "direction", _DIRECTIONS)
+    return _checks.elementwise(
+        lambda f: _native.sperling_weighting(d, f), frequency, "frequency", unit="Hz"
+    )
 
 
 def iso2631_weighted_rms(
@@ -120,16 +258,38 @@ def iso2631_weighted_rms(
     """Return the ISO 2631-1 frequency-weighted RMS acceleration (m/s^2).
 
     ``"Wk"`` for vertical, ``"Wd"`` for horizontal acceleration; the mean is removed first.
+    ``acceleration`` (m/s^2) is 1-D, real, finite, at least 8 samples; ``sample_rate`` (Hz)
+    in [1, 1e6].
     """
-    return float(
-        _native.iso2631_weighted_rms(_array(acceleration, "acceleration"), sample_rate, weighting)
+    a = _array(acceleration, "acceleration", min_size=8)
+    fs = _sample_rate(sample_rate)
+    w = _checks.text(weighting, "weighting", _WEIGHTINGS)
+    return float(_native.iso2631_weighted_rms(a, fs, w))
+
+
+@overload
+def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: float) -> float: ...
+@overload
+def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray: ...
+def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray | float:
+    """Return ``|W(f)|`` of an ISO 2631-1 weighting at ``frequency`` (Hz).
+
+    Parameters
+    ----------
+    weighting : {"Wk", "Wd"}
+        Which weighting.
+    frequency : float or array_like
+        Frequencies (Hz), finite and >= 0 (``|W(0)| = 0``, the band's high-pass).
+
+    Returns
+    -------
+    float or ndarray
+        A float for a scalar frequency, else an array of the frequencies' shape.
+    """
+    w = _checks.text(weighting, "weighting", _WEIGHTINGS)
+    return _checks.elementwise(
+        lambda f: _native.iso2631_gain(w, f), frequency, "frequency", unit="Hz"
     )
-
-
-def iso2631_gain(weighting: Literal["Wk", "Wd"], frequency: _npt.ArrayLike) -> FloatArray:
-    """Return ``|W(f)|`` of an ISO 2631-1 weighting at ``frequency`` (Hz)."""
-    f = _np.asarray(frequency, dtype=float)
-    return _native.iso2631_gain(weighting, f.ravel().tolist()).reshape(f.shape)
 
 
 def lowpass(signal: _npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatArray:
@@ -137,9 +297,13 @@ def lowpass(signal: _npt.ArrayLike, sample_rate: float, cutoff: float) -> FloatA
 
     The magnitude of an 8th-order Butterworth (a 4th-order one run forwards and backwards),
     applied to the spectrum of the signal extended by its mirror image; the first and last
-    ``2 / cutoff`` seconds carry end effects.
+    ``2 / cutoff`` seconds carry end effects. ``signal``: 1-D, real, finite, at least 2
+    samples; ``sample_rate`` (Hz) in [1, 1e6]; ``cutoff`` (Hz) at least 0.1 and below half
+    the sample rate.
     """
-    return _native.lowpass(_array(signal, "signal"), sample_rate, cutoff)
+    x = _array(signal, "signal", min_size=2)
+    fs = _sample_rate(sample_rate)
+    return _native.lowpass(x, fs, _cutoff(cutoff, "cutoff", fs))
 
 
 def amplitude_spectrum(
@@ -147,29 +311,47 @@ def amplitude_spectrum(
     sample_rate: float,
     window: Literal["rectangular", "hann"] = "rectangular",
 ) -> tuple[FloatArray, FloatArray]:
-    """Return the single-sided amplitude spectrum ``(f in Hz, peak amplitude)``, mean removed."""
-    return _native.amplitude_spectrum(_array(signal, "signal"), sample_rate, window)
+    """Return the single-sided amplitude spectrum ``(f in Hz, peak amplitude)``, mean removed.
+
+    ``signal``: 1-D, real, finite, at least 4 samples; ``sample_rate`` (Hz) in [1, 1e6].
+    """
+    x = _array(signal, "signal", min_size=4)
+    fs = _sample_rate(sample_rate)
+    return _native.amplitude_spectrum(x, fs, _checks.text(window, "window", _WINDOWS))
 
 
 def tire_indices(force: _npt.ArrayLike, static_force: float) -> dict[str, float]:
     """Return the indices of a tire's radial force record.
 
     ``max`` and ``min`` (N), ``dynamic_load_factor`` (max / static) and ``unloading``
-    ((static - min) / static).
+    ((static - min) / static). ``force`` (N): 1-D, real, finite, at least 1 sample;
+    ``static_force`` (N) in [1e-3, 1e8].
     """
-    mx, mn, dlf, unl = _native.tire_indices(_array(force, "force"), static_force)
+    f = _array(force, "force")
+    static = _checks.number(static_force, "static_force", *_STATIC_FORCE_N, unit="N")
+    mx, mn, dlf, unl = _native.tire_indices(f, static)
     return {"max": mx, "min": mn, "dynamic_load_factor": dlf, "unloading": unl}
 
 
 def acceleration_indices(
     acceleration: _npt.ArrayLike, sample_rate: float, cutoff: float | None = None
 ) -> tuple[float, float]:
-    """Return the peak magnitude and RMS of an acceleration, optionally low-passed first."""
-    return _native.acceleration_indices(_array(acceleration, "acceleration"), sample_rate, cutoff)
+    """Return the peak magnitude and RMS of an acceleration, optionally low-passed first.
+
+    ``acceleration``: 1-D, real, finite, at least 2 samples; ``sample_rate`` (Hz) in
+    [1, 1e6]; ``cutoff`` (Hz), if given, at least 0.1 and below half the sample rate.
+    """
+    a = _array(acceleration, "acceleration", min_size=2)
+    fs = _sample_rate(sample_rate)
+    fc = None if cutoff is None else _cutoff(cutoff, "cutoff", fs)
+    return _native.acceleration_indices(a, fs, fc)
 
 
 def dynamic_amplification(response: _npt.ArrayLike, reference: _npt.ArrayLike) -> float | None:
-    """Return ``max(response) / max(reference)``; None when the reference never exceeds 0."""
+    """Return ``max(response) / max(reference)``; None when the reference never exceeds 0.
+
+    Both 1-D, real, finite, at least 1 sample.
+    """
     return _native.dynamic_amplification(
         _array(response, "response"), _array(reference, "reference")
     )

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from monorail import _native
+from monorail import _checks, _native, evaluation
 
 if TYPE_CHECKING:
     import xarray
@@ -236,7 +236,11 @@ class Result:
 
     # ------------------------------------------------------------- provenance
     def provenance(self) -> dict[str, Any]:
-        """Return what made this result: package version, scenario (TOML), seed and date."""
+        """Return what made this result: package version, scenario (TOML), seed and date.
+
+        ``step`` and ``t_end`` are the values the run used (s), which the scenario may leave
+        to their automatic defaults.
+        """
         from monorail import __version__
 
         scenario = self.scenario
@@ -245,6 +249,8 @@ class Result:
             "version": __version__,
             "created": self.created,
             "seed": None if scenario is None else int(scenario["irregularity"]["seed"]),
+            "step": self.step,
+            "t_end": float(self.t[-1]) if len(self.t) else 0.0,
             "scenario_toml": "" if scenario is None else scenario.to_toml(),
         }
 
@@ -260,11 +266,18 @@ class Result:
 
         Parameters
         ----------
-        segment, band, method
-            Sperling settings (see :func:`monorail.sperling_segments`).
+        segment : float
+            Sperling segment length (s), in [0.001, 1e4], long enough to resolve the band
+            (see :func:`monorail.sperling_segments`).
+        band : (float, float)
+            Sperling band (Hz), ``0.1 <= low < high <= 1000`` and below half the record's
+            sample rate.
+        method : {"fft", "filter"}
+            Sperling method.
         lowpass_hz : float, optional
             Low-pass the car-body accelerations at this cut-off (Hz) before their peaks and
-            RMS (the Sperling and ISO indices always use the unfiltered signals).
+            RMS (the Sperling and ISO indices always use the unfiltered signals): at least
+            0.1 Hz and below half the record's sample rate.
 
         Returns
         -------
@@ -290,6 +303,13 @@ class Result:
             see :meth:`provenance`.
         """
         fs = self.sample_rate
+        # Checked here, naming the argument: the core refuses NaN, zero and the band above
+        # the Nyquist frequency, but not a cut-off of 5e-324 Hz or a band of 1e-300 Hz.
+        segment = evaluation._segment(segment)
+        band = evaluation._band(band, fs)
+        method = _checks.text(method, "method", evaluation._METHODS)
+        if lowpass_hz is not None:
+            lowpass_hz = evaluation._cutoff(lowpass_hz, "lowpass_hz", fs)
         computed = _native.record_indices_of(
             self.channels,
             np.ascontiguousarray(self.data, dtype=float),
@@ -534,6 +554,10 @@ class Result:
             "version": prov["version"],
             "created": prov["created"],
             "seed": -1 if prov["seed"] is None else prov["seed"],
+            "step": prov["step"],
+            "step_units": "s",
+            "t_end": prov["t_end"],
+            "t_end_units": "s",
             "scenario_toml": prov["scenario_toml"],
             "scenario_json": self.scenario.to_json() if self.scenario is not None else "",
             "sample_rate": self.sample_rate,
@@ -570,12 +594,12 @@ class Result:
             if float32:
                 enc["dtype"] = "float32"
             encoding[str(name)] = enc
-        # Atomically: to a temporary file in the same directory, renamed into place when
-        # complete, so ``path`` never holds a partial file.
-        from monorail._files import atomic_write
+        # Made in memory, then written atomically (a temporary file in the same directory,
+        # renamed into place when complete): ``path`` never holds a partial file, and a full
+        # disk is an OSError naming it, not an HDF5 failure on a half-written file.
+        from monorail._files import write_netcdf
 
-        engine = _netcdf_engine()
-        atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine=engine, encoding=encoding))
+        write_netcdf(Path(path), ds, engine=_netcdf_engine(), encoding=encoding)
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"

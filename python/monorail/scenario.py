@@ -158,7 +158,8 @@ class Scenario:
         data = self.to_dict()
         for name, fields in sections.items():
             if name not in data:
-                raise ValueError(f"{name}: must be one of {sorted(data)}, got {name!r}")
+                shown = name if len(name) <= 40 else name[:37] + "..."
+                raise ValueError(f"{shown}: must be one of {sorted(data)}, got {shown!r}")
             if not isinstance(fields, dict):
                 raise ValueError(f"{name}: must be a dict of fields, got {type(fields).__name__}")
             data[name].update(fields)

@@ -26,13 +26,14 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from monorail import _native
+from monorail import _native, evaluation
 from monorail._files import atomic_write
 from monorail.scenario import Scenario
 
@@ -305,6 +306,8 @@ class MonteCarloResult:
     channels: dict[str, FloatArray] = field(default_factory=dict)
     #: Samples per second of the kept channels (Hz).
     channel_rate: float | None = None
+    #: When the study's result was assembled (UTC, ISO 8601), for its provenance.
+    created: str = field(default_factory=lambda: datetime.now(UTC).isoformat(timespec="seconds"))
 
     def summary(self) -> pandas.DataFrame:
         """Return mean, std, p5, p50, p95 (and the count of finished samples) per index.
@@ -343,6 +346,7 @@ class MonteCarloResult:
             {
                 "software": "monorail",
                 "version": __version__,
+                "created": self.created,
                 "study_seed": self.seed,
                 "scenario_toml": self.scenario_base.to_toml(),
                 "settings": json.dumps(self.settings),
@@ -622,31 +626,24 @@ def _settings(
 ) -> _Settings:
     """Return a study's reduction settings, normalized (equal settings, equal keys).
 
-    Types are checked here, naming the argument; ranges against the record by the core.
+    Types and physical ranges are checked here, naming the argument, as
+    :meth:`monorail.Result.indices` checks them; what depends on the record (the band and the
+    cut-off below its Nyquist frequency, the segment resolving the band) by the core.
     """
     names = () if channels is None else tuple(channels)
     if isinstance(channels, str) or not all(isinstance(c, str) for c in names):
         raise ValueError(f"channels: must be a list of channel names, got {channels!r:.80}")
     if not isinstance(method, str):
         raise ValueError(f'method: must be "fft" or "filter", got {method!r:.80}')
-    if isinstance(band, str) or not isinstance(band, Sequence | np.ndarray) or len(band) != 2:
-        raise ValueError(f"band: must be (low, high) in Hz, got {band!r:.80}")
-    lo, hi = _real(band[0], "band"), _real(band[1], "band")
-    cutoff = None if lowpass_hz is None else _real(lowpass_hz, "lowpass_hz")
+    cutoff = None if lowpass_hz is None else evaluation._cutoff(lowpass_hz, "lowpass_hz", None)
     return _Settings(
-        _real(segment, "segment"),
-        (lo, hi),
+        evaluation._segment(segment),
+        evaluation._band(band),
         method,
         cutoff,
         names,
         _count(decimate, "decimate", 1, 1000),
     )
-
-
-def _real(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ValueError(f"{name}: must be a number, got {value!r:.80}")
-    return float(value)
 
 
 # ----------------------------------------------------------------------------------- sweep

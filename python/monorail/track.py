@@ -11,10 +11,12 @@
   the paper's curve-plus-grade case.
 """
 
+from typing import overload
+
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _native
+from monorail import _checks, _native
 
 __all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
 
@@ -24,19 +26,23 @@ FloatArray = _npt.NDArray[_np.float64]
 _MAX_STATION = 1e7
 
 
-def _real(x: _npt.ArrayLike, name: str) -> _npt.NDArray[_np.float64]:
-    """Return ``x`` as a float array; refuse complex values and NaN."""
-    a = _np.asarray(x)
-    if _np.iscomplexobj(a):
-        raise ValueError(f"{name}: must be real, got a complex array")
-    try:
-        a = a.astype(float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be numbers, got dtype {a.dtype}") from None
-    if _np.isnan(a).any():
-        i = int(_np.flatnonzero(_np.isnan(a.ravel()))[0])
-        raise ValueError(f"{name}: must not be NaN, got NaN at index {i}")
-    return a
+# Physical ranges of the synthesis; ``dx`` and ``scale`` as the scenario's ``[irregularity]``.
+#: Profile length (m): 1 cm to 1000 km, longer than any line.
+_PROFILE_LENGTH_M = (0.01, 1e6)
+#: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), to
+#: 10 m; the core also bounds it by the band (two samples per shortest wavelength).
+_DX_M = (1e-4, 10.0)
+#: Most harmonics of one synthesis (the core's bound; it also bounds harmonics x samples).
+_MAX_HARMONICS = 1_000_000
+#: Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
+#: scenario's ``scale``.
+_SCALE = (0.0, 100.0)
+#: Seeds of the ChaCha8 generator: every unsigned 64-bit integer.
+_MAX_SEED = 2**64 - 1
+#: Wavelengths of a preset's band (m), the core's range: 1 cm to 10 km.
+_WAVELENGTH_M = (0.01, 1e4)
+#: The PSD presets by name.
+_PRESETS = ("running", "guide", "stabilizing", "fra6-vertical", "fra6-lateral")
 
 
 class Psd:
@@ -57,11 +63,17 @@ class Psd:
         """The preset name, or ``"table"``."""
         return self._native.name
 
+    @overload
+    def __call__(self, omega: float) -> float: ...
+    @overload
+    def __call__(self, omega: _npt.ArrayLike) -> FloatArray: ...
     def __call__(self, omega: _npt.ArrayLike) -> FloatArray | float:
-        """Evaluate G at ``omega`` (rad/m): array in, array out; scalar in, float out."""
-        w = _real(omega, "omega")
-        g = self._native.evaluate(_np.atleast_1d(w).ravel().tolist())
-        return float(g[0]) if w.ndim == 0 else g.reshape(w.shape)
+        """Evaluate G (m^2/(rad/m)) at ``omega``: array in, array out; scalar in, float out.
+
+        ``omega`` is the spatial angular frequency in rad/m (``2 pi`` over the wavelength, not
+        cycles per metre): finite and >= 0; G is 0 outside :attr:`band`.
+        """
+        return _checks.elementwise(self._native.evaluate, omega, "omega", unit="rad/m")
 
     def __repr__(self) -> str:
         return repr(self._native)
@@ -82,20 +94,37 @@ def psd(
         ``"running"``, ``"guide"``, ``"stabilizing"`` (paper Table 1), ``"fra6-vertical"``,
         ``"fra6-lateral"`` (FRA class 6).
     wavelength_min, wavelength_max : float
-        The band as wavelengths (m), ``0 < min < max``.
+        The band as wavelengths (m), in [0.01, 1e4], ``min < max``.
     unit : str
         The unit the preset's numbers are read in: ``"cm2"`` (cm^2/(rad/m), the reading of
         Table 1 that docs/parameters.md explains) or ``"m2"`` (m^2/(rad/m)).
     two_sided : bool
         Read the numbers as a two-sided PSD (the one-sided one returned is twice as large).
     """
-    return Psd(_native.Psd.preset(name, wavelength_min, wavelength_max, unit, two_sided))
+    return Psd(
+        _native.Psd.preset(
+            _checks.text(name, "psd", _PRESETS),
+            _checks.number(wavelength_min, "wavelength_min", *_WAVELENGTH_M, unit="m"),
+            _checks.number(wavelength_max, "wavelength_max", *_WAVELENGTH_M, unit="m"),
+            _checks.text(unit, "unit", ("cm2", "m2")),
+            _checks.boolean(two_sided, "two_sided"),
+        )
+    )
 
 
 def psd_table(omega: _npt.ArrayLike, values: _npt.ArrayLike) -> Psd:
-    """Return a user PSD from a table (Omega in rad/m, G in m^2/(rad/m)), log-log interpolated."""
-    w = _np.asarray(omega, dtype=float).tolist()
-    g = _np.asarray(values, dtype=float).tolist()
+    """Return a user PSD from a table, log-log interpolated.
+
+    Parameters
+    ----------
+    omega : array_like
+        Spatial angular frequencies (rad/m): 1-D, finite, > 0 and strictly increasing, at
+        least 2 rows; the table's first and last rows are its band.
+    values : array_like
+        G at each ``omega`` (m^2/(rad/m)): 1-D, finite and > 0, as many rows as ``omega``.
+    """
+    w = _checks.array(omega, "omega").tolist()
+    g = _checks.array(values, "values").tolist()
     return Psd(_native.Psd.table(w, g))
 
 
@@ -115,27 +144,43 @@ def irregularity(
     spectrum : str or Psd
         A preset name or a :class:`Psd`.
     length : float
-        Profile length (m), > 0.
+        Profile length (m), in [0.01, 1e6].
     dx : float
-        Grid step (m), at most ``pi / Omega_u`` (two samples per shortest wavelength).
+        Grid step (m), in [1e-4, 10] and at most ``pi / Omega_u`` (two samples per shortest
+        wavelength); at most 5e7 samples over ``length``.
     seed : int
-        Seed (>= 0) of the ChaCha8 generator drawing phases and frequency jitter.
+        Seed of the ChaCha8 generator drawing phases and frequency jitter, an integer in
+        [0, 2^64 - 1].
     harmonics : int
-        Number of harmonics over the band.
+        Number of harmonics over the band, an integer in [1, 1000000] (and harmonics times
+        samples at most 1e10).
     jitter : bool
         Place each harmonic at a random frequency within its bin (no periodicity).
     scale : float
-        Factor on the profile (>= 0).
+        Factor on the profile, in [0, 100].
 
     Returns
     -------
     (s, r) : tuple of ndarray
         Stations and profile values, metres.
     """
-    p = spectrum if isinstance(spectrum, Psd) else psd(spectrum)
-    if not isinstance(seed, int | _np.integer) or seed < 0:
-        raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
-    return _native.irregularity(p._native, length, dx, int(seed), harmonics, jitter, scale)
+    if isinstance(spectrum, Psd):
+        p = spectrum
+    elif isinstance(spectrum, str):
+        p = psd(spectrum)
+    else:
+        raise ValueError(
+            f"spectrum: must be a preset name or a monorail.track.Psd, got {_checks.echo(spectrum)}"
+        )
+    return _native.irregularity(
+        p._native,
+        _checks.number(length, "length", *_PROFILE_LENGTH_M, unit="m"),
+        _checks.number(dx, "dx", *_DX_M, unit="m"),
+        _checks.integer(seed, "seed", 0, _MAX_SEED),
+        _checks.integer(harmonics, "harmonics", 1, _MAX_HARMONICS),
+        _checks.boolean(jitter, "jitter"),
+        _checks.number(scale, "scale", *_SCALE),
+    )
 
 
 class Alignment:
@@ -174,23 +219,52 @@ class Alignment:
         slope-changing point at ``D = offset_d`` from the straight-slowing point ZH (the
         paper's sign: D < 0 when the slope-changing point lies after ZH). ``cant=None`` gives
         the balance cant at ``design_speed_kmh``, capped at 12 % superelevation.
+
+        Ranges (as the scenario's ``[alignment]``): ``|radius| >= 10`` m; the four lengths in
+        [0.01, 1e5] m; grades ``|G| <= 0.10``; ``offset_d`` in [-1e5, 1e5] m;
+        ``vertical_radius`` None (a sharp change, with ``allow_sharp``) or in [10, 1e6] m;
+        ``|cant| <= 0.2`` rad; ``design_speed_kmh`` in [0.1, 200]; ``gravity`` in (0, 100]
+        m/s^2. Every bad argument raises :class:`ValueError` naming it.
         """
+        num = _checks.number
+        # The core checks the ranges of these (naming them as the scenario does); here their
+        # types, so that a string or None is a ValueError too.
+        geometry = {
+            "alignment.radius": radius,
+            "alignment.transition_length": transition_length,
+            "alignment.arc_length": arc_length,
+            "alignment.lead_tangent": lead_tangent,
+            "alignment.exit_tangent": exit_tangent,
+            "alignment.grade_before": grade_before,
+            "alignment.grade_after": grade_after,
+            "alignment.offset_d": offset_d,
+            "gravity": gravity,
+        }
+        g = {name: num(v, name) for name, v in geometry.items()}
+        # Checked here, the core does not: a vertical curve of 1e-300 m would be accepted
+        # as a kink, a design speed of 1e300 km/h as the 12 % cap.
+        rv = (
+            None
+            if vertical_radius is None
+            else num(vertical_radius, "alignment.vertical_radius", 10.0, 1e6, unit="m")
+        )
+        v_kmh = num(design_speed_kmh, "alignment.design_speed_kmh", 0.1, 200.0, unit="km/h")
         return cls(
             _native.Alignment.compound(
-                radius,
-                transition_length,
-                arc_length,
-                lead_tangent,
-                exit_tangent,
-                grade_before,
-                grade_after,
-                offset_d,
-                vertical_radius,
-                allow_sharp,
-                cant,
-                design_speed_kmh / 3.6,
-                smooth_cant_ramp,
-                gravity,
+                g["alignment.radius"],
+                g["alignment.transition_length"],
+                g["alignment.arc_length"],
+                g["alignment.lead_tangent"],
+                g["alignment.exit_tangent"],
+                g["alignment.grade_before"],
+                g["alignment.grade_after"],
+                g["alignment.offset_d"],
+                rv,
+                _checks.boolean(allow_sharp, "alignment.allow_sharp"),
+                None if cant is None else num(cant, "alignment.cant"),
+                v_kmh / 3.6,
+                _checks.boolean(smooth_cant_ramp, "alignment.smooth_cant_ramp"),
+                g["gravity"],
             )
         )
 
@@ -201,10 +275,7 @@ class Alignment:
         A station has a meaning only on the line: NaN has none, and beyond 1e7 m from its
         start (a hundred times the longest alignment) none either.
         """
-        a = _real(s, "s")
-        if not (_np.abs(a) <= _MAX_STATION).all():
-            bad = a.ravel()[~(_np.abs(a.ravel()) <= _MAX_STATION)][0]
-            raise ValueError(f"s: must be stations within +-1e7 m, got {bad}")
+        a = _checks.array(s, "s", ndim=None, low=-_MAX_STATION, high=_MAX_STATION, unit="m")
         return _np.atleast_1d(a).ravel().tolist(), a.shape
 
     @staticmethod

@@ -26,6 +26,8 @@ from typing import Any
 import numpy as _np
 import numpy.typing as _npt
 
+from monorail import _checks
+from monorail import beam as _beam
 from monorail.beam import Section, Span, moving_force
 
 __all__ = [
@@ -53,8 +55,13 @@ def timoshenko_frequencies(
     """Return the bending and shear spectra (Hz) of a simply supported Timoshenko beam.
 
     Solves ``(rho I)(rho A) w^4 - [rho A (EI k^2 + kGA) + rho I kGA k^2] w^2 + kGA EI k^4 = 0``
-    with ``k = n pi / L`` for n = 1..n_modes.
+    with ``k = n pi / L`` for n = 1..n_modes. ``length`` (m) and ``n_modes`` in the ranges of
+    :class:`monorail.beam.Span` ([0.1, 1000], [1, 200]); ``plane`` ``"vertical"`` or
+    ``"lateral"``.
     """
+    length, n_modes = _span_args(section, length, n_modes)
+    if plane not in ("vertical", "lateral"):
+        raise ValueError(f'plane: must be one of "vertical", "lateral", got {plane!r:.80}')
     inertia = section.inertia_vertical if plane == "vertical" else section.inertia_lateral
     rho, area, e = section.density, section.area, section.youngs_modulus
     kga = section.shear_coefficient * section.shear_modulus * area
@@ -65,6 +72,16 @@ def timoshenko_frequencies(
     upper = (-qb + _np.sqrt(qb**2 - 4 * qa * qc)) / (2 * qa)
     lower = qc / (qa * upper)
     return _np.sqrt(lower) / (2 * _np.pi), _np.sqrt(upper) / (2 * _np.pi)
+
+
+def _span_args(section: Section, length: float, n_modes: int) -> tuple[float, int]:
+    """Check a closed form's span as :class:`monorail.beam.Span` checks it."""
+    if not isinstance(section, Section):
+        raise ValueError(f"section: must be a monorail.beam.Section, got {type(section).__name__}")
+    return (
+        _checks.number(length, "length", *_beam._LENGTH_M, unit="m"),
+        _checks.integer(n_modes, "n_modes", 1, _beam._MAX_MODES),
+    )
 
 
 def fryba_midspan_deflection(
@@ -79,8 +96,13 @@ def fryba_midspan_deflection(
 
     Each mode ``q_j'' + 2 xi w_j q_j' + w_j^2 q_j = (2 P / (mu L)) sin(j pi v t / L)`` is solved
     in closed form from rest; after the force leaves (``t > L / v``) the mode vibrates freely.
+    ``t`` (s): times from the force's entry, finite and >= 0 (any shape); the other
+    arguments in the ranges of :class:`monorail.beam.Span` and :func:`monorail.beam.moving_force`.
     """
-    t = _np.asarray(t, dtype=float)
+    length, n_modes = _span_args(section, length, n_modes)
+    force = _checks.number(force, "force", *_beam._FORCE_N, unit="N")
+    speed = _checks.number(speed, "speed", *_beam._SPEED_M_S, unit="m/s")
+    t = _checks.array(t, "t", ndim=None, low=0.0, unit="s")
     mu = section.density * section.area
     ei = section.youngs_modulus * section.inertia_vertical
     xi = section.damping_ratio

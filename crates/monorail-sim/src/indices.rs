@@ -237,8 +237,8 @@ impl RecordIndices {
 
     /// Every scalar index as `(name, value)`, the columns of a Monte Carlo table: per car
     /// `"{car}.{key}"` (e.g. `"MCF.sperling_vertical"`), then `"beam.{key}"` and
-    /// `"span{k}.{key}"`; NaN where an index does not exist (the amplification of a span not
-    /// reached).
+    /// `"span{k}.{key}"` with `"span{k}.fully_crossed"` (0 or 1); NaN where an index does not
+    /// exist (the amplification of a span the train did not fully cross).
     pub fn scalars(&self) -> Vec<(String, f64)> {
         let value = |v: Option<f64>| v.unwrap_or(f64::NAN);
         let mut out = Vec::new();
@@ -252,8 +252,19 @@ impl RecordIndices {
         }
         for (k, s) in self.spans.iter().enumerate() {
             for (key, v) in s.numbers() {
+                // A span the train only began to cross has not seen its peak response: its
+                // amplification is not one (NaN), as in the whole beam's.
+                let v = if key == "dynamic_amplification" && !s.fully_crossed {
+                    None
+                } else {
+                    v
+                };
                 out.push((format!("span{}.{key}", k + 1), value(v)));
             }
+            out.push((
+                format!("span{}.fully_crossed", k + 1),
+                f64::from(u8::from(s.fully_crossed)),
+            ));
         }
         out
     }

@@ -349,7 +349,14 @@ pub(crate) fn run_built(
         if step % record_every != 0 {
             continue;
         }
-        record.t.push(s.t);
+        // The sample's time as `k / rate` when the rate is the exact one asked for: the
+        // decimal times a user expects (7.906, not 7.906000000000001, which `step * dt`
+        // gives); within an ulp of the state's own time.
+        record.t.push(if sample_rate == requested {
+            record.t.len() as f64 / sample_rate
+        } else {
+            s.t
+        });
         // The quasi-static deflection of every span, once per sample.
         system.static_midspan_deflections(s.t, &mut span_static);
         let suspension = if needs_suspension {
