@@ -31,8 +31,9 @@ from monorail import track
 REFUSE_S = 2.0
 # A refused CLI call: interpreter start and imports (about 1 s here) on a loaded machine.
 CLI_REFUSE_S = 30.0
-# The first words of every error message: a field path, e.g. `alignment.elements[1].type`.
-FIELD = re.compile(r"^(--out|[A-Za-z_][\w-]*(?:\.[\w-]+|\[\d+\])*): ")
+# The first words of every error message: a field path, e.g. `alignment.elements[1].type`
+# (a key longer than 40 characters cut to 37 and "...").
+FIELD = re.compile(r"^(--out|[A-Za-z_][\w-]*(?:\.[\w-]+|\[\d+\])*(?:\.\.\.)?): ")
 
 
 def assert_one_line_naming(message: str, field: str) -> None:
@@ -207,6 +208,16 @@ def _binary(tmp_path: Path) -> Path:
     return p
 
 
+def _nested(depth: int) -> dict:
+    """A dict nested `depth` levels deep: {"a": {"a": ...}}."""
+    top: dict = {}
+    cur = top
+    for _ in range(depth):
+        cur["a"] = {}
+        cur = cur["a"]
+    return top
+
+
 def _preset(tmp_path: Path, old: str, new: str) -> str:
     text = monorail.preset_text("train", "chongqing-line2")
     assert old in text
@@ -241,6 +252,52 @@ API_CASES: list[tuple[str, Callable[[Path], Any], str]] = [
     ("t_end short", lambda _: DEFAULT().replace(solver={"t_end": 0.02}), "solver.t_end"),
     ("span 1e308", lambda _: DEFAULT().replace(route={"span_length": 1e308}), "route.span_length"),
     ("dx denormal", lambda _: DEFAULT().replace(irregularity={"dx": 5e-324}), "irregularity.dx"),
+    (
+        "table of 2e5 rows",
+        lambda _: DEFAULT().replace(
+            irregularity={"running": {"table": [[1.0 + 1e-6 * i, 1e-6] for i in range(200_000)]}}
+        ),
+        "irregularity.running.table",
+    ),
+    ("nested 1e5 deep", lambda _: DEFAULT().replace(solver=_nested(100_000)), "solver.a"),
+    ("key of 1e5 chars", lambda _: DEFAULT().replace(**{"x" * 100_000: {}}), "xxx"),
+    (
+        "straight with cant",
+        lambda _: DEFAULT().replace(alignment={"kind": "straight", "cant_percent": 10.0}),
+        "alignment.cant_percent",
+    ),
+    (
+        "preset bogie roll inertia 1e-6",
+        lambda p: DEFAULT().replace(
+            train={"preset_file": _preset(p, "roll_inertia = 2300.0", "roll_inertia = 1e-6")}
+        ),
+        "train.MCF.bogie.roll_inertia",
+    ),
+    (
+        "preset car body mass 1e-3",
+        lambda p: DEFAULT().replace(
+            train={"preset_file": _preset(p, "mass = 20600.0", "mass = 1e-3")}
+        ),
+        "train.MCF.car_body.mass",
+    ),
+    (
+        "preset running damping 1e12",
+        lambda p: DEFAULT().replace(
+            train={"preset_file": _preset(p, "radial_damping = 3.5e3", "radial_damping = 1e12")}
+        ),
+        "train.MCF.running_tire.radial_damping",
+    ),
+    (
+        "preset empty formation",
+        lambda p: DEFAULT().replace(
+            train={
+                "preset_file": _preset(
+                    p, 'formation = ["MCF", "M1", "M2", "M3", "M4", "MCR"]', "formation = []"
+                )
+            }
+        ),
+        "train.formation",
+    ),
     (
         "elements not a list",
         lambda _: DEFAULT().replace(alignment={"kind": "custom", "elements": 3}),
@@ -471,6 +528,29 @@ def test_out_is_replaced_only_with_force_atomically_and_without_following_links(
 
 # --- interrupts --------------------------------------------------------------------------
 
+
+@pytest.mark.parametrize(
+    ("args", "flag"),
+    [
+        (["mc", "--samples", "0"], "--samples"),
+        (["mc", "--workers", "0"], "--workers"),
+        (["mc", "--seed", "-1"], "--seed"),
+        (["sweep", "default", "alignment.radius", "100", "--samples", "0"], "--samples"),
+        (["reproduce", "--samples", "0"], "--samples"),
+    ],
+)
+def test_study_commands_name_the_flag_the_user_typed(tmp_path: Path, args, flag) -> None:
+    p = subprocess.run(
+        [sys.executable, "-m", "monorail", *args, "--quiet", "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert p.returncode == 2 and p.stdout == "", (args, p.stderr)
+    assert p.stderr.startswith(f"monorail: error: {flag}: must be "), p.stderr
+    assert not (tmp_path / "o").exists()
+
+
 # Imports first, then "ready", then the CLI: the test knows when the command itself starts.
 # SIGINT gets Python's usual handler: a shell that starts the tests in the background hands
 # its children SIGINT ignored, and Python then installs no KeyboardInterrupt handler.
@@ -572,7 +652,8 @@ FUZZ = textwrap.dedent(
     rng = random.Random(SEED)
     base = monorail.Scenario.default().to_dict()
     FIELD = re.compile(r"^[A-Za-z_][\w-]*(?:\.[\w-]+|\[\d+\])*: ")
-    POOL = [0, 1, -1, 2, 7, 1000, 10**6, 2**63 - 1, -2**63, 0.5, -0.0, 2.5, 1e-300, 5e-324,
+    POOL = [0, 1, -1, 2, 7, 80, 81, 1000, 10**6, 2**63 - 1, -2**63, 0.5, -0.0, 2.5, 0.007,
+            1e-300, 5e-324,
             1e308, -1e308, math.nan, math.inf, -math.inf, "", "x", "table", "custom",
             "x" * 300, True, False, [], [1, 2], [[1, 1e-6], [2, 1e-7]], {}, {"a": 1},
             [{"type": "arc", "length": 5, "radius": 100}], [{"station": 1}]]
@@ -679,14 +760,23 @@ FUZZ = textwrap.dedent(
         except ValueError:
             continue
         try:
-            monorail.simulate(short).indices()
-            runs += 1
+            result = monorail.simulate(short)
         except ValueError as e:
             m = str(e)
             if "\n" in m or len(m) > 1000 or not FIELD.match(m):
                 failures.append(("run message", m[:300], repr(short.to_dict())[:300]))
+            continue
         except BaseException as e:
             what = "run " + type(e).__name__
+            failures.append((what, str(e)[:300], repr(short.to_dict())[:300]))
+            continue
+        # What the run's evaluation needs was validated before it: a run that finished
+        # gives its default indices, never an error found only after the work.
+        try:
+            result.indices()
+            runs += 1
+        except BaseException as e:
+            what = "indices after the run: " + type(e).__name__
             failures.append((what, str(e)[:300], repr(short.to_dict())[:300]))
     print(json.dumps({"cases": cases, "accepted": accepted, "runs": runs,
                       "failures": failures[:5], "n_failures": len(failures),

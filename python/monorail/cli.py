@@ -597,6 +597,24 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+# The study functions' argument names and the command-line flags that set them.
+_STUDY_FLAGS = {
+    "n_samples": "--samples",
+    "seed": "--seed",
+    "workers": "--workers",
+    "checkpoint": "--checkpoint",
+}
+
+
+def _as_flag(command: str, message: str) -> str:
+    """Return ``message`` naming the flag the user typed rather than the API's argument."""
+    if command in ("mc", "sweep", "reproduce"):
+        name, sep, rest = message.partition(": ")
+        if sep and name in _STUDY_FLAGS:
+            return f"{_STUDY_FLAGS[name]}: {rest}"
+    return message
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``monorail`` command; returns the exit code."""
     parser = _parser()
@@ -610,7 +628,7 @@ def main(argv: list[str] | None = None) -> int:
         with _sigterm_as_interrupt():
             return args.handler(args)
     except (_UserError, ValueError, OSError) as err:  # a user mistake: one line, exit 2
-        print(f"monorail: error: {err}", file=sys.stderr)
+        print(f"monorail: error: {_as_flag(args.command, str(err))}", file=sys.stderr)
         return 2
     except SimulationError as err:
         print(f"monorail: simulation failed: {err}", file=sys.stderr)

@@ -61,13 +61,25 @@ def _read_text_file(path: str | Path, field: str = "scenario") -> str:
         raise ValueError(f"{field}: must be UTF-8 text, got {shown}") from None
 
 
-def _plain(value: Any, path: str) -> Any:
+#: Bounds on a scenario's shape, checked before any of it is converted: the schema nests
+#: four levels and its longest lists (a PSD table, alignment elements) hold at most 10 000
+#: items, so a deeper or longer value is a mistake, refused at once rather than after seconds
+#: of conversion (or a RecursionError).
+_MAX_DEPTH = 16
+_MAX_ITEMS = 100_000
+
+
+def _plain(value: Any, path: str, depth: int = 0) -> Any:
     """Return ``value`` as plain JSON data, refusing what JSON cannot carry, by field path.
 
     NumPy scalars become Python numbers; NaN and infinities are refused here (JSON has no
     spelling for them) with the field's path.
     """
     where = path or "scenario"
+    if depth > _MAX_DEPTH:
+        raise ValueError(f"{where}: must be nested at most {_MAX_DEPTH} levels deep")
+    if isinstance(value, dict | list | tuple) and len(value) > _MAX_ITEMS:
+        raise ValueError(f"{where}: must hold at most {_MAX_ITEMS} items, got {len(value)}")
     if isinstance(value, _np.generic):
         value = value.item()
     if isinstance(value, bool | str) or value is None:
@@ -83,10 +95,11 @@ def _plain(value: Any, path: str) -> Any:
         for k, v in value.items():
             if not isinstance(k, str):
                 raise ValueError(f"{where}: keys must be strings, got {k!r:.80}")
-            out[k] = _plain(v, f"{path}.{k}" if path else k)
+            key = k if len(k) <= 40 else k[:37] + "..."
+            out[k] = _plain(v, f"{path}.{key}" if path else key, depth + 1)
         return out
     if isinstance(value, list | tuple):
-        return [_plain(v, f"{where}[{i}]") for i, v in enumerate(value)]
+        return [_plain(v, f"{where}[{i}]", depth + 1) for i, v in enumerate(value)]
     raise ValueError(
         f"{where}: must be a number, string, boolean, list or dict, got {type(value).__name__}"
     )
