@@ -218,7 +218,11 @@ class Alignment:
         A curve of signed ``radius`` (m, > 0 left) with clothoid transitions, and a
         slope-changing point at ``D = offset_d`` from the straight-slowing point ZH (the
         paper's sign: D < 0 when the slope-changing point lies after ZH). ``cant=None`` gives
-        the balance cant at ``design_speed_kmh``, capped at 12 % superelevation.
+        the balance cant at ``design_speed_kmh``, capped at 12 % superelevation. ``cant`` is
+        in radians in :meth:`cant`'s convention (a roll about the forward tangent: < 0 raises
+        the outer side of a left-hand curve), not the scenario's ``cant_percent``. The
+        defaults are the scenario's ``[alignment]`` defaults but for ``exit_tangent`` (60 m
+        here, 40 m there).
 
         Ranges (as the scenario's ``[alignment]``): ``|radius| >= 10`` m; the four lengths in
         [0.01, 1e5] m; grades ``|G| <= 0.10``; ``offset_d`` in [-1e5, 1e5] m;
@@ -288,7 +292,14 @@ class Alignment:
         return self._out(self._native.curvature(v), shape)
 
     def cant(self, s: _npt.ArrayLike) -> FloatArray | float:
-        """Cant (rad) at stations ``s`` (scalar in, float out)."""
+        """Cant (rad) at stations ``s`` (scalar in, float out).
+
+        The cant is the section's roll about the forward tangent, right-handed (x forward,
+        y left, z up): ``cant < 0`` raises the right side, the outer side of a left-hand curve
+        (``radius > 0``). The scenario's ``cant_percent`` is the superelevation instead
+        (``> 0`` raises the outer side whatever the hand), as the plots show it;
+        :func:`monorail.plot.superelevation` converts this cant to it.
+        """
         v, shape = self._stations(s)
         return self._out(self._native.cant(v), shape)
 
