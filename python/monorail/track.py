@@ -202,7 +202,7 @@ class Alignment:
         transition_length: float = 30.0,
         arc_length: float = 60.0,
         lead_tangent: float = 60.0,
-        exit_tangent: float = 60.0,
+        exit_tangent: float = 40.0,
         grade_before: float = 0.0,
         grade_after: float = 0.06,
         offset_d: float = 0.0,
@@ -221,8 +221,7 @@ class Alignment:
         the balance cant at ``design_speed_kmh``, capped at 12 % superelevation. ``cant`` is
         in radians in :meth:`cant`'s convention (a roll about the forward tangent: < 0 raises
         the outer side of a left-hand curve), not the scenario's ``cant_percent``. The
-        defaults are the scenario's ``[alignment]`` defaults but for ``exit_tangent`` (60 m
-        here, 40 m there).
+        defaults are the scenario's ``[alignment]`` defaults.
 
         Ranges (as the scenario's ``[alignment]``): ``|radius| >= 10`` m; the four lengths in
         [0.01, 1e5] m; grades ``|G| <= 0.10``; ``offset_d`` in [-1e5, 1e5] m;
