@@ -56,3 +56,26 @@ def test_python_example_runs(doc: str, line: int, code: str, tmp_path, monkeypat
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def test_the_readme_run_excerpt_is_what_monorail_run_prints() -> None:
+    # The README shows an excerpt of the main job's output (`monorail run`, no arguments):
+    # every line it shows must be a line the command prints now, so its figures cannot drift.
+    import subprocess
+    import sys
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    m = re.search(r"for the default scenario \(excerpt\)\n\n```\n(.*?)^```", text, re.S | re.M)
+    assert m is not None, "the README's run excerpt"
+    shown = [line for line in m.group(1).splitlines() if line.strip() and line != "..."]
+    assert len(shown) > 10
+    p = subprocess.run(
+        [sys.executable, "-m", "monorail", "run", "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=True,
+    )
+    printed = set(p.stdout.splitlines())
+    missing = [line for line in shown if line not in printed]
+    assert not missing, "\n".join(missing)
