@@ -73,6 +73,21 @@ struct Propagator<const D: usize> {
 impl<const D: usize> Propagator<D> {
     #[inline(always)]
     fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
+        let at_rest = self
+            .eta
+            .iter()
+            .chain(&self.eta_v)
+            .chain(&self.p)
+            .chain(&self.p_prev)
+            .all(|&x| x == 0.0);
+        if at_rest {
+            // At rest and unloaded (a span the train has not reached yet): the advance below
+            // gives exactly +0 for the state and the coordinates (every product is a zero,
+            // and `flush` turns -0 into +0), so write that and skip the arithmetic.
+            q[self.offset..self.offset + D].fill(0.0);
+            v[self.offset..self.offset + D].fill(0.0);
+            return;
+        }
         for j in 0..D {
             let (m, x, y, p) = (&self.modes[j], self.eta[j], self.eta_v[j], self.p[j]);
             let dp = if extrapolate { p - self.p_prev[j] } else { 0.0 };
