@@ -623,6 +623,26 @@ impl Span {
         2.0 / l * p * w
     }
 
+    /// [`Span::static_vertical_deflection`] observed at mid-span, where `sin(k_n L/2)` is 1, 0,
+    /// -1, 0, ... exactly: only the odd modes count, and one sine per load is needed (it is
+    /// evaluated for every running tire at every recorded sample).
+    pub fn static_midspan_deflection(&self, x_load: f64, p: f64) -> f64 {
+        let l = self.length();
+        let (s1, c1) = (std::f64::consts::PI * x_load / l).sin_cos();
+        let (mut sa, mut sa_prev) = (s1, 0.0);
+        let mut w = 0.0;
+        for (n, &flex) in self.static_flexibility.iter().enumerate() {
+            // Mode n + 1: sin((n + 1) pi / 2) = +1, 0, -1, 0 for n = 0, 1, 2, 3 (mod 4).
+            match n % 4 {
+                0 => w += flex * sa,
+                2 => w -= flex * sa,
+                _ => {}
+            }
+            (sa, sa_prev) = (2.0 * c1 * sa - sa_prev, sa);
+        }
+        2.0 / l * p * w
+    }
+
     /// Highest circular frequency of the span (rad/s) and its damping ratio.
     pub fn highest_mode(&self) -> (f64, f64) {
         self.modes
@@ -983,6 +1003,25 @@ mod tests {
         // The shear part's series decays as n^-2 (a kink under the load): its tail beyond N
         // modes is about 1/(2N) against a sum of pi^2 a b / (2 L^2), 2.2e-3 for N = 200.
         assert!((under / shear - 1.0).abs() < 3e-3, "{under} vs {shear}");
+    }
+
+    #[test]
+    fn midspan_static_deflection_is_the_general_one_at_half_the_span() {
+        // Same series, the observation's sines known exactly (the general form's recurrence
+        // from sin_cos(pi / 2) carries 1e-16 where they vanish): agreement to round-off.
+        let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+            let span = Span::new(22.0, s, theory, 40).unwrap();
+            for a in [0.0, 1.3, 8.0, 11.0, 17.5, 22.0] {
+                let mid = span.static_midspan_deflection(a, 1e5);
+                let general = span.static_vertical_deflection(a, 1e5, 11.0);
+                let scale = span.static_vertical_deflection(11.0, 1e5, 11.0);
+                assert!(
+                    (mid - general).abs() < 1e-12 * scale,
+                    "{theory:?} {a}: {mid} {general}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -506,7 +506,7 @@ impl TrainOnRoute {
             }
             if let Some((k, x)) = self.model.route.locate(self.tire_station(i, t)) {
                 let sp = &spans[k];
-                out[k] += sp.static_vertical_deflection(x, tire.law.preload, 0.5 * sp.length());
+                out[k] += sp.static_midspan_deflection(x, tire.law.preload);
             }
         }
     }
