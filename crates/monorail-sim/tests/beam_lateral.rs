@@ -133,7 +133,12 @@ fn lateral_deflection_and_torsion_match_static_beam_theory_under_the_measured_ti
         let st = integ.state();
         let (t, q, v) = (st.t, st.q.clone(), st.v.clone());
         sys.observe_contacts(t, &q, &v);
-        assert_eq!(t, rec.t[step]);
+        // The record's times are the decimal k / rate, within an ulp of the step's own.
+        assert!(
+            (t - rec.t[step]).abs() <= 4.0 * f64::EPSILON * t,
+            "{t} vs {}",
+            rec.t[step]
+        );
         let centre = b.speed * t + car_offset - start;
         if !SAMPLES
             .iter()
