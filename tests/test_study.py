@@ -474,7 +474,7 @@ def test_cli_sweep_parses_values_and_writes_the_table(tmp_path):
     bad = _cli("sweep", str(toml), "train.speedkmh", "30", "--quiet")
     assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
     bad = _cli("mc", str(toml), "--samples", "0", "--quiet")
-    assert bad.returncode == 2 and "n_samples: must be an integer in [1, 1000000]" in bad.stderr
+    assert bad.returncode == 2 and "--samples: must be an integer in [1, 1000000]" in bad.stderr
 
 
 def test_reproduce_writes_figures_tables_and_a_report_from_its_numbers(tmp_path):
