@@ -395,7 +395,7 @@ CASES: list[tuple[str, Callable[[], Any], str, str]] = [
     ),
     # --- the rest of the track API ------------------------------------------------------
     ("irregularity length tiny", lambda: irregularity(length=1e-300), "length", "[0.01, 1e6] (m)"),
-    ("irregularity dx subnormal", lambda: irregularity(dx=TINY), "dx", "[1e-4, 10] (m)"),
+    ("irregularity dx subnormal", lambda: irregularity(dx=TINY), "dx", ">= 1e-4 (m)"),
     ("irregularity scale huge", lambda: irregularity(scale=1e300), "scale", "[0, 100]"),
     ("irregularity jitter", lambda: irregularity(jitter="yes"), "jitter", "True or False"),
     ("irregularity spectrum", lambda: irregularity(spectrum=3), "spectrum", "Psd"),

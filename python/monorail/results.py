@@ -238,8 +238,8 @@ class Result:
     def provenance(self) -> dict[str, Any]:
         """Return what made this result: package version, scenario (TOML), seed and date.
 
-        ``step`` and ``t_end`` are the values the run used (s), which the scenario may leave
-        to their automatic defaults.
+        ``step`` is the time step the run used and ``t_end`` the time of its last recorded
+        sample (s): the scenario may leave both to their automatic defaults.
         """
         from monorail import __version__
 

@@ -29,9 +29,9 @@ _MAX_STATION = 1e7
 # Physical ranges of the synthesis; ``dx`` and ``scale`` as the scenario's ``[irregularity]``.
 #: Profile length (m): 1 cm to 1000 km, longer than any line.
 _PROFILE_LENGTH_M = (0.01, 1e6)
-#: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), to
-#: 10 m; the core also bounds it by the band (two samples per shortest wavelength).
-_DX_M = (1e-4, 10.0)
+#: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), as the
+#: scenario; above, the core bounds it by the band (two samples per shortest wavelength).
+_DX_M = (1e-4, None)
 #: Most harmonics of one synthesis (the core's bound; it also bounds harmonics x samples).
 _MAX_HARMONICS = 1_000_000
 #: Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
@@ -146,7 +146,7 @@ def irregularity(
     length : float
         Profile length (m), in [0.01, 1e6].
     dx : float
-        Grid step (m), in [1e-4, 10] and at most ``pi / Omega_u`` (two samples per shortest
+        Grid step (m), >= 1e-4 and at most ``pi / Omega_u`` (two samples per shortest
         wavelength); at most 5e7 samples over ``length``.
     seed : int
         Seed of the ChaCha8 generator drawing phases and frequency jitter, an integer in

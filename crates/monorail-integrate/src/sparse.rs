@@ -333,6 +333,12 @@ impl BlockLu {
 
     /// LU with partial pivoting of every block, in place.
     pub fn factorize(&mut self) -> Result<(), String> {
+        // Until this factorisation is complete, nothing of the last one may be used: a failure
+        // half-way leaves no mixed inverse behind.
+        self.packed1.clear();
+        self.packed2.clear();
+        self.packed3.clear();
+        self.large.clear();
         if let Some((r, c)) = self.missing {
             return Err(format!(
                 "tangent entry ({r}, {c}) is outside the declared sparsity pattern"

@@ -283,6 +283,10 @@ pub(crate) fn run_built(
     } else {
         1.0 / interval
     };
+    // Decimal sample times only when the recording interval is the asked-for one to a few
+    // ulps (not merely within the 1e-9 that names the rate): then `k / rate` and the steps'
+    // own times agree to the last bits.
+    let exact_times = (requested * interval - 1.0).abs() <= 4.0 * f64::EPSILON;
     let mut record = Record {
         t: Vec::with_capacity(n_samples),
         channels,
@@ -349,10 +353,10 @@ pub(crate) fn run_built(
         if step % record_every != 0 {
             continue;
         }
-        // The sample's time as `k / rate` when the rate is the exact one asked for: the
-        // decimal times a user expects (7.906, not 7.906000000000001, which `step * dt`
+        // The sample's time as `k / rate` when the interval is exactly the one asked for:
+        // the decimal times a user expects (7.906, not 7.906000000000001, which `step * dt`
         // gives); within an ulp of the state's own time.
-        record.t.push(if sample_rate == requested {
+        record.t.push(if exact_times {
             record.t.len() as f64 / sample_rate
         } else {
             s.t

@@ -486,13 +486,13 @@ impl HorizontalAlignment {
     pub fn relative_motion(&self, s_a: f64, s_b: f64) -> Relative {
         // Both stations strictly inside one element (a tire and its bogie, mostly): one
         // lookup instead of three, the same arithmetic as the general walk below.
-        if let Some((g, u)) = self.locate(s_a)
-            && u > 0.0
-            && u < g.length
+        if let Some((g, _)) = self.locate(s_a)
+            && s_a > g.s0
+            && s_a < g.s0 + g.length
             && s_b > g.s0
             && s_b < g.s0 + g.length
         {
-            let (ka, kb) = (g.curvature(u), g.curvature(s_b - g.s0));
+            let (ka, kb) = (g.curvature(s_a - g.s0), g.curvature(s_b - g.s0));
             let k1 = (g.kappa1 - g.kappa0) / g.length;
             let l = s_b - s_a;
             let (x, y) = heading_integral(0.0, ka, k1, l);
