@@ -69,6 +69,14 @@ _MAX_DEPTH = 16
 _MAX_ITEMS = 100_000
 
 
+def _key(k: str) -> str:
+    """Return a key as a message names it: cut to 37 characters and "..." beyond 40.
+
+    The core cuts the keys of its field paths the same way.
+    """
+    return k if len(k) <= 40 else k[:37] + "..."
+
+
 def _plain(value: Any, path: str, depth: int = 0) -> Any:
     """Return ``value`` as plain JSON data, refusing what JSON cannot carry, by field path.
 
@@ -95,7 +103,7 @@ def _plain(value: Any, path: str, depth: int = 0) -> Any:
         for k, v in value.items():
             if not isinstance(k, str):
                 raise ValueError(f"{where}: keys must be strings, got {k!r:.80}")
-            key = k if len(k) <= 40 else k[:37] + "..."
+            key = _key(k)
             out[k] = _plain(v, f"{path}.{key}" if path else key, depth + 1)
         return out
     if isinstance(value, list | tuple):
@@ -171,7 +179,7 @@ class Scenario:
         data = self.to_dict()
         for name, fields in sections.items():
             if name not in data:
-                shown = name if len(name) <= 40 else name[:37] + "..."
+                shown = _key(name)
                 raise ValueError(f"{shown}: must be one of {sorted(data)}, got {shown!r}")
             if not isinstance(fields, dict):
                 raise ValueError(f"{name}: must be a dict of fields, got {type(fields).__name__}")
