@@ -1006,6 +1006,27 @@ mod tests {
     }
 
     #[test]
+    fn midspan_static_deflection_is_the_closed_form_of_a_point_load() {
+        // Euler, P at a <= L/2: w(L/2) = P a (3 L^2 - 4 a^2) / (48 E I); the series' terms
+        // decay as n^-4, so with 200 modes its error is below 1e-7 relative.
+        let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        let (l, p) = (22.0, 1e5);
+        let ei = s.youngs_modulus * s.inertia_vertical;
+        let euler = Span::new(l, s, Theory::EulerBernoulli, 200).unwrap();
+        for a in [1.3, 5.0, 8.0, 11.0] {
+            let closed = p * a * (3.0 * l * l - 4.0 * a * a) / (48.0 * ei);
+            let got = euler.static_midspan_deflection(a, p);
+            assert!((got / closed - 1.0).abs() < 1e-7, "{a}: {got} vs {closed}");
+            // Symmetric: the load at L - a deflects the middle as much.
+            let mirror = euler.static_midspan_deflection(l - a, p);
+            assert!(
+                (mirror / closed - 1.0).abs() < 1e-7,
+                "{a}: {mirror} vs {closed}"
+            );
+        }
+    }
+
+    #[test]
     fn midspan_static_deflection_is_the_general_one_at_half_the_span() {
         // Same series, the observation's sines known exactly (the general form's recurrence
         // from sin_cos(pi / 2) carries 1e-16 where they vanish): agreement to round-off.
