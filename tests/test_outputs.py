@@ -295,3 +295,13 @@ def test_recorded_times_are_the_decimal_sample_times(groups_run) -> None:
     k = np.arange(len(r.t))
     assert np.array_equal(r.t, k / r.sample_rate)
     assert np.allclose(r.t, k * r.step, rtol=1e-15, atol=0.0)
+
+
+def test_the_recorded_rate_is_never_below_the_one_asked_for() -> None:
+    # 80 Hz at the 1 ms step: every 12th step is recorded (1000 / 12 = 83.3 Hz), not every
+    # 13th (76.9 Hz, below the 80 Hz the indices' 40 Hz band needs), and the indices follow.
+    r = monorail.simulate(one_car(solver={"t_end": 2.0, "output_rate": 80.0}))
+    assert r.step == 1e-3
+    assert r.sample_rate == pytest.approx(1000.0 / 12.0, rel=1e-12)
+    assert np.allclose(np.diff(r.t), 12e-3, rtol=1e-9, atol=0.0)
+    assert math.isfinite(r.indices()["cars"]["MCF"]["sperling_vertical"])
