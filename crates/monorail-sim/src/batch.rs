@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use crate::error::SimError;
 use crate::indices::{IndexSettings, RecordView, record_indices};
 use crate::run::{check_start, run_built, static_equilibrium};
-use crate::scenario::{BuiltScenario, Scenario};
+use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 
 /// SplitMix64's output function (Steele, Lea & Flood, OOPSLA 2014): a bijection of u64 with
 /// full avalanche, so nearby inputs give unrelated outputs.
@@ -64,7 +64,7 @@ pub struct SampleOutcome {
 
 /// One model, ready to run any number of samples.
 pub struct Batch {
-    scenario: Scenario,
+    scenario: ValidScenario,
     built: BuiltScenario,
     eq: StaticEquilibrium,
     cars: Vec<String>,
@@ -74,20 +74,22 @@ pub struct Batch {
 }
 
 impl Batch {
-    /// Validate and build the model once; `kept` names channels to return from each sample.
-    pub fn new(
-        scenario: &Scenario,
+    /// Validate (a [`crate::Scenario`]) and build the model once; `kept` names channels to
+    /// return from each sample.
+    pub fn new<S: Validated + ?Sized>(
+        scenario: &S,
         settings: IndexSettings,
         kept: KeptChannels,
     ) -> Result<Self, SimError> {
         if kept.every == 0 && !kept.names.is_empty() {
             return Err(SimError::invalid("channels.every", ">= 1", kept.every));
         }
+        let scenario = scenario.validated()?.into_owned();
         let built = scenario.build()?;
         let eq = static_equilibrium(&built)?;
         // What every sample's run would refuse is refused now, once, as an input error:
         // the step, the integrator, the index settings against the record, the channels.
-        let (known, n_samples) = check_start(scenario, &built, &eq)?;
+        let (known, n_samples) = check_start(&scenario, &built, &eq)?;
         settings.validate(n_samples, 1.0 / (built.dt * built.record_every as f64))?;
         if let Some(bad) = kept.names.iter().find(|n| !known.contains(n)) {
             return Err(SimError::invalid(
@@ -104,7 +106,7 @@ impl Batch {
             .map(|b| train.cars()[b.car].name.clone())
             .collect();
         Ok(Self {
-            scenario: scenario.clone(),
+            scenario,
             built,
             eq,
             cars,
@@ -236,6 +238,7 @@ fn decimate(x: &[f64], sample_rate: f64, every: usize) -> Result<Vec<f64>, SimEr
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Scenario;
     use crate::run::simulate;
 
     fn small() -> Scenario {

@@ -17,7 +17,7 @@ pub use error::SimError;
 pub use indices::{IndexSettings, RecordIndices, RecordView, record_indices};
 pub use moving_loads::{MovingLoad, MovingLoads};
 pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
-pub use scenario::{BeamPreset, Scenario};
+pub use scenario::{BeamPreset, Scenario, ValidScenario, Validated};
 pub use sprung_mass::SprungMass;
 pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};
 

@@ -11,7 +11,7 @@ use monorail_track::Track;
 use monorail_vehicle::StaticEquilibrium;
 
 use crate::error::SimError;
-use crate::scenario::{BuiltScenario, OutputSection, Scenario};
+use crate::scenario::{BuiltScenario, OutputSection, ValidScenario, Validated};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
 
 /// A contact event with the tire's name.
@@ -123,21 +123,23 @@ enum Midspan {
 }
 
 /// Run a scenario: the train starts at rest in static equilibrium on rigid ground with its
-/// front `route.approach` before the first span and runs until `solver.t_end`.
-pub fn simulate(scenario: &Scenario) -> Result<Record, SimError> {
+/// front `route.approach` before the first span and runs until `solver.t_end`. A
+/// [`crate::Scenario`] is validated first (once); a [`ValidScenario`] is run as it is.
+pub fn simulate<S: Validated + ?Sized>(scenario: &S) -> Result<Record, SimError> {
     simulate_with_progress(scenario, &mut |_| true)
 }
 
 /// [`simulate`], calling `progress(fraction done)` about a hundred times over the run and at
 /// least every 0.1 s of work (also while the irregularities are synthesized, with fraction
 /// 0); the run stops with [`SimError::Cancelled`] when it returns `false`.
-pub fn simulate_with_progress(
-    scenario: &Scenario,
+pub fn simulate_with_progress<S: Validated + ?Sized>(
+    scenario: &S,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
-    let b = scenario.build_cancellable(&mut || !progress(0.0))?;
+    let valid = scenario.validated()?;
+    let b = valid.build_cancellable(&mut || !progress(0.0))?;
     let eq = static_equilibrium(&b)?;
-    run_built(scenario, &b, Arc::clone(&b.track), &eq, progress)
+    run_built(&valid, &b, Arc::clone(&b.track), &eq, progress)
 }
 
 /// The train's rest state on rigid ground, before the run.
@@ -150,7 +152,7 @@ pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium,
 /// The coupled system of a built model over `track`, from the static equilibrium `eq`, with
 /// the step and recording interval it runs at.
 fn start(
-    scenario: &Scenario,
+    valid: &ValidScenario,
     b: &BuiltScenario,
     track: Arc<Track>,
     eq: &StaticEquilibrium,
@@ -161,7 +163,7 @@ fn start(
         shear_centre_depth: b.shear_centre_depth,
     };
     let system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
-    let (dt, record_every) = match (scenario.solver.dt, b.method) {
+    let (dt, record_every) = match (valid.scenario().solver.dt, b.method) {
         (None, Method::Zhai(params)) => {
             automatic_explicit_step(&system, params, b.dt, b.record_every)
         }
@@ -174,32 +176,34 @@ fn start(
 /// explicit stability limit, the integrator's settings), checked without running; returns
 /// the names of the channels it would record and their number of samples.
 pub(crate) fn check_start(
-    scenario: &Scenario,
+    valid: &ValidScenario,
     b: &BuiltScenario,
     eq: &StaticEquilibrium,
 ) -> Result<(Vec<String>, usize), SimError> {
-    let (mut system, dt, record_every) = start(scenario, b, Arc::clone(&b.track), eq)?;
+    let (mut system, dt, record_every) = start(valid, b, Arc::clone(&b.track), eq)?;
     let (q0, v0) = system.initial_state();
     Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
     let n_samples = ((b.t_end / dt).ceil() as usize) / record_every.max(1) + 1;
-    Ok((channel_list(&system, &scenario.output).0, n_samples))
+    Ok((channel_list(&system, &valid.scenario().output).0, n_samples))
 }
 
 /// Run a built model over `track` (the model's own, or another realization of its
 /// irregularities) from the static equilibrium `eq`.
 pub(crate) fn run_built(
-    scenario: &Scenario,
+    valid: &ValidScenario,
     b: &BuiltScenario,
     track: Arc<Track>,
     eq: &StaticEquilibrium,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
     let b_gravity = b.gravity;
-    let (mut system, dt, record_every) = start(scenario, b, track, eq)?;
+    let scenario = valid.scenario();
+    let (mut system, dt, record_every) = start(valid, b, track, eq)?;
     // Sizes in checked arithmetic: a step count that does not fit, or a product that would
-    // wrap, is refused naming the field (validation bounds both well before).
+    // wrap, is refused naming the field. Validation bounded the count at the scenario's
+    // step; only a smaller automatic step needs it bounded again.
     let steps = (b.t_end / dt).ceil();
-    if !(steps.is_finite() && (0.0..=crate::scenario::MAX_STEPS).contains(&steps)) {
+    if dt != b.dt && !(steps.is_finite() && (0.0..=crate::scenario::MAX_STEPS).contains(&steps)) {
         // Name what the user set: the end time if given, else the step (the end time is then
         // the time to cross the route).
         return Err(match scenario.solver.t_end {

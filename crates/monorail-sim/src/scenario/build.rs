@@ -1,0 +1,90 @@
+//! The model a validated scenario builds: the train, the route, and the track with its
+//! irregularities synthesized. Everything was checked by validation; nothing is here.
+
+use std::sync::Arc;
+
+use monorail_beam::Route;
+use monorail_integrate::Method;
+use monorail_track::{Grid, Track, TrackIrregularity};
+use monorail_vehicle::Train;
+
+use super::ValidScenario;
+use crate::error::SimError;
+
+/// What a scenario builds: the model, ready to run.
+pub struct BuiltScenario {
+    pub train: Train,
+    pub route: Route,
+    pub track: Arc<Track>,
+    pub speed: f64,
+    pub method: Method,
+    pub dt: f64,
+    pub record_every: usize,
+    pub gravity: f64,
+    pub t_end: f64,
+    pub shear_centre_depth: f64,
+    /// The grid the irregularities were synthesized on (for other seeds' realizations).
+    pub irregularity_grid: Grid,
+}
+
+impl ValidScenario {
+    /// Build the model.
+    pub fn build(&self) -> Result<BuiltScenario, SimError> {
+        self.build_cancellable(&mut || false)
+    }
+
+    /// [`ValidScenario::build`], asking `cancel()` at least every 50 ms of irregularity
+    /// synthesis whether to stop ([`SimError::Cancelled`] at t = 0 when it said so).
+    pub fn build_cancellable(
+        &self,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<BuiltScenario, SimError> {
+        let train = Train::new(self.cars.clone())?;
+        let irregularity = self.irregularity(self.scenario.irregularity.seed, cancel)?;
+        let track = Arc::new(Track {
+            plan: self.plan.clone(),
+            profile: self.profile.clone(),
+            irregularity,
+        });
+        Ok(BuiltScenario {
+            train,
+            route: self.route.clone(),
+            track,
+            speed: self.speed,
+            method: self.method,
+            dt: self.dt,
+            record_every: self.record_every,
+            gravity: self.scenario.solver.gravity,
+            t_end: self.t_end,
+            shear_centre_depth: self.beam.shear_centre_depth,
+            irregularity_grid: self.grid,
+        })
+    }
+
+    /// The built model's track with the irregularities of another seed: the same plan,
+    /// profile, spectra and grid, realized from `seed` (what `irregularity.seed = seed` would
+    /// build). `cancel` is asked as in [`ValidScenario::build_cancellable`].
+    pub fn track_for_seed(
+        &self,
+        built: &BuiltScenario,
+        seed: u64,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<Arc<Track>, SimError> {
+        Ok(Arc::new(Track {
+            plan: built.track.plan.clone(),
+            profile: built.track.profile.clone(),
+            irregularity: self.irregularity(seed, cancel)?,
+        }))
+    }
+
+    /// The surfaces' irregularities realized from `seed` on the scenario's grid.
+    fn irregularity(
+        &self,
+        seed: u64,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<TrackIrregularity, SimError> {
+        TrackIrregularity::generate_cancellable(&self.surfaces, self.grid, seed, cancel)
+            .map_err(SimError::invalid_from)?
+            .ok_or(SimError::Cancelled { t: 0.0 })
+    }
+}

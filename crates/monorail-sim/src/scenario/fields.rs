@@ -1,0 +1,930 @@
+//! Every scalar field of the scenario in one table: its dotted path, what it may hold, its
+//! unit and what it means. Validation checks a plain range or choice through its row, so
+//! the row's text is the allowed part of the error message; `monorail init` and
+//! docs/scenario.md document the fields from the same rows ([`field_docs`]).
+
+use std::cmp::Ordering;
+use std::fmt::Display;
+
+use monorail_beam::Span;
+
+use crate::error::SimError;
+
+/// Bounds of the run's size (docs/user-guide.md, Validation): at most 5e7 time steps, 1e4 s
+/// of simulated time and 2e9 harmonic evaluations of irregularity synthesis.
+pub const MAX_STEPS: f64 = 5e7;
+pub const MAX_T_END: f64 = 1e4;
+pub const MAX_SYNTHESIS: f64 = 2e9;
+/// The shortest record the comfort indices resolve (s): their band, 0.5-40 Hz, needs a line
+/// spacing below 39.5 Hz and eight samples; 0.1 s leaves margin for both.
+pub const MIN_T_END: f64 = 0.1;
+/// The lowest recording rate the comfort indices accept (Hz): twice the band's 40 Hz.
+pub const MIN_OUTPUT_RATE: f64 = 80.0;
+/// Most elements or slope changes of a custom alignment.
+pub const MAX_ITEMS: usize = 1000;
+/// Most rows of a PSD table.
+pub const MAX_TABLE_ROWS: usize = 10_000;
+const MAX_LENGTH: f64 = monorail_track::MAX_LENGTH;
+
+/// One end of a range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    Open(f64),
+    Closed(f64),
+    Unbounded,
+}
+
+/// A plain range and what the error message says it must be when a value is outside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub lo: Bound,
+    pub hi: Bound,
+    /// The range bounds the magnitude (a signed radius).
+    pub magnitude: bool,
+    /// The message's "must be ..." part.
+    pub says: &'static str,
+}
+
+/// What a field may hold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Allowed {
+    /// Every value within all of these ranges, checked in this order (finite for floats).
+    Ranges(&'static [Range]),
+    /// One of these names. The core's parser decides (it may take aliases); the message
+    /// lists these.
+    Choice(&'static [&'static str]),
+    /// A rule of the other fields or of the presets, checked in code as documented here.
+    Rule(&'static str),
+    /// Any value of the field's type (a switch).
+    Any,
+}
+
+/// A row of the table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field {
+    /// Dotted path; `<surface>` stands for `running`, `guide` or `stabilizing`, `[]` for
+    /// every item of a list.
+    pub path: &'static str,
+    /// SI unit (`km/h` and `%` where the name says so); empty for names and counts.
+    pub unit: &'static str,
+    pub allowed: Allowed,
+    /// Conditions on other fields, checked in code (documentation only).
+    pub also: &'static str,
+    /// What the field means, in one line.
+    pub doc: &'static str,
+    /// The default as documented when the default scenario's value does not say it (an
+    /// absent field, or one that depends on the surface).
+    pub default: &'static str,
+}
+
+const fn closed(lo: f64, hi: f64, says: &'static str) -> Range {
+    Range {
+        lo: Bound::Closed(lo),
+        hi: Bound::Closed(hi),
+        magnitude: false,
+        says,
+    }
+}
+
+const fn above(lo: Bound, says: &'static str) -> Range {
+    Range {
+        lo,
+        hi: Bound::Unbounded,
+        magnitude: false,
+        says,
+    }
+}
+
+const fn field(
+    path: &'static str,
+    unit: &'static str,
+    allowed: Allowed,
+    doc: &'static str,
+) -> Field {
+    Field {
+        path,
+        unit,
+        allowed,
+        also: "",
+        doc,
+        default: "",
+    }
+}
+
+impl Field {
+    const fn also(self, also: &'static str) -> Self {
+        Self { also, ..self }
+    }
+
+    const fn default(self, default: &'static str) -> Self {
+        Self { default, ..self }
+    }
+}
+
+const LENGTH: Allowed = Allowed::Ranges(&[closed(
+    0.01,
+    MAX_LENGTH,
+    "finite and > 0, in [0.01, 1e5] (m)",
+)]);
+const GRADE: Allowed = Allowed::Ranges(&[closed(-10.0, 10.0, "in [-10, 10] (%)")]);
+const CANT: Allowed = Allowed::Ranges(&[closed(-20.0, 20.0, "in [-20, 20] (%)")]);
+const RADIUS: Allowed = Allowed::Ranges(&[Range {
+    lo: Bound::Closed(10.0),
+    hi: Bound::Closed(1e5),
+    magnitude: true,
+    says: "with |radius| in [10, 1e5] (m; > 0 left-hand, < 0 right-hand)",
+}]);
+const VERTICAL_RADIUS_RANGE: Range = closed(10.0, 1e6, "in [10, 1e6] (m)");
+const WAVELENGTH: Allowed = Allowed::Ranges(&[closed(0.01, 1e4, "in [0.01, 1e4] (m)")]);
+
+pub(crate) const TRAIN_PRESET: Field = field(
+    "train.preset",
+    "",
+    Allowed::Rule("an embedded train preset (`monorail.presets()[\"train\"]`)"),
+    "vehicle parameters, each tagged with its source",
+);
+pub(crate) const TRAIN_PRESET_FILE: Field = field(
+    "train.preset_file",
+    "",
+    Allowed::Rule(
+        "a TOML file of at most 1 MB in the preset layout (docs/vehicle-model.md section 8)",
+    ),
+    "a train preset of your own; replaces preset",
+)
+.default("none");
+pub(crate) const LOAD_CASE: Field = field(
+    "train.load_case",
+    "",
+    Allowed::Choice(&["AW0", "AW2", "AW3"]),
+    "empty, rated or crush load",
+);
+pub(crate) const CARS: Field = field(
+    "train.cars",
+    "",
+    Allowed::Rule("in [1, the formation's length]"),
+    "the first N cars of the formation",
+)
+.default("all");
+pub(crate) const SPEED_KMH: Field = field(
+    "train.speed_kmh",
+    "km/h",
+    Allowed::Ranges(&[
+        Range {
+            lo: Bound::Open(0.0),
+            hi: Bound::Closed(200.0),
+            magnitude: false,
+            says: "> 0 and <= 200",
+        },
+        // Creep forces scale with 1 / speed: a crawl would make them (and the explicit
+        // stability limit) unbounded.
+        above(Bound::Closed(0.1), ">= 0.1 (km/h)"),
+    ]),
+    "constant running speed",
+);
+
+pub(crate) const BEAM: Field = field(
+    "route.beam",
+    "",
+    Allowed::Rule("an embedded beam preset (`monorail.presets()[\"beam\"]`)"),
+    "section, material, span length, damping",
+);
+pub(crate) const N_SPANS: Field = field(
+    "route.n_spans",
+    "",
+    Allowed::Ranges(&[closed(1.0, 1000.0, "in [1, 1000]")]),
+    "identical simply supported spans end to end",
+);
+pub(crate) const SPAN_LENGTH: Field = field(
+    "route.span_length",
+    "m",
+    Allowed::Ranges(&[Range {
+        lo: Bound::Unbounded,
+        hi: Bound::Closed(100.0),
+        magnitude: false,
+        says: "<= 100 (m)",
+    }]),
+    "span length override",
+)
+.also("> a bogie (2.6 m for the default train)")
+.default("the preset's");
+pub(crate) const THEORY: Field = field(
+    "route.theory",
+    "",
+    Allowed::Choice(&["timoshenko", "euler"]),
+    "beam theory",
+);
+const _: () = assert!(Span::MAX_MODES == 200, "route.n_modes says [1, 200]");
+pub(crate) const N_MODES: Field = field(
+    "route.n_modes",
+    "",
+    Allowed::Ranges(&[closed(1.0, Span::MAX_MODES as f64, "in [1, 200]")]),
+    "modes per direction (vertical, lateral-torsion, longitudinal)",
+);
+pub(crate) const APPROACH: Field = field(
+    "route.approach",
+    "m",
+    Allowed::Ranges(&[closed(0.0, MAX_LENGTH, "in [0, 1e5] (m)")]),
+    "rigid ground between the train's front at t = 0 and the first span",
+);
+pub(crate) const EXIT: Field = field(
+    "route.exit",
+    "m",
+    Allowed::Ranges(&[closed(0.0, MAX_LENGTH, "in [0, 1e5] (m)")]),
+    "rigid ground the whole train reaches after the last span",
+);
+
+pub(crate) const KIND: Field = field(
+    "alignment.kind",
+    "",
+    Allowed::Choice(&["compound", "straight", "custom"]),
+    "the paper's curve with a slope change at D from ZH, a level tangent, or elements and \
+     slope changes",
+);
+pub(crate) const CURVE_RADIUS: Field = field(
+    "alignment.radius",
+    "m",
+    RADIUS,
+    "compound: signed curve radius, > 0 left-hand",
+);
+pub(crate) const TRANSITION_LENGTH: Field = field(
+    "alignment.transition_length",
+    "m",
+    LENGTH,
+    "compound: each clothoid",
+);
+pub(crate) const ARC_LENGTH: Field = field(
+    "alignment.arc_length",
+    "m",
+    LENGTH,
+    "compound: circular arc",
+);
+pub(crate) const LEAD_TANGENT: Field = field(
+    "alignment.lead_tangent",
+    "m",
+    LENGTH,
+    "compound: tangent before ZH",
+);
+pub(crate) const EXIT_TANGENT: Field = field(
+    "alignment.exit_tangent",
+    "m",
+    LENGTH,
+    "compound: tangent after HZ",
+);
+pub(crate) const GRADE_BEFORE: Field = field(
+    "alignment.grade_before_percent",
+    "%",
+    GRADE,
+    "compound: grade before the slope-changing point (SCP)",
+);
+pub(crate) const GRADE_AFTER: Field = field(
+    "alignment.grade_after_percent",
+    "%",
+    GRADE,
+    "compound: grade after the SCP",
+);
+pub(crate) const OFFSET_D: Field = field(
+    "alignment.offset_d",
+    "m",
+    Allowed::Rule("the SCP on the alignment: [lead_tangent - total length, lead_tangent]"),
+    "compound: D = station(ZH) - station(SCP); D < 0: the SCP after ZH",
+);
+pub(crate) const CANT_PERCENT: Field = field(
+    "alignment.cant_percent",
+    "%",
+    CANT,
+    "compound: superelevation on the arc, > 0 raises the outer side",
+)
+.default("balance at design_speed_kmh, capped at 12");
+pub(crate) const DESIGN_SPEED_KMH: Field = field(
+    "alignment.design_speed_kmh",
+    "km/h",
+    Allowed::Ranges(&[closed(0.1, 200.0, "in [0.1, 200] (km/h)")]),
+    "speed the default superelevation balances",
+)
+.default("`train.speed_kmh`");
+pub(crate) const VERTICAL_RADIUS: Field = field(
+    "alignment.vertical_radius",
+    "m",
+    Allowed::Ranges(&[above(Bound::Open(0.0), "> 0 (m)"), VERTICAL_RADIUS_RANGE]),
+    "radius of the vertical curves",
+);
+pub(crate) const ALLOW_SHARP_SLOPE_CHANGE: Field = field(
+    "alignment.allow_sharp_slope_change",
+    "",
+    Allowed::Any,
+    "compound: a kink instead of a vertical curve; custom: permits sharp slope changes",
+);
+pub(crate) const CANT_RAMP: Field = field(
+    "alignment.cant_ramp",
+    "",
+    Allowed::Choice(&["linear", "smooth"]),
+    "cant along transitions (smooth: half-cosine)",
+);
+pub(crate) const ELEMENTS: Field = field(
+    "alignment.elements",
+    "",
+    Allowed::Rule("custom only; at most 1000"),
+    "custom: `{type = \"tangent\" | \"clothoid\", length}` or `{type = \"arc\", length, \
+     radius, cant_percent}` from station 0",
+);
+pub(crate) const ELEMENT_RADIUS: Field = field(
+    "alignment.elements[].radius",
+    "m",
+    RADIUS,
+    "an arc's signed radius, > 0 left-hand",
+);
+pub(crate) const ELEMENT_CANT_PERCENT: Field = field(
+    "alignment.elements[].cant_percent",
+    "%",
+    CANT,
+    "an arc's superelevation, > 0 raises the outer side",
+)
+.default("balance at design_speed_kmh, capped at 12");
+pub(crate) const INITIAL_GRADE: Field = field(
+    "alignment.initial_grade_percent",
+    "%",
+    GRADE,
+    "custom: grade at station 0",
+);
+pub(crate) const SLOPE_CHANGES: Field = field(
+    "alignment.slope_changes",
+    "",
+    Allowed::Rule("custom only; at most 1000, ascending, vertical curves not overlapping"),
+    "custom: `{station, grade_percent, radius, sharp}`",
+);
+pub(crate) const SLOPE_STATION: Field = field(
+    "alignment.slope_changes[].station",
+    "m",
+    Allowed::Ranges(&[closed(-1e6, 1e6, "in [-1e6, 1e6] (m)")]),
+    "station of a slope change",
+);
+pub(crate) const SLOPE_GRADE: Field = field(
+    "alignment.slope_changes[].grade_percent",
+    "%",
+    GRADE,
+    "grade after it",
+);
+pub(crate) const SLOPE_RADIUS: Field = field(
+    "alignment.slope_changes[].radius",
+    "m",
+    Allowed::Ranges(&[VERTICAL_RADIUS_RANGE]),
+    "its vertical-curve radius",
+)
+.default("`alignment.vertical_radius`");
+pub(crate) const SLOPE_SHARP: Field = field(
+    "alignment.slope_changes[].sharp",
+    "",
+    Allowed::Rule("false unless alignment.allow_sharp_slope_change = true"),
+    "a change without a vertical curve",
+)
+.default("`false`");
+pub(crate) const ALLOW_CURVATURE_JUMPS: Field = field(
+    "alignment.allow_curvature_jumps",
+    "",
+    Allowed::Any,
+    "custom: permit direct junctions of different curvature (a tangent into an arc)",
+);
+
+pub(crate) const IRREGULARITY_ENABLED: Field = field(
+    "irregularity.enabled",
+    "",
+    Allowed::Any,
+    "all surfaces on or off",
+);
+pub(crate) const SEED: Field = field(
+    "irregularity.seed",
+    "",
+    Allowed::Ranges(&[Range {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Open(9_223_372_036_854_775_808.0),
+        magnitude: false,
+        says: "in [0, 2^63)",
+    }]),
+    "one seed for every profile (bitwise reproducible)",
+);
+pub(crate) const DX: Field = field(
+    "irregularity.dx",
+    "m",
+    Allowed::Ranges(&[above(Bound::Closed(1e-4), ">= 1e-4 (m)")]),
+    "grid step of the synthesized profiles",
+)
+.also("<= pi / Omega_max, at most 5e7 samples over the run");
+pub(crate) const HARMONICS: Field = field(
+    "irregularity.harmonics",
+    "",
+    Allowed::Ranges(&[closed(1.0, 100_000.0, "in [1, 100000]")]),
+    "harmonics per profile",
+)
+.also("harmonics x samples x profiles <= 2e9");
+pub(crate) const TAPER_LENGTH: Field = field(
+    "irregularity.taper_length",
+    "m",
+    Allowed::Ranges(&[closed(0.01, MAX_LENGTH, "> 0, in [0.01, 1e5] (m)")]),
+    "profiles start at station 0 and reach full amplitude over this length",
+);
+pub(crate) const SURFACE_ENABLED: Field = field(
+    "irregularity.<surface>.enabled",
+    "",
+    Allowed::Any,
+    "this surface on or off",
+);
+pub(crate) const PSD: Field = field(
+    "irregularity.<surface>.psd",
+    "",
+    Allowed::Choice(&[
+        "running",
+        "guide",
+        "stabilizing",
+        "fra6-vertical",
+        "fra6-lateral",
+        "table",
+    ]),
+    "spectrum: paper Table 1, FRA class 6, or `table`",
+)
+.default("the surface's name");
+pub(crate) const TABLE: Field = field(
+    "irregularity.<surface>.table",
+    "",
+    Allowed::Rule("Omega ascending; at most 10000 rows"),
+    "`[[Omega (rad/m), G (m^2/(rad/m))], ...]` for psd = \"table\"",
+);
+pub(crate) const TABLE_OMEGA: Field = field(
+    "irregularity.<surface>.table[][0]",
+    "rad/m",
+    Allowed::Ranges(&[closed(1e-4, 1e4, "in [1e-4, 1e4] (Omega, rad/m)")]),
+    "a row's wavenumber Omega",
+);
+pub(crate) const TABLE_G: Field = field(
+    "irregularity.<surface>.table[][1]",
+    "m^2/(rad/m)",
+    Allowed::Ranges(&[closed(1e-30, 1.0, "in [1e-30, 1] (G, m^2/(rad/m))")]),
+    "a row's one-sided PSD G",
+);
+pub(crate) const SCALE: Field = field(
+    "irregularity.<surface>.scale",
+    "",
+    Allowed::Ranges(&[closed(0.0, 100.0, "in [0, 100]")]),
+    "multiplies the profile",
+);
+pub(crate) const INDEPENDENT: Field = field(
+    "irregularity.<surface>.independent",
+    "",
+    Allowed::Ranges(&[closed(0.0, 1.0, "in [0, 1]")]),
+    "share of the variance independent per side (0: both sides common)",
+);
+pub(crate) const WAVELENGTH_MIN: Field = field(
+    "irregularity.<surface>.wavelength_min",
+    "m",
+    WAVELENGTH,
+    "a preset's band: shortest wavelength",
+)
+.also("< wavelength_max");
+pub(crate) const WAVELENGTH_MAX: Field = field(
+    "irregularity.<surface>.wavelength_max",
+    "m",
+    WAVELENGTH,
+    "a preset's band: longest wavelength",
+);
+pub(crate) const UNIT: Field = field(
+    "irregularity.<surface>.unit",
+    "",
+    Allowed::Rule("\"cm2\", \"m2\""),
+    "unit a preset's numbers are read in (cm^2/(rad/m) for Table 1: docs/parameters.md)",
+);
+pub(crate) const TWO_SIDED: Field = field(
+    "irregularity.<surface>.two_sided",
+    "",
+    Allowed::Any,
+    "the preset's numbers are two-sided (the one-sided PSD is twice as large)",
+);
+
+pub(crate) const INTEGRATOR: Field = field(
+    "solver.integrator",
+    "",
+    Allowed::Choice(&["zhai", "newmark", "generalized_alpha"]),
+    "zhai (explicit), newmark or generalized_alpha (implicit): docs/integrators.md",
+);
+pub(crate) const DT: Field = field(
+    "solver.dt",
+    "s",
+    Allowed::Ranges(&[
+        Range {
+            lo: Bound::Open(0.0),
+            hi: Bound::Closed(0.01),
+            magnitude: false,
+            says: "> 0 and <= 0.01 (s)",
+        },
+        above(Bound::Closed(1e-7), ">= 1e-7 (s)"),
+    ]),
+    "fixed step",
+)
+.also("at most 5e7 steps to t_end; Zhai: below its stability limit")
+.default("1e-3 (when not set)");
+pub(crate) const OUTPUT_RATE: Field = field(
+    "solver.output_rate",
+    "Hz",
+    Allowed::Ranges(&[above(
+        Bound::Closed(MIN_OUTPUT_RATE),
+        ">= 80 (Hz; the comfort indices' band reaches 40 Hz)",
+    )]),
+    "recorded samples per second",
+)
+.also("<= 1/dt (the comfort indices' band reaches 40 Hz)");
+pub(crate) const GRAVITY: Field = field(
+    "solver.gravity",
+    "m/s^2",
+    Allowed::Ranges(&[closed(
+        1.0,
+        20.0,
+        "in [1, 20] (m/s^2; the train rests on its tires and the tire indices are relative \
+         to their static forces)",
+    )]),
+    "gravitational acceleration",
+)
+.also("the train rests on its tires; tire indices are relative to the static forces");
+pub(crate) const T_END: Field = field(
+    "solver.t_end",
+    "s",
+    Allowed::Ranges(&[
+        Range {
+            lo: Bound::Open(0.0),
+            hi: Bound::Closed(MAX_T_END),
+            magnitude: false,
+            says: "> 0 and <= 1e4 (s)",
+        },
+        // Checked on the run's end time, given or not.
+        above(
+            Bound::Closed(MIN_T_END),
+            ">= 0.1 (s; the comfort indices need a record resolving their 0.5-40 Hz band)",
+        ),
+    ]),
+    "end time",
+)
+.also("0.1 s: the shortest record the comfort indices resolve")
+.default("when the train has run `route.exit` past the last span");
+
+pub(crate) const CHANNELS: Field = field(
+    "output.channels",
+    "",
+    Allowed::Rule("any of \"displacement\", \"roll\", \"suspension_force\", each at most once"),
+    "optional channel groups, recorded after the default channels",
+);
+
+/// The table, section by section in the schema's order.
+const FIELDS: &[Field] = &[
+    TRAIN_PRESET,
+    TRAIN_PRESET_FILE,
+    LOAD_CASE,
+    CARS,
+    SPEED_KMH,
+    BEAM,
+    N_SPANS,
+    SPAN_LENGTH,
+    THEORY,
+    N_MODES,
+    APPROACH,
+    EXIT,
+    KIND,
+    CURVE_RADIUS,
+    TRANSITION_LENGTH,
+    ARC_LENGTH,
+    LEAD_TANGENT,
+    EXIT_TANGENT,
+    GRADE_BEFORE,
+    GRADE_AFTER,
+    OFFSET_D,
+    CANT_PERCENT,
+    DESIGN_SPEED_KMH,
+    VERTICAL_RADIUS,
+    ALLOW_SHARP_SLOPE_CHANGE,
+    CANT_RAMP,
+    ELEMENTS,
+    ELEMENT_RADIUS,
+    ELEMENT_CANT_PERCENT,
+    INITIAL_GRADE,
+    SLOPE_CHANGES,
+    SLOPE_STATION,
+    SLOPE_GRADE,
+    SLOPE_RADIUS,
+    SLOPE_SHARP,
+    ALLOW_CURVATURE_JUMPS,
+    IRREGULARITY_ENABLED,
+    SEED,
+    DX,
+    HARMONICS,
+    TAPER_LENGTH,
+    SURFACE_ENABLED,
+    PSD,
+    TABLE,
+    TABLE_OMEGA,
+    TABLE_G,
+    SCALE,
+    INDEPENDENT,
+    WAVELENGTH_MIN,
+    WAVELENGTH_MAX,
+    UNIT,
+    TWO_SIDED,
+    INTEGRATOR,
+    DT,
+    OUTPUT_RATE,
+    GRAVITY,
+    T_END,
+    CHANNELS,
+];
+
+/// Every row of the table, section by section in the schema's order.
+pub fn field_docs() -> &'static [Field] {
+    FIELDS
+}
+
+/// A value a range can bound: compared exactly (an integer against an integral bound such
+/// as 2^63 is not rounded to a float first).
+pub(crate) trait Scalar: Copy + Display {
+    fn within(self, range: &Range) -> bool;
+}
+
+fn admits(lo: Bound, hi: Bound, cmp: impl Fn(f64) -> Option<Ordering>) -> bool {
+    let lo_ok = match lo {
+        Bound::Open(b) => cmp(b) == Some(Ordering::Greater),
+        Bound::Closed(b) => matches!(cmp(b), Some(Ordering::Greater | Ordering::Equal)),
+        Bound::Unbounded => true,
+    };
+    let hi_ok = match hi {
+        Bound::Open(b) => cmp(b) == Some(Ordering::Less),
+        Bound::Closed(b) => matches!(cmp(b), Some(Ordering::Less | Ordering::Equal)),
+        Bound::Unbounded => true,
+    };
+    lo_ok && hi_ok
+}
+
+impl Scalar for f64 {
+    fn within(self, range: &Range) -> bool {
+        let x = if range.magnitude { self.abs() } else { self };
+        x.is_finite() && admits(range.lo, range.hi, |b| x.partial_cmp(&b))
+    }
+}
+
+impl Scalar for u64 {
+    fn within(self, range: &Range) -> bool {
+        // Exact: the bound's integer part is exact as a u64 below 2^64.
+        let cmp = |b: f64| {
+            Some(if b < 0.0 {
+                Ordering::Greater
+            } else if b >= 18_446_744_073_709_551_616.0 {
+                Ordering::Less
+            } else {
+                let whole = b.floor();
+                match self.cmp(&(whole as u64)) {
+                    Ordering::Equal if b > whole => Ordering::Less,
+                    other => other,
+                }
+            })
+        };
+        admits(range.lo, range.hi, cmp)
+    }
+}
+
+impl Scalar for usize {
+    fn within(self, range: &Range) -> bool {
+        (self as u64).within(range)
+    }
+}
+
+impl Range {
+    /// `Ok` when `v` is within, else the error naming `path`.
+    pub(crate) fn check(&self, path: &str, v: impl Scalar) -> Result<(), SimError> {
+        if v.within(self) {
+            Ok(())
+        } else {
+            Err(SimError::invalid(path, self.says, v))
+        }
+    }
+}
+
+impl Field {
+    /// The field's ranges (none for a choice or a rule).
+    pub(crate) fn ranges(&self) -> &'static [Range] {
+        match self.allowed {
+            Allowed::Ranges(r) => r,
+            _ => &[],
+        }
+    }
+
+    /// Every range of the field, in order, on `v`.
+    pub(crate) fn check(&self, v: impl Scalar) -> Result<(), SimError> {
+        self.check_at(self.path, v)
+    }
+
+    /// [`Field::check`] on the field at `path` (a surface's or a list item's, [`Field::at`]).
+    pub(crate) fn check_at(&self, path: &str, v: impl Scalar) -> Result<(), SimError> {
+        self.ranges().iter().try_for_each(|r| r.check(path, v))
+    }
+
+    /// The path of the field of `surface` (for `<surface>`) and of item `index` (for the
+    /// first `[]`).
+    pub(crate) fn at(&self, surface: &str, index: usize) -> String {
+        self.path
+            .replace("<surface>", surface)
+            .replacen("[]", &format!("[{index}]"), 1)
+    }
+
+    /// `got` parsed by the core's `parse`; its error names the field and this row's choices.
+    pub(crate) fn choose<T, E>(
+        &self,
+        got: &str,
+        parse: impl FnOnce(&str) -> Result<T, E>,
+    ) -> Result<T, SimError> {
+        self.choose_at(self.path, got, parse)
+    }
+
+    /// [`Field::choose`] for the field at `path`.
+    pub(crate) fn choose_at<T, E>(
+        &self,
+        path: &str,
+        got: &str,
+        parse: impl FnOnce(&str) -> Result<T, E>,
+    ) -> Result<T, SimError> {
+        parse(got).map_err(|_| SimError::invalid(path, &self.says(), format!("{got:?}")))
+    }
+
+    /// The message's "must be ..." for a choice: `one of "a", "b"`.
+    fn says(&self) -> String {
+        format!("one of {}", choices(self.choices()))
+    }
+
+    /// The names of a choice (none for other fields).
+    pub fn choices(&self) -> &'static [&'static str] {
+        match self.allowed {
+            Allowed::Choice(names) => names,
+            _ => &[],
+        }
+    }
+
+    /// What the field may hold as the documentation says it: the ranges' intersection, the
+    /// choices or the rule, then the conditions on other fields.
+    pub fn allowed_text(&self) -> String {
+        let main = match self.allowed {
+            Allowed::Ranges(r) => intersection(r),
+            Allowed::Choice(names) => choices(names),
+            Allowed::Rule(text) => text.to_owned(),
+            Allowed::Any => String::new(),
+        };
+        match (main.is_empty(), self.also.is_empty()) {
+            (_, true) => main,
+            (true, false) => self.also.to_owned(),
+            (false, false) => format!("{main}; {}", self.also),
+        }
+    }
+
+    /// The section the field is in (`train`, ..., `irregularity.<surface>` for a surface's).
+    pub fn section(&self) -> &'static str {
+        let name = self.name();
+        &self.path[..self.path.len() - name.len() - 1]
+    }
+
+    /// The field's name within its section (`speed_kmh`, `elements[].radius`).
+    pub fn name(&self) -> &'static str {
+        let head = if self.path.starts_with("irregularity.<surface>.") {
+            "irregularity.<surface>.".len()
+        } else {
+            self.path.find('.').map_or(0, |i| i + 1)
+        };
+        &self.path[head..]
+    }
+}
+
+/// Names quoted and listed: `"a", "b"`.
+fn choices(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("{n:?}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A number as the documentation writes it: 2^63, 1e5, 0.01.
+fn shown(x: f64) -> String {
+    if x == 9_223_372_036_854_775_808.0 {
+        "2^63".into()
+    } else if x != 0.0 && (x.abs() >= 1e4 || x.abs() < 1e-3) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The tightest of every range's bounds, as `[a, b]`, `(a, b]`, `>= a` or `<= b`.
+fn intersection(ranges: &[Range]) -> String {
+    let value = |b: Bound| match b {
+        Bound::Open(x) | Bound::Closed(x) => Some(x),
+        Bound::Unbounded => None,
+    };
+    // The tighter of two bounds of one side; `above`: the side is the lower one.
+    let tighter = |a: Bound, b: Bound, lower: bool| match (value(a), value(b)) {
+        (None, _) => b,
+        (_, None) => a,
+        (Some(x), Some(y)) if x == y => {
+            if matches!(a, Bound::Open(_)) {
+                a
+            } else {
+                b
+            }
+        }
+        (Some(x), Some(y)) => {
+            if (x > y) == lower {
+                a
+            } else {
+                b
+            }
+        }
+    };
+    let (mut lo, mut hi) = (Bound::Unbounded, Bound::Unbounded);
+    for r in ranges {
+        lo = tighter(lo, r.lo, true);
+        hi = tighter(hi, r.hi, false);
+    }
+    let magnitude = ranges.iter().any(|r| r.magnitude);
+    let text = match (lo, hi) {
+        (Bound::Unbounded, Bound::Unbounded) => String::new(),
+        (Bound::Unbounded, Bound::Open(b)) => format!("< {}", shown(b)),
+        (Bound::Unbounded, Bound::Closed(b)) => format!("<= {}", shown(b)),
+        (Bound::Open(a), Bound::Unbounded) => format!("> {}", shown(a)),
+        (Bound::Closed(a), Bound::Unbounded) => format!(">= {}", shown(a)),
+        (Bound::Open(a) | Bound::Closed(a), Bound::Open(b) | Bound::Closed(b)) => {
+            let open = if matches!(lo, Bound::Open(_)) {
+                '('
+            } else {
+                '['
+            };
+            let close = if matches!(hi, Bound::Open(_)) {
+                ')'
+            } else {
+                ']'
+            };
+            format!("{open}{}, {}{close}", shown(a), shown(b))
+        }
+    };
+    if magnitude {
+        format!("magnitude in {text}")
+    } else {
+        text
+    }
+}
+
+/// The sections of the table in order; `irregularity.<surface>` holds each surface's fields.
+pub const SECTIONS: [&str; 7] = [
+    "train",
+    "route",
+    "alignment",
+    "irregularity",
+    "irregularity.<surface>",
+    "solver",
+    "output",
+];
+
+impl Field {
+    /// The default as the documentation shows it: the default scenario's value (the running
+    /// surface's for a surface field), or [`Field::default`]'s text.
+    pub fn default_text(&self) -> String {
+        if !self.default.is_empty() {
+            return self.default.to_owned();
+        }
+        let doc = serde_json::to_value(super::Scenario::default()).unwrap_or_default();
+        let value = self
+            .path
+            .replace("<surface>", "running")
+            .split('.')
+            .try_fold(&doc, |v, key| v.get(key));
+        match value {
+            Some(serde_json::Value::Null) | None => String::new(),
+            Some(v) => format!("`{v}`"),
+        }
+    }
+}
+
+/// The Markdown table of one of [`SECTIONS`] (docs/scenario.md shows these).
+pub fn markdown_table(section: &str) -> String {
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut out =
+        String::from("| field | default | unit | allowed | meaning |\n|---|---|---|---|---|\n");
+    for f in FIELDS.iter().filter(|f| f.section() == section) {
+        // Names as code, as the scenario writes them.
+        let allowed = match f.allowed {
+            Allowed::Choice(names) => names
+                .iter()
+                .map(|n| format!("`{n:?}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            _ => f.allowed_text(),
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            f.name(),
+            cell(&f.default_text()),
+            cell(f.unit),
+            cell(&allowed),
+            cell(f.doc)
+        ));
+    }
+    out
+}

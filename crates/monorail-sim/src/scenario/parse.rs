@@ -1,0 +1,364 @@
+//! Reading a scenario: TOML or JSON text to [`Scenario`], every error one line naming the
+//! field path (serde's error located by trying one path at a time), and the files a
+//! scenario names (regular files of at most [`MAX_FILE_BYTES`]).
+
+use monorail_vehicle::TrainPreset;
+use serde::Deserialize;
+
+use super::{Scenario, ValidScenario};
+use crate::error::SimError;
+
+/// Largest scenario or preset file read (bytes).
+pub const MAX_FILE_BYTES: usize = 1 << 20;
+
+/// Refuse subnormal numbers anywhere in the scenario (`path` names the field).
+pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), SimError> {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64()
+                && x != 0.0
+                && x.abs() < f64::MIN_POSITIVE
+                && n.is_f64()
+            {
+                return Err(SimError::invalid(
+                    path,
+                    "0 or of magnitude >= 2.2e-308 (not subnormal)",
+                    x,
+                ));
+            }
+            Ok(())
+        }
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| no_subnormals(x, &format!("{path}[{i}]"))),
+        Value::Object(m) => m.iter().try_for_each(|(k, x)| {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            no_subnormals(x, &p)
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The text of a regular file of at most [`MAX_FILE_BYTES`]; FIFOs, devices and directories
+/// are refused without being opened for reading (a FIFO would block, `/dev/zero` never ends).
+pub fn read_regular_file(path: &str) -> Result<String, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| format!("{path:?} ({e})"))?;
+    if !meta.is_file() {
+        return Err(format!("{path:?} (not a regular file)"));
+    }
+    if meta.len() > MAX_FILE_BYTES as u64 {
+        return Err(format!("{path:?} ({} bytes)", meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| format!("{path:?} ({e})"))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("{path:?} ({e})"))?;
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(format!("{path:?} (more than {MAX_FILE_BYTES} bytes)"));
+    }
+    String::from_utf8(bytes).map_err(|_| format!("{path:?} (not UTF-8 text)"))
+}
+
+/// A TOML error's message without its echo of the document.
+pub(super) fn toml_message(e: &toml::de::Error) -> String {
+    let m = e.message().trim();
+    m.lines().next().unwrap_or(m).to_owned()
+}
+
+/// "line L, column C" of a TOML error in `text`.
+pub(super) fn toml_place(e: &toml::de::Error, text: &str) -> String {
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}")
+        }
+        None => "unknown position".into(),
+    }
+}
+
+/// A serde_json error without its " at line L column C" (of our own serialization).
+fn strip_position(e: &serde_json::Error) -> String {
+    let m = e.to_string();
+    match m.rfind(" at line ") {
+        Some(i) => m[..i].to_owned(),
+        None => m,
+    }
+}
+
+/// The first field of `doc` that does not deserialize, with serde's reason: each path is
+/// tried alone (every other field at its default), from the sections down to the leaves and
+/// array items.
+fn locate(doc: &serde_json::Value) -> Option<SimError> {
+    use serde_json::Value;
+    fn fails(path: &[PathStep], leaf: &Value) -> Option<String> {
+        let mut v = leaf.clone();
+        for step in path.iter().rev() {
+            v = match step {
+                PathStep::Key(k) => {
+                    let mut m = serde_json::Map::new();
+                    m.insert(k.clone(), v);
+                    Value::Object(m)
+                }
+                PathStep::Index(_) => Value::Array(vec![v]),
+            };
+        }
+        Scenario::deserialize(&v).err().map(|e| e.to_string())
+    }
+    fn name(path: &[PathStep]) -> String {
+        // A key is the user's text: a long one is cut, so the message stays one short line
+        // with the reason still in it.
+        let key = |k: &str| {
+            if k.chars().count() > 40 {
+                format!("{}...", k.chars().take(37).collect::<String>())
+            } else {
+                k.to_owned()
+            }
+        };
+        let mut out = String::new();
+        for step in path {
+            match step {
+                PathStep::Key(k) if out.is_empty() => out.push_str(&key(k)),
+                PathStep::Key(k) => {
+                    out.push('.');
+                    out.push_str(&key(k));
+                }
+                PathStep::Index(i) => out.push_str(&format!("[{i}]")),
+            }
+        }
+        out
+    }
+    // A child is the culprit when it fails alone, unless what fails is a missing sibling
+    // (removed to try the child alone); with no culprit the parent itself is reported.
+    fn walk(path: &mut Vec<PathStep>, v: &Value, reason: &str) -> SimError {
+        let sibling_missing = |r: &str| match v {
+            Value::Object(m) => r
+                .split_once("missing field `")
+                .and_then(|(_, rest)| rest.split_once('`'))
+                .is_some_and(|(missing, _)| m.contains_key(missing)),
+            _ => false,
+        };
+        let children: Vec<(PathStep, &Value)> = match v {
+            Value::Object(m) if !m.keys().any(|k| k.starts_with("$__")) => m
+                .iter()
+                .map(|(k, c)| (PathStep::Key(k.clone()), c))
+                .collect(),
+            Value::Array(a) if !path.is_empty() => a
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (PathStep::Index(i), c))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (step, child) in children {
+            path.push(step);
+            if let Some(r) = fails(path, child).filter(|r| !sibling_missing(r)) {
+                return walk(path, child, &r);
+            }
+            path.pop();
+        }
+        SimError::Schema {
+            field: if path.is_empty() {
+                "scenario".into()
+            } else {
+                name(path)
+            },
+            reason: short(reason),
+        }
+    }
+    if !doc.is_object() {
+        return Some(SimError::invalid(
+            "scenario",
+            "a table of sections",
+            doc.to_string(),
+        ));
+    }
+    let reason = Scenario::deserialize(doc).err()?.to_string();
+    Some(walk(&mut Vec::new(), doc, &reason))
+}
+
+/// A reason on one line and at most 300 characters (serde lists every expected key), any
+/// quoted input in it cut to 60 characters.
+pub(super) fn short(reason: &str) -> String {
+    let first = reason.lines().next().unwrap_or("").trim();
+    let mut line = String::with_capacity(first.len().min(400));
+    for (i, part) in first.split('"').enumerate() {
+        if i > 0 {
+            line.push('"');
+        }
+        if i % 2 == 1 && part.chars().count() > 60 {
+            line.extend(part.chars().take(57));
+            line.push_str("...");
+        } else {
+            line.push_str(part);
+        }
+    }
+    if line.chars().count() <= 300 {
+        line
+    } else {
+        format!("{}...", line.chars().take(297).collect::<String>())
+    }
+}
+
+/// Tables where the schema has tables: serde would also read a struct from a sequence of its
+/// fields in order, which no user means.
+fn tables_where_tables(doc: &serde_json::Value) -> Result<(), SimError> {
+    use serde_json::Value;
+    let table = |v: &Value, field: &str| -> Result<(), SimError> {
+        match v {
+            Value::Object(_) => Ok(()),
+            other => Err(SimError::Schema {
+                field: field.into(),
+                reason: short(&format!(
+                    "invalid type: {}, expected a table of fields",
+                    match other {
+                        Value::Array(_) => "sequence".to_owned(),
+                        _ => other.to_string(),
+                    }
+                )),
+            }),
+        }
+    };
+    let Value::Object(root) = doc else {
+        return Ok(()); // reported by `locate`
+    };
+    for (name, section) in root {
+        if !matches!(section, Value::Array(_)) {
+            continue; // other types are reported by `locate`
+        }
+        table(section, name)?;
+    }
+    if let Some(Value::Object(ir)) = root.get("irregularity") {
+        for name in ["running", "guide", "stabilizing"] {
+            if let Some(v @ Value::Array(_)) = ir.get(name) {
+                table(v, &format!("irregularity.{name}"))?;
+            }
+        }
+    }
+    if let Some(Value::Object(a)) = root.get("alignment")
+        && let Some(Value::Array(items)) = a.get("slope_changes")
+    {
+        for (i, v) in items.iter().enumerate() {
+            if let Value::Array(_) = v {
+                table(v, &format!("alignment.slope_changes[{i}]"))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+enum PathStep {
+    Key(String),
+    Index(usize),
+}
+
+impl Scenario {
+    /// Parse TOML; unknown keys are errors. Every error is one line naming the field path.
+    /// The scenario is validated ([`Scenario::validate`]).
+    pub fn from_toml(text: &str) -> Result<Self, SimError> {
+        ValidScenario::from_toml(text).map(ValidScenario::into_scenario)
+    }
+
+    /// Serialize to TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serializes")
+    }
+
+    /// Parse JSON (the Python dict form); unknown keys are errors. Every error is one line
+    /// naming the field path. The scenario is validated ([`Scenario::validate`]).
+    pub fn from_json(text: &str) -> Result<Self, SimError> {
+        ValidScenario::from_json(text).map(ValidScenario::into_scenario)
+    }
+
+    /// Serialize to JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a scenario always serializes")
+    }
+}
+
+impl ValidScenario {
+    /// [`Scenario::from_toml`], keeping what validation built.
+    pub fn from_toml(text: &str) -> Result<Self, SimError> {
+        parse_toml(text)?.validate()
+    }
+
+    /// [`Scenario::from_json`], keeping what validation built.
+    pub fn from_json(text: &str) -> Result<Self, SimError> {
+        parse_json(text)?.validate()
+    }
+}
+
+/// A TOML scenario read against the schema, not yet validated.
+fn parse_toml(text: &str) -> Result<Scenario, SimError> {
+    if text.len() > MAX_FILE_BYTES {
+        return Err(SimError::invalid(
+            "scenario",
+            "at most 1 MB of TOML",
+            format!("{} bytes", text.len()),
+        ));
+    }
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        SimError::invalid(
+            "scenario",
+            "valid TOML",
+            format!("{} ({})", toml_message(&e), toml_place(&e, text)),
+        )
+    })?;
+    let value = toml::Value::Table(table);
+    // Errors are found on a JSON copy of the document (NaN and datetimes aside, the same
+    // tree), deserializing one path at a time.
+    let json = || serde_json::to_value(&value).unwrap_or(serde_json::Value::Null);
+    tables_where_tables(&json())?;
+    Scenario::deserialize(value.clone()).map_err(|e| {
+        locate(&json()).unwrap_or_else(|| {
+            SimError::invalid("scenario", "a scenario of the schema", e.message())
+        })
+    })
+}
+
+/// A JSON scenario read against the schema, not yet validated.
+fn parse_json(text: &str) -> Result<Scenario, SimError> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        SimError::invalid(
+            "scenario",
+            "a dict of the scenario schema",
+            strip_position(&e),
+        )
+    })?;
+    tables_where_tables(&value)?;
+    Scenario::deserialize(&value).map_err(|e| {
+        locate(&value)
+            .unwrap_or_else(|| SimError::invalid("scenario", "a dict of the scenario schema", e))
+    })
+}
+
+/// A train preset file of the user's (`train.preset_file`): syntax and schema errors in
+/// one line, without the file's lines.
+pub(super) fn train_preset_file(path: &str) -> Result<TrainPreset, SimError> {
+    let field = "train.preset_file";
+    let text = read_regular_file(path)
+        .map_err(|why| SimError::invalid(field, "a readable TOML file of at most 1 MB", why))?;
+    let table: toml::Table = toml::from_str(&text).map_err(|e| {
+        SimError::invalid(
+            field,
+            "a train preset in TOML",
+            format!("{path:?}: {} ({})", toml_message(&e), toml_place(&e, &text)),
+        )
+    })?;
+    TrainPreset::deserialize(toml::Value::Table(table)).map_err(|e| {
+        SimError::invalid(
+            field,
+            "a train preset of the preset schema",
+            format!("{path:?}: {}", short(e.message())),
+        )
+    })
+}

@@ -1,0 +1,462 @@
+//! Validation: a [`Scenario`] checked once, every field in a fixed order, into a
+//! [`ValidScenario`] that keeps what the checks parsed and built. The scalar ranges come
+//! first (so a derived check never blames another field), then what the fields build, then
+//! the size of the run.
+
+use std::cell::Cell;
+
+use monorail_beam::{Route, Span, Theory};
+use monorail_integrate::Method;
+use monorail_track::{Grid, HorizontalAlignment, Psd, SurfaceSpec, VerticalProfile};
+use monorail_vehicle::{CarParams, LoadCase, TrainPreset};
+
+use super::fields::*;
+use super::parse::{no_subnormals, train_preset_file};
+use super::{BeamPreset, IrregularitySection, OUTPUT_GROUPS, Scenario, SurfaceSection};
+use crate::error::SimError;
+
+/// The form of `[alignment]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AlignmentKind {
+    /// The paper's curve with a slope change at D from ZH.
+    Compound,
+    /// A level tangent.
+    Straight,
+    /// `elements` and `slope_changes`.
+    Custom,
+}
+
+impl std::str::FromStr for AlignmentKind {
+    type Err = ();
+    fn from_str(s: &str) -> Result<Self, ()> {
+        match s {
+            "compound" => Ok(Self::Compound),
+            "straight" => Ok(Self::Straight),
+            "custom" => Ok(Self::Custom),
+            _ => Err(()),
+        }
+    }
+}
+
+/// A validated scenario with what validation parsed and built: the integrator, the train's
+/// cars, the route, the plan and profile, the surfaces' spectra, and the run's step, end
+/// time and recording interval. Only [`Scenario::validate`] makes one.
+#[derive(Debug, Clone)]
+pub struct ValidScenario {
+    pub(super) scenario: Scenario,
+    pub(super) method: Method,
+    pub(super) load_case: LoadCase,
+    pub(super) preset: TrainPreset,
+    pub(super) cars: Vec<CarParams>,
+    pub(super) beam: BeamPreset,
+    pub(super) theory: Theory,
+    pub(super) route: Route,
+    pub(super) kind: AlignmentKind,
+    pub(super) plan: HorizontalAlignment,
+    pub(super) profile: VerticalProfile,
+    pub(super) surfaces: [Option<SurfaceSpec>; 3],
+    pub(super) speed: f64,
+    pub(super) dt: f64,
+    pub(super) record_every: usize,
+    pub(super) t_end: f64,
+    pub(super) grid: Grid,
+}
+
+thread_local! {
+    static VALIDATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// How many times [`Scenario::validate`] has run on this thread (for tests that a run
+/// validates once).
+#[doc(hidden)]
+pub fn validations_on_this_thread() -> u64 {
+    VALIDATIONS.with(Cell::get)
+}
+
+fn check(
+    ok: bool,
+    field: &str,
+    allowed: &str,
+    got: impl std::fmt::Display,
+) -> Result<(), SimError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(SimError::invalid(field, allowed, got))
+    }
+}
+
+/// The surfaces of `[irregularity]` with their names, in the schema's order.
+pub(super) fn surfaces(ir: &IrregularitySection) -> [(&'static str, &SurfaceSection); 3] {
+    [
+        ("running", &ir.running),
+        ("guide", &ir.guide),
+        ("stabilizing", &ir.stabilizing),
+    ]
+}
+
+impl Scenario {
+    /// Check every field once; errors name the field path and the allowed range. Returns
+    /// the scenario with what the checks built.
+    pub fn validate(&self) -> Result<ValidScenario, SimError> {
+        VALIDATIONS.with(|n| n.set(n.get() + 1));
+        let method = self.check_ranges()?;
+        let model = self.check_model()?;
+        self.check_work(method, model)
+    }
+
+    /// The range of every scalar field, independent of the others; no subnormal numbers.
+    fn check_ranges(&self) -> Result<Method, SimError> {
+        no_subnormals(&serde_json::to_value(self).unwrap_or_default(), "")?;
+        let s = &self.solver;
+        let method = INTEGRATOR.choose(&s.integrator, Method::from_name)?;
+        let dt = s.step();
+        DT.check(dt)?;
+        check(
+            s.output_rate.is_finite()
+                && s.output_rate > 0.0
+                && s.output_rate <= 1.0 / dt * (1.0 + 1e-9),
+            OUTPUT_RATE.path,
+            &format!("> 0 and <= 1/dt = {} (Hz)", 1.0 / dt),
+            s.output_rate,
+        )?;
+        OUTPUT_RATE.check(s.output_rate)?;
+        GRAVITY.check(s.gravity)?;
+        if let Some(t_end) = s.t_end {
+            // The lower bound is the run's end time's, given or not: checked with the size.
+            T_END.ranges()[0].check(T_END.path, t_end)?;
+        }
+        SPEED_KMH.check(self.train.speed_kmh)?;
+        if let Some(v) = self.alignment.design_speed_kmh {
+            DESIGN_SPEED_KMH.check(v)?;
+        }
+        let r = &self.route;
+        N_SPANS.check(r.n_spans)?;
+        N_MODES.check(r.n_modes)?;
+        if let Some(l) = r.span_length {
+            SPAN_LENGTH.check(l)?;
+        }
+        APPROACH.check(r.approach)?;
+        EXIT.check(r.exit)?;
+        let a = &self.alignment;
+        if a.kind == "compound" {
+            TRANSITION_LENGTH.check(a.transition_length)?;
+            ARC_LENGTH.check(a.arc_length)?;
+            LEAD_TANGENT.check(a.lead_tangent)?;
+            EXIT_TANGENT.check(a.exit_tangent)?;
+            // The slope-changing point on the alignment: its station lead_tangent - D within
+            // [0, the alignment's length].
+            let total = a.lead_tangent + 2.0 * a.transition_length + a.arc_length + a.exit_tangent;
+            check(
+                a.offset_d.is_finite()
+                    && a.offset_d <= a.lead_tangent
+                    && a.offset_d >= a.lead_tangent - total,
+                OFFSET_D.path,
+                &format!(
+                    "in [{}, {}] (m; the slope-changing point on the alignment)",
+                    a.lead_tangent - total,
+                    a.lead_tangent
+                ),
+                a.offset_d,
+            )?;
+        }
+        VERTICAL_RADIUS.check(a.vertical_radius)?;
+        check(
+            a.elements.len() <= MAX_ITEMS,
+            ELEMENTS.path,
+            "at most 1000 elements",
+            a.elements.len(),
+        )?;
+        check(
+            a.slope_changes.len() <= MAX_ITEMS,
+            SLOPE_CHANGES.path,
+            "at most 1000 slope changes",
+            a.slope_changes.len(),
+        )?;
+        for (i, c) in a.slope_changes.iter().enumerate() {
+            SLOPE_STATION.check_at(&SLOPE_STATION.at("", i), c.station)?;
+            if let Some(radius) = c.radius {
+                SLOPE_RADIUS.check_at(&SLOPE_RADIUS.at("", i), radius)?;
+            }
+        }
+        let ir = &self.irregularity;
+        if ir.enabled {
+            HARMONICS.check(ir.harmonics)?;
+            DX.check(ir.dx)?;
+            TAPER_LENGTH.check(ir.taper_length)?;
+            for (name, sf) in surfaces(ir) {
+                if !sf.enabled {
+                    continue;
+                }
+                SCALE.check_at(&SCALE.at(name, 0), sf.scale)?;
+                INDEPENDENT.check_at(&INDEPENDENT.at(name, 0), sf.independent)?;
+                if sf.psd != "table" {
+                    WAVELENGTH_MIN.check_at(&WAVELENGTH_MIN.at(name, 0), sf.wavelength_min)?;
+                    WAVELENGTH_MAX.check_at(&WAVELENGTH_MAX.at(name, 0), sf.wavelength_max)?;
+                }
+                check(
+                    sf.table.len() <= MAX_TABLE_ROWS,
+                    &TABLE.at(name, 0),
+                    "at most 10000 rows",
+                    sf.table.len(),
+                )?;
+                for (i, row) in sf.table.iter().enumerate() {
+                    TABLE_OMEGA.check_at(&TABLE_OMEGA.at(name, i), row[0])?;
+                    TABLE_G.check_at(&TABLE_G.at(name, i), row[1])?;
+                }
+            }
+        }
+        Ok(method)
+    }
+
+    /// What the fields build: presets, vehicle, route, alignment and irregularity specs.
+    fn check_model(&self) -> Result<Model, SimError> {
+        let t = &self.train;
+        let load_case = LOAD_CASE.choose(&t.load_case, str::parse::<LoadCase>)?;
+        let preset = match &t.preset_file {
+            Some(path) => train_preset_file(path)?,
+            None => TrainPreset::embedded(&t.preset).map_err(|_| {
+                SimError::invalid(
+                    TRAIN_PRESET.path,
+                    &format!("one of {:?}", TrainPreset::names()),
+                    format!("{:?}", t.preset),
+                )
+            })?,
+        };
+        if preset.formation.is_empty() {
+            return Err(SimError::invalid(
+                "train.formation",
+                "at least one car",
+                "[]",
+            ));
+        }
+        if let Some(n) = t.cars {
+            let max = preset.formation.len();
+            check(n >= 1 && n <= max, CARS.path, &format!("in [1, {max}]"), n)?;
+        }
+        // Every vehicle parameter, with its field path.
+        let mut cars = preset.cars(load_case)?;
+        if let Some(n) = t.cars {
+            cars.truncate(n);
+        }
+        let r = &self.route;
+        let beam = BeamPreset::embedded(&r.beam, BEAM.path)?;
+        let theory = THEORY.choose(&r.theory, str::parse::<Theory>)?;
+        let length = r.span_length.unwrap_or(beam.span_length);
+        // A span must hold a whole bogie (its outermost wheels) or contacts would straddle
+        // joints from both sides at once.
+        let bogie = 2.0
+            * preset
+                .geometry
+                .guide_wheel_x
+                .max(preset.geometry.running_tire_x);
+        check(
+            length.is_finite() && length > bogie,
+            SPAN_LENGTH.path,
+            &format!("> {bogie} m (longer than a bogie)"),
+            length,
+        )?;
+        let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
+        let route = Route::new(vec![span; r.n_spans], r.approach)?;
+        let (kind, plan, profile) = self.alignment_checked()?;
+        let ir = &self.irregularity;
+        let mut specs = [None, None, None];
+        for (spec, (name, sf)) in specs.iter_mut().zip(surfaces(ir)) {
+            if ir.enabled && sf.enabled {
+                *spec = Some(surface_spec(name, sf, ir.dx)?);
+            }
+        }
+        SEED.check(ir.seed)?;
+        if !ir.enabled {
+            // Off, the grid is still laid out (its size bounds the run): positive sizes.
+            // On, the ranges above bound them more tightly.
+            HARMONICS.check(ir.harmonics)?;
+            check(ir.dx.is_finite() && ir.dx > 0.0, DX.path, "> 0 (m)", ir.dx)?;
+            check(
+                ir.taper_length.is_finite() && ir.taper_length > 0.0,
+                TAPER_LENGTH.path,
+                "> 0 (m)",
+                ir.taper_length,
+            )?;
+        }
+        let groups = &self.output.channels;
+        for (i, g) in groups.iter().enumerate() {
+            check(
+                OUTPUT_GROUPS.contains(&g.as_str()) && !groups[..i].contains(g),
+                &format!("{}[{i}]", CHANNELS.path),
+                &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
+                format!("{g:?}"),
+            )?;
+        }
+        Ok(Model {
+            load_case,
+            preset,
+            cars,
+            beam,
+            theory,
+            route,
+            kind,
+            plan,
+            profile,
+            surfaces: specs,
+        })
+    }
+
+    /// The size of the run, bounded before anything starts: time steps, the irregularity
+    /// grid and its synthesis; and the run's end time, grid and recording interval.
+    fn check_work(&self, method: Method, m: Model) -> Result<ValidScenario, SimError> {
+        let train_length: f64 = m.cars.iter().map(|c| c.length).sum();
+        let speed = self.train.speed_kmh / 3.6;
+        let t_end = match self.solver.t_end {
+            Some(t_end) => t_end,
+            None => {
+                // When the whole train has run `route.exit` past the last span.
+                let t_end = (m.route.end() + self.route.exit + train_length) / speed;
+                check(
+                    t_end <= MAX_T_END,
+                    T_END.path,
+                    &format!(
+                        "<= 1e4 (s) (the default, when the train has left the route at \
+                         train.speed_kmh = {} km/h; set solver.t_end or raise the speed)",
+                        self.train.speed_kmh
+                    ),
+                    t_end,
+                )?;
+                t_end
+            }
+        };
+        T_END.ranges()[1].check(T_END.path, t_end)?;
+        let s = &self.solver;
+        // With the automatic explicit step (dt not given, Zhai) the run's step may be
+        // smaller than this one; the run bounds its own count then.
+        let dt = s.step();
+        check(
+            (t_end / dt).ceil() <= MAX_STEPS,
+            DT.path,
+            &format!(
+                ">= t_end / 5e7 = {:.3e} s (at most 5e7 steps over t_end = {t_end} s)",
+                t_end / MAX_STEPS
+            ),
+            dt,
+        )?;
+        let ir = &self.irregularity;
+        // Every tire's station over the run, with a metre to spare at each end.
+        let grid = Grid {
+            start: -train_length - 1.0,
+            length: train_length + speed * t_end + 2.0,
+            dx: ir.dx,
+            harmonics: ir.harmonics,
+            taper_start: 0.0,
+            taper_length: ir.taper_length,
+        };
+        let profiles: f64 = surfaces(ir)
+            .iter()
+            .filter(|(_, sf)| ir.enabled && sf.enabled)
+            .map(|(_, sf)| if sf.independent > 0.0 { 3.0 } else { 1.0 })
+            .sum();
+        if profiles > 0.0 {
+            let max_samples = monorail_track::irregularity::MAX_SAMPLES as f64;
+            let samples = (grid.length / ir.dx).ceil() + 1.0;
+            check(
+                samples <= max_samples,
+                DX.path,
+                &format!(
+                    ">= {:.3e} m (at most 5e7 samples over the {:.0} m the train runs)",
+                    grid.length / max_samples,
+                    grid.length
+                ),
+                ir.dx,
+            )?;
+            let work = profiles * ir.harmonics as f64 * samples;
+            check(
+                work <= MAX_SYNTHESIS,
+                HARMONICS.path,
+                &format!(
+                    "<= {} here (harmonics times {samples} samples times {profiles} profiles \
+                     <= 2e9; or raise irregularity.dx)",
+                    (MAX_SYNTHESIS / (profiles * samples)).floor()
+                ),
+                ir.harmonics,
+            )?;
+        }
+        // Every k-th step is recorded with k rounded down, so the recorded rate is at least
+        // `output_rate` (the indices' band up to 40 Hz needs 80 Hz): 80 Hz at 1 ms records
+        // every 12th step (83.3 Hz), not every 13th (76.9 Hz). The tolerance keeps an exact
+        // ratio such as 1000 Hz at 1 ms from falling to the integer below by round-off.
+        let record_every = ((1.0 / (s.output_rate * dt) + 1e-9).floor() as usize).max(1);
+        Ok(ValidScenario {
+            scenario: self.clone(),
+            method,
+            load_case: m.load_case,
+            preset: m.preset,
+            cars: m.cars,
+            beam: m.beam,
+            theory: m.theory,
+            route: m.route,
+            kind: m.kind,
+            plan: m.plan,
+            profile: m.profile,
+            surfaces: m.surfaces,
+            speed,
+            dt,
+            record_every,
+            t_end,
+            grid,
+        })
+    }
+}
+
+/// What [`Scenario::check_model`] built.
+struct Model {
+    load_case: LoadCase,
+    preset: TrainPreset,
+    cars: Vec<CarParams>,
+    beam: BeamPreset,
+    theory: Theory,
+    route: Route,
+    kind: AlignmentKind,
+    plan: HorizontalAlignment,
+    profile: VerticalProfile,
+    surfaces: [Option<SurfaceSpec>; 3],
+}
+
+/// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.
+fn surface_spec(name: &str, s: &SurfaceSection, dx: f64) -> Result<SurfaceSpec, SimError> {
+    let field = format!("irregularity.{name}");
+    let within = |e: monorail_track::TrackError| SimError::invalid_from(e.within(&field));
+    let psd = if s.psd == "table" {
+        let (w, g): (Vec<f64>, Vec<f64>) = s.table.iter().map(|r| (r[0], r[1])).unzip();
+        Psd::table(w, g).map_err(within)?
+    } else {
+        check(
+            s.table.is_empty(),
+            &format!("{field}.table"),
+            "given only with psd = \"table\"",
+            "a table",
+        )?;
+        PSD.choose_at(&PSD.at(name, 0), &s.psd, Psd::preset)?;
+        Psd::preset_with(
+            &s.psd,
+            s.wavelength_min,
+            s.wavelength_max,
+            &s.unit,
+            s.two_sided,
+        )
+        .map_err(within)?
+    };
+    let dx_max = std::f64::consts::PI / psd.band().1;
+    check(
+        dx.is_finite() && dx > 0.0 && dx <= dx_max,
+        DX.path,
+        &format!(
+            "> 0 and <= pi / Omega_max = {dx_max:.4} m (two samples per shortest wavelength \
+             of irregularity.{name})"
+        ),
+        dx,
+    )?;
+    Ok(SurfaceSpec {
+        psd,
+        scale: s.scale,
+        independent: s.independent,
+    })
+}
