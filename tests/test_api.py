@@ -505,8 +505,14 @@ def test_moving_sprung_mass_dt_above_zhai_limit_raises_value_error_and_runs_impl
 
 
 def test_moving_force_dt_just_below_zhai_limit_bound_runs(span):
-    # the highest frequency bounds the limit from above, so half of it must be accepted
-    moving_force(span, FORCE, SPEED, 0.5 * zhai_dt_limit(span))
+    # the highest frequency bounds the limit from above, so half of it must be accepted, and
+    # the run must stay bounded: its peak mid-span deflection lies between the static
+    # deflection of the force at mid-span on the Euler beam, F L^3 / (48 E I) (the
+    # Timoshenko beam is softer still; four modes hold over 99 % of it), and twice that, the
+    # bound of a moving constant force's dynamic amplification (about 1.7 at most, Fryba).
+    res = moving_force(span, FORCE, SPEED, 0.5 * zhai_dt_limit(span))
+    static = FORCE * LENGTH**3 / (48 * span.section.youngs_modulus * span.section.inertia_vertical)
+    assert 0.99 * static < res.midspan_deflection.max() < 2.0 * static
 
 
 # --- moving_force results ------------------------------------------------------------------

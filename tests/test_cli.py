@@ -7,6 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
 import monorail
 
 
@@ -159,3 +162,55 @@ def test_the_init_template_documents_every_field() -> None:
     assert set(FIELD_DOCS["irregularity"]) == set(data["irregularity"]) - surfaces
     for surface in surfaces:
         assert set(FIELD_DOCS["irregularity.surface"]) == set(data["irregularity"][surface])
+
+
+# --- studies ------------------------------------------------------------------------------
+
+# One car on two straight spans: about 0.15 s a sample.
+STUDY_SMALL = monorail.Scenario.default().replace(
+    train={"cars": 1}, route={"n_spans": 2}, alignment={"kind": "straight"}
+)
+STUDY_N = 4
+
+
+def test_cli_mc_prints_the_summary_and_writes_the_threaded_table(tmp_path) -> None:
+    # The same study through the Python API, threaded: the command must give its table.
+    threaded = monorail.monte_carlo(STUDY_SMALL, STUDY_N, seed=11, workers=2, progress=False)
+    toml = tmp_path / "small.toml"
+    STUDY_SMALL.to_toml(toml)
+    out = tmp_path / "mc"
+    p = cli(
+        "mc", str(toml), "--samples", str(STUDY_N), "--seed", "11", "--quiet", "--out", str(out)
+    )
+    assert p.returncode == 0, p.stderr
+    assert "MCF.sperling_vertical" in p.stdout and "p95" in p.stdout
+    table = pd.read_csv(out / "samples.csv", index_col="sample")
+    assert np.allclose(table[threaded.indices.columns], threaded.indices, rtol=1e-15, atol=0)
+    import xarray as xr
+
+    with xr.open_dataset(out / "samples.nc") as ds:
+        assert np.array_equal(
+            ds["MCF.sperling_vertical"], threaded.indices["MCF.sperling_vertical"]
+        )
+    # existing results are not replaced without --force
+    p = cli("mc", str(toml), "--samples", "1", "--quiet", "--out", str(out))
+    assert p.returncode == 2 and "--force" in p.stderr
+
+
+def test_cli_sweep_parses_values_and_writes_the_table(tmp_path) -> None:
+    toml = tmp_path / "small.toml"
+    STUDY_SMALL.replace(solver={"t_end": 2.0}).to_toml(toml)
+    p = cli("sweep", str(toml), "train.speed_kmh", "30", "40", "--quiet", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    table = pd.read_csv(tmp_path / "sweep.csv", index_col=["train.speed_kmh", "sample"])
+    assert list(table.index) == [(30.0, 0), (40.0, 0)]
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "sweep.nc") as ds:
+        assert ds["MCF.sperling_vertical"].dims == ("train.speed_kmh", "sample")
+        got = ds["MCF.sperling_vertical"].sel({"train.speed_kmh": 40.0, "sample": 0})
+        assert float(got) == table.loc[(40.0, 0), "MCF.sperling_vertical"]
+    bad = cli("sweep", str(toml), "train.speedkmh", "30", "--quiet")
+    assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
+    bad = cli("mc", str(toml), "--samples", "0", "--quiet")
+    assert bad.returncode == 2 and "--samples: must be an integer in [1, 1000000]" in bad.stderr

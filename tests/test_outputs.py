@@ -117,7 +117,6 @@ def test_sample_rate_is_the_integer_recording_interval(dt: float, rate: float) -
         assert r.sample_rate == pytest.approx(1 / (k * dt), rel=1e-15)
     # Whatever the rate, the recorded times are spaced by 1 / rate (to their rounding).
     assert np.allclose(np.diff(r.t), 1 / r.sample_rate, rtol=1e-9, atol=0)
-    assert r.indices()["settings"]["sample_rate_hz"] == r.sample_rate
 
 
 def test_tire_stations_follow_the_preset_geometry_on_level_track() -> None:

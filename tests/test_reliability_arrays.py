@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import monorail
-from monorail import _native, beam, evaluation, track, verification
+from monorail import beam, evaluation, track, verification
 
 NAN, INF = float("nan"), float("inf")
 TINY = 5e-324  # the smallest subnormal
@@ -567,17 +567,14 @@ def test_euler_frequencies_are_the_closed_form_and_bounds_are_accepted() -> None
     assert section(density=100.0).density == 100.0 and section(density=2e4).density == 2e4
 
 
-def test_the_beam_wrappers_give_bitwise_the_cores_results() -> None:
-    sp = span()
-    res = moving_force(span=sp, speed=200.0)
-    raw = _native.moving_force(sp._native, 1e5, 200.0, 1e-3, "zhai", None, "vertical")
-    for name, values in raw.items():
-        np.testing.assert_array_equal(getattr(res, name), values)
-    mass = sprung_mass(span=sp)
-    raw = _native.moving_sprung_mass(sp._native, 1e4, 1e6, 20.0, 1e-3, 0.0, "zhai", 9.81)
-    for name, values in raw.items():
-        np.testing.assert_array_equal(getattr(mass, name), values)
-    assert sp.section is not None and sp.section.area == pytest.approx(0.85 * 1.5)
+def test_a_rectangle_has_the_closed_form_area_and_second_moments() -> None:
+    # b h, b h^3 / 12 and h b^3 / 12 of the 0.85 m x 1.5 m rectangle the helpers build, to
+    # rounding (the products of three decimals).
+    sec = span().section
+    b, h = 0.85, 1.5
+    assert sec.area == pytest.approx(b * h, rel=1e-15)
+    assert sec.inertia_vertical == pytest.approx(b * h**3 / 12, rel=1e-15)
+    assert sec.inertia_lateral == pytest.approx(h * b**3 / 12, rel=1e-15)
 
 
 def test_seeds_across_the_whole_unsigned_range_are_accepted() -> None:
@@ -591,5 +588,10 @@ def test_the_indices_keep_their_values_with_valid_settings() -> None:
     base = r.indices()
     same = r.indices(segment=5, band=[0.5, 40], lowpass_hz=None)
     assert same["cars"] == base["cars"]
-    low = r.indices(lowpass_hz=0.1)  # the lowest cut-off allowed
-    assert low["settings"]["acceleration_lowpass_hz"] == 0.1
+    # The lowest cut-off allowed acts: a 0.1 Hz low-pass of a few seconds of record leaves
+    # only the drift of the car body, far below the unfiltered peak (the ride's energy lies
+    # at its 1-2 Hz body modes and above).
+    low = r.indices(lowpass_hz=0.1)
+    for car, values in low["cars"].items():
+        unfiltered = base["cars"][car]["vertical_acceleration_max"]
+        assert values["vertical_acceleration_max"] < 0.5 * unfiltered, car

@@ -70,16 +70,37 @@ def test_a_sample_is_the_run_of_its_scenario(threaded):
     assert row["beam.deflection_max"] == ind["beam"]["deflection_max"]
 
 
-def test_summary_statistics_are_those_of_the_table(threaded):
-    s = threaded.summary()
-    x = threaded.indices["MCF.sperling_vertical"].to_numpy()
-    row = s.loc["MCF.sperling_vertical"]
-    # numpy on the same column: the definitions (ddof = 1, linear percentiles)
-    assert row["mean"] == pytest.approx(x.mean(), rel=1e-15)
-    assert row["std"] == pytest.approx(x.std(ddof=1), rel=1e-12)
-    assert row["p5"] == pytest.approx(np.percentile(x, 5), rel=1e-15)
-    assert row["p95"] == pytest.approx(np.percentile(x, 95), rel=1e-15)
-    assert row["count"] == N
+def test_summary_statistics_are_the_textbook_definitions_without_failed_samples():
+    # A table of known values with one failed sample (a row of NaN): the summary must give
+    # the standard library's statistics of the finished samples, an implementation that
+    # shares nothing with pandas or NumPy: mean, sample standard deviation (n - 1) and the
+    # percentiles interpolated linearly between order statistics (statistics' "inclusive"
+    # method is that rule, NumPy's default).
+    import statistics
+
+    values = [3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0]
+    table = pd.DataFrame(
+        {"MCF.sperling_vertical": values + [float("nan")]},
+        index=pd.RangeIndex(len(values) + 1, name="sample"),
+    )
+    res = study.MonteCarloResult(
+        indices=table,
+        seeds=pd.Series(range(len(values) + 1), index=table.index, name="seed"),
+        failed=pd.Series(["diverged"], index=pd.Index([len(values)], name="sample")),
+        scenario_base=SMALL,
+        seed=0,
+        settings={},
+        created="2026-01-01T00:00:00+00:00",
+    )
+    row = res.summary().loc["MCF.sperling_vertical"]
+    q = statistics.quantiles(values, n=20, method="inclusive")  # 5 %, 10 %, ..., 95 %
+    # Rounding only: the sums of eight small numbers differ in the last bits at most.
+    assert row["mean"] == pytest.approx(statistics.fmean(values), rel=1e-14)
+    assert row["std"] == pytest.approx(statistics.stdev(values), rel=1e-14)
+    assert row["p5"] == pytest.approx(q[0], rel=1e-14)
+    assert row["p50"] == pytest.approx(statistics.median(values), rel=1e-14)
+    assert row["p95"] == pytest.approx(q[-1], rel=1e-14)
+    assert row["count"] == len(values)
 
 
 def test_to_xarray_carries_samples_and_provenance(threaded):
@@ -425,56 +446,7 @@ def test_sample_seed_is_the_documented_derivation():
     assert len(seeds) == 100 and all(0 <= s < 2**63 for s in seeds)
 
 
-# --- command line and the paper's studies ----------------------------------------------------
-
-
-def _cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "monorail", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
-
-
-def test_cli_mc_prints_the_summary_and_writes_the_threaded_table(tmp_path, threaded):
-    toml = tmp_path / "small.toml"
-    SMALL.to_toml(toml)
-    out = tmp_path / "mc"
-    p = _cli("mc", str(toml), "--samples", str(N), "--seed", "11", "--quiet", "--out", str(out))
-    assert p.returncode == 0, p.stderr
-    assert "MCF.sperling_vertical" in p.stdout and "p95" in p.stdout
-    table = pd.read_csv(out / "samples.csv", index_col="sample")
-    assert np.allclose(table[threaded.indices.columns], threaded.indices, rtol=1e-15, atol=0)
-    import xarray as xr
-
-    with xr.open_dataset(out / "samples.nc") as ds:
-        assert np.array_equal(
-            ds["MCF.sperling_vertical"], threaded.indices["MCF.sperling_vertical"]
-        )
-    # existing results are not replaced without --force
-    p = _cli("mc", str(toml), "--samples", "1", "--quiet", "--out", str(out))
-    assert p.returncode == 2 and "--force" in p.stderr
-
-
-def test_cli_sweep_parses_values_and_writes_the_table(tmp_path):
-    toml = tmp_path / "small.toml"
-    SMALL.replace(solver={"t_end": 2.0}).to_toml(toml)
-    p = _cli("sweep", str(toml), "train.speed_kmh", "30", "40", "--quiet", "--out", str(tmp_path))
-    assert p.returncode == 0, p.stderr
-    table = pd.read_csv(tmp_path / "sweep.csv", index_col=["train.speed_kmh", "sample"])
-    assert list(table.index) == [(30.0, 0), (40.0, 0)]
-    import xarray as xr
-
-    with xr.open_dataset(tmp_path / "sweep.nc") as ds:
-        assert ds["MCF.sperling_vertical"].dims == ("train.speed_kmh", "sample")
-        got = ds["MCF.sperling_vertical"].sel({"train.speed_kmh": 40.0, "sample": 0})
-        assert float(got) == table.loc[(40.0, 0), "MCF.sperling_vertical"]
-    bad = _cli("sweep", str(toml), "train.speedkmh", "30", "--quiet")
-    assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
-    bad = _cli("mc", str(toml), "--samples", "0", "--quiet")
-    assert bad.returncode == 2 and "--samples: must be an integer in [1, 1000000]" in bad.stderr
+# --- the paper's studies ---------------------------------------------------------------------
 
 
 def test_reproduce_writes_figures_tables_and_a_report_from_its_numbers(tmp_path):
