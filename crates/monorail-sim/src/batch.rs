@@ -18,19 +18,11 @@ use crate::indices::{IndexSettings, RecordView, record_indices};
 use crate::run::{check_start, run_built, static_equilibrium};
 use crate::scenario::{BuiltScenario, Scenario};
 
-/// SplitMix64's output function (Steele, Lea & Flood, OOPSLA 2014): a bijection of u64 with
-/// full avalanche, so nearby inputs give unrelated outputs.
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 /// The irregularity seed of sample `index` of a study seeded with `seed`: a function of the
 /// two numbers only (never of execution order or thread), below 2^63 as `irregularity.seed`
 /// requires. Running the scenario with `irregularity.seed` set to it reproduces the sample.
 pub fn sample_seed(seed: u64, index: u64) -> u64 {
+    use monorail_track::seeds::splitmix64;
     splitmix64(splitmix64(seed) ^ index) >> 1
 }
 

@@ -72,14 +72,6 @@ pub struct TrackIrregularity {
     surfaces: [Option<SurfaceProfiles>; 3],
 }
 
-/// SplitMix64: derives the independent seed of each profile from the user's seed.
-fn mix(seed: u64, stream: u64) -> u64 {
-    let mut z = seed ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 impl TrackIrregularity {
     /// Smooth surfaces everywhere.
     pub fn none() -> Self {
@@ -135,7 +127,7 @@ impl TrackIrregularity {
                     grid.start,
                     grid.length,
                     grid.dx,
-                    mix(seed, 3 * k as u64 + part),
+                    crate::seeds::stream_seed(seed, 3 * k as u64 + part),
                     settings,
                     cancel,
                 )
