@@ -10,11 +10,11 @@ use monorail_sim::{
     record_indices,
 };
 use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::{PySimError, no_panic, scenario_from_json};
+use crate::errors::{OrRaise, malformed, no_panic};
+use crate::scenario::scenario_from_json;
 
 /// Index settings from the arguments of `Result.indices`.
 fn settings(
@@ -27,7 +27,7 @@ fn settings(
         sperling: SperlingSettings {
             segment,
             band,
-            method: crate::eval::sperling_method(method)?,
+            method: crate::evaluation::sperling_method(method)?,
             ..SperlingSettings::default()
         },
         acceleration_lowpass: lowpass,
@@ -110,16 +110,19 @@ fn record_indices_of<'py>(
         let settings = settings(segment, band, method, lowpass)?;
         let shape = data.shape();
         if shape[0] != channels.len() {
-            return Err(PyValueError::new_err(format!(
-                "data: must have one row per channel ({}), got {} rows",
-                channels.len(),
-                shape[0]
-            )));
+            return Err(malformed(
+                "data",
+                format!(
+                    "must have one row per channel ({}), got {} rows",
+                    channels.len(),
+                    shape[0]
+                ),
+            ));
         }
         let n_samples = shape[1];
         let data = data
             .as_slice()
-            .map_err(|_| PyValueError::new_err("data: must be a C-contiguous float array"))?;
+            .map_err(|_| malformed("data", "must be a C-contiguous float array"))?;
         let events: Vec<NamedEvent> = events
             .into_iter()
             .map(|(t, tire, lost)| NamedEvent { t, tire, lost })
@@ -134,9 +137,7 @@ fn record_indices_of<'py>(
             deck_band: &deck_band,
             events: &events,
         };
-        let r = py
-            .detach(|| record_indices(&view, &settings))
-            .map_err(|e| PyValueError::new_err(crate::one_line(&e.to_string())))?;
+        let r = py.detach(|| record_indices(&view, &settings)).or_raise()?;
         indices_dict(py, &r)
     })
 }
@@ -171,7 +172,7 @@ impl PyBatch {
             };
             let inner = py
                 .detach(|| Batch::new(&scenario, settings, kept))
-                .map_err(PySimError::from)?;
+                .or_raise()?;
             Ok(Self { inner })
         })
     }
@@ -246,7 +247,7 @@ impl PyBatch {
                 return Err(e);
             }
             match done {
-                Ok(result) => result.map_err(|e| PySimError::from(e).into()),
+                Ok(result) => result.or_raise(),
                 Err(panic) => std::panic::resume_unwind(panic),
             }
         })

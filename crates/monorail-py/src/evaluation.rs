@@ -2,25 +2,25 @@
 
 use monorail_eval::{Direction, IsoWeighting, SperlingMethod, SperlingSettings, Window};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-fn eval_err(e: monorail_eval::EvalError) -> PyErr {
-    PyValueError::new_err(crate::one_line(&e.to_string()))
-}
+use crate::errors::{OrRaise, invalid, malformed};
+use crate::track::ArrayPair;
 
 fn slice<'a>(x: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
     x.as_slice()
-        .map_err(|_| PyValueError::new_err(format!("{name}: must be a contiguous float array")))
+        .map_err(|_| malformed(name, "must be a contiguous float array"))
 }
 
 fn direction(d: &str) -> PyResult<Direction> {
     match d {
         "vertical" => Ok(Direction::Vertical),
         "lateral" => Ok(Direction::Lateral),
-        other => Err(PyValueError::new_err(format!(
-            "direction: must be one of \"vertical\", \"lateral\", got {other:?}"
-        ))),
+        other => Err(invalid(
+            "direction",
+            "one of \"vertical\", \"lateral\"",
+            format!("{other:?}"),
+        )),
     }
 }
 
@@ -28,9 +28,11 @@ fn window(w: &str) -> PyResult<Window> {
     match w {
         "rectangular" | "none" => Ok(Window::Rectangular),
         "hann" => Ok(Window::Hann),
-        other => Err(PyValueError::new_err(format!(
-            "window: must be one of \"rectangular\", \"hann\", got {other:?}"
-        ))),
+        other => Err(invalid(
+            "window",
+            "one of \"rectangular\", \"hann\"",
+            format!("{other:?}"),
+        )),
     }
 }
 
@@ -38,9 +40,11 @@ pub(crate) fn sperling_method(name: &str) -> PyResult<SperlingMethod> {
     match name {
         "fft" => Ok(SperlingMethod::Fft),
         "filter" => Ok(SperlingMethod::Filter),
-        other => Err(PyValueError::new_err(format!(
-            "method: must be one of \"fft\", \"filter\", got {other:?}"
-        ))),
+        other => Err(invalid(
+            "method",
+            "one of \"fft\", \"filter\"",
+            format!("{other:?}"),
+        )),
     }
 }
 
@@ -48,9 +52,11 @@ fn weighting(w: &str) -> PyResult<IsoWeighting> {
     match w {
         "Wk" | "wk" => Ok(IsoWeighting::Wk),
         "Wd" | "wd" => Ok(IsoWeighting::Wd),
-        other => Err(PyValueError::new_err(format!(
-            "weighting: must be one of \"Wk\", \"Wd\", got {other:?}"
-        ))),
+        other => Err(invalid(
+            "weighting",
+            "one of \"Wk\", \"Wd\"",
+            format!("{other:?}"),
+        )),
     }
 }
 
@@ -80,7 +86,7 @@ fn sperling(
     let x = slice(&acceleration, "acceleration")?;
     let r = py
         .detach(|| monorail_eval::sperling(x, sample_rate, d, settings))
-        .map_err(eval_err)?;
+        .or_raise()?;
     Ok((r.max, r.segments, r.segment_length))
 }
 
@@ -113,7 +119,7 @@ fn iso2631_weighted_rms(
 ) -> PyResult<f64> {
     let w = weighting(weighting_name)?;
     monorail_eval::iso2631_weighted_rms(slice(&acceleration, "acceleration")?, sample_rate, w)
-        .map_err(eval_err)
+        .or_raise()
 }
 
 /// |W(f)| of an ISO 2631-1 weighting at frequencies f (Hz).
@@ -140,7 +146,7 @@ fn lowpass<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     Ok(
         monorail_eval::lowpass(slice(&signal, "signal")?, sample_rate, cutoff)
-            .map_err(eval_err)?
+            .or_raise()?
             .into_pyarray(py),
     )
 }
@@ -152,13 +158,13 @@ fn amplitude_spectrum<'py>(
     signal: PyReadonlyArray1<'_, f64>,
     sample_rate: f64,
     window_name: &str,
-) -> PyResult<crate::ArrayPair<'py>> {
+) -> PyResult<ArrayPair<'py>> {
     let (f, a) = monorail_eval::amplitude_spectrum(
         slice(&signal, "signal")?,
         sample_rate,
         window(window_name)?,
     )
-    .map_err(eval_err)?;
+    .or_raise()?;
     Ok((f.into_pyarray(py), a.into_pyarray(py)))
 }
 
@@ -168,7 +174,7 @@ fn tire_indices(
     force: PyReadonlyArray1<'_, f64>,
     static_force: f64,
 ) -> PyResult<(f64, f64, f64, f64)> {
-    let t = monorail_eval::tire_indices(slice(&force, "force")?, static_force).map_err(eval_err)?;
+    let t = monorail_eval::tire_indices(slice(&force, "force")?, static_force).or_raise()?;
     Ok((t.max, t.min, t.dynamic_load_factor, t.unloading))
 }
 
@@ -185,7 +191,7 @@ fn acceleration_indices(
         sample_rate,
         cutoff,
     )
-    .map_err(eval_err)?;
+    .or_raise()?;
     Ok((a.max_abs, a.rms))
 }
 
@@ -199,10 +205,10 @@ fn dynamic_amplification(
         slice(&response, "response")?,
         slice(&reference, "reference")?,
     )
-    .map_err(eval_err)
+    .or_raise()
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tire_indices, m)?)?;
     m.add_function(wrap_pyfunction!(acceleration_indices, m)?)?;
     m.add_function(wrap_pyfunction!(dynamic_amplification, m)?)?;

@@ -1,0 +1,232 @@
+//! Bindings of `monorail-track`: irregularity spectra and their synthesis, alignments.
+
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+
+use crate::errors::{OrRaise, no_panic, signal_hook};
+
+/// A one-sided PSD of a beam-surface irregularity, SI: m^2/(rad/m) over Omega in rad/m.
+#[pyclass(frozen, skip_from_py_object, name = "Psd", module = "monorail._native")]
+#[derive(Clone)]
+struct PyPsd {
+    inner: monorail_track::Psd,
+    name: String,
+}
+
+#[pymethods]
+impl PyPsd {
+    /// A preset by name, with its band (wavelengths, m), unit reading and sidedness.
+    #[staticmethod]
+    #[pyo3(signature = (name, wavelength_min=0.5, wavelength_max=100.0, unit="cm2", two_sided=false))]
+    fn preset(
+        name: &str,
+        wavelength_min: f64,
+        wavelength_max: f64,
+        unit: &str,
+        two_sided: bool,
+    ) -> PyResult<Self> {
+        monorail_track::Psd::preset(name).or_raise()?;
+        Ok(Self {
+            inner: monorail_track::Psd::preset_with(
+                name,
+                wavelength_min,
+                wavelength_max,
+                unit,
+                two_sided,
+            )
+            .or_raise()?,
+            name: name.to_owned(),
+        })
+    }
+
+    /// A user table (Omega in rad/m, G in m^2/(rad/m)), interpolated log-log.
+    #[staticmethod]
+    fn table(omega: Vec<f64>, psd: Vec<f64>) -> PyResult<Self> {
+        Ok(Self {
+            inner: monorail_track::Psd::table(omega, psd).or_raise()?,
+            name: "table".into(),
+        })
+    }
+
+    /// The band (Omega_l, Omega_u) in rad/m.
+    #[getter]
+    fn band(&self) -> (f64, f64) {
+        self.inner.band()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    /// G(Omega) for an array of Omega (rad/m); 0 outside the band.
+    fn evaluate<'py>(&self, py: Python<'py>, omega: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        omega
+            .iter()
+            .map(|&w| self.inner.eval(w))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+
+    fn __repr__(&self) -> String {
+        let (lo, hi) = self.inner.band();
+        format!("Psd({:?}, band=({lo:.4}, {hi:.4}) rad/m)", self.name)
+    }
+}
+
+/// Two NumPy arrays, e.g. stations and values.
+pub(crate) type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// Synthesize a profile; returns (s, r) in metres.
+#[pyfunction]
+#[pyo3(signature = (psd, length, dx, seed, harmonics=2000, jitter=true, scale=1.0))]
+#[allow(clippy::too_many_arguments)]
+fn irregularity<'py>(
+    py: Python<'py>,
+    psd: PyRef<'py, PyPsd>,
+    length: f64,
+    dx: f64,
+    seed: u64,
+    harmonics: i64,
+    jitter: bool,
+    scale: f64,
+) -> PyResult<ArrayPair<'py>> {
+    let p = psd.inner.clone();
+    let settings = monorail_track::Synthesis {
+        harmonics: usize::try_from(harmonics).unwrap_or(0),
+        jitter,
+        scale,
+    };
+    let mut pending: Option<PyErr> = None;
+    let prof = no_panic(|| {
+        py.detach(|| {
+            monorail_track::synthesize_cancellable(
+                &p,
+                0.0,
+                length,
+                dx,
+                seed,
+                settings,
+                &mut signal_hook(&mut pending),
+            )
+        })
+        .or_raise()
+    })?;
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    let Some(prof) = prof else {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "irregularity synthesis cancelled",
+        ));
+    };
+    let s: Vec<f64> = (0..prof.values.len())
+        .map(|i| prof.start + i as f64 * prof.dx)
+        .collect();
+    Ok((s.into_pyarray(py), prof.values.into_pyarray(py)))
+}
+
+/// A spatial alignment: plan (curvature, cant) and profile (elevation, grade).
+#[pyclass(frozen, name = "Alignment", module = "monorail._native")]
+pub(crate) struct PyAlignment {
+    pub(crate) plan: monorail_track::HorizontalAlignment,
+    pub(crate) profile: monorail_track::VerticalProfile,
+}
+
+#[pymethods]
+impl PyAlignment {
+    /// The paper's compound case (see monorail.track.Alignment.compound).
+    #[staticmethod]
+    #[pyo3(signature = (radius, transition_length, arc_length, lead_tangent, exit_tangent,
+        grade_before, grade_after, offset_d, vertical_radius, allow_sharp, cant, design_speed,
+        smooth_cant_ramp, gravity))]
+    #[allow(clippy::too_many_arguments)]
+    fn compound(
+        radius: f64,
+        transition_length: f64,
+        arc_length: f64,
+        lead_tangent: f64,
+        exit_tangent: f64,
+        grade_before: f64,
+        grade_after: f64,
+        offset_d: f64,
+        vertical_radius: Option<f64>,
+        allow_sharp: bool,
+        cant: Option<f64>,
+        design_speed: f64,
+        smooth_cant_ramp: bool,
+        gravity: f64,
+    ) -> PyResult<Self> {
+        let spec = monorail_track::CompoundSpec {
+            radius,
+            transition_length,
+            arc_length,
+            lead_tangent,
+            exit_tangent,
+            grade_before,
+            grade_after,
+            offset_d,
+            vertical_radius,
+            allow_sharp,
+            cant,
+            design_speed,
+            cant_ramp: if smooth_cant_ramp {
+                monorail_track::CantRamp::Smooth
+            } else {
+                monorail_track::CantRamp::Linear
+            },
+            gravity,
+        };
+        let (plan, profile) = monorail_track::compound(&spec).or_raise()?;
+        Ok(Self { plan, profile })
+    }
+
+    fn curvature<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.plan.curvature(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn cant<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.plan.cant(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn elevation<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.profile.elevation(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    fn grade<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        s.iter()
+            .map(|&x| self.profile.grade(x))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    /// Plan coordinates (x, y, heading) at stations s.
+    fn plan<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = s
+            .iter()
+            .flat_map(|&x| {
+                let p = self.plan.point(x);
+                [p.x, p.y, p.heading]
+            })
+            .collect();
+        v.into_pyarray(py)
+    }
+    /// Named stations: ZH, HY, YH, HZ, SCP (m).
+    fn points(&self) -> std::collections::BTreeMap<String, f64> {
+        let mut m = self.plan.points().clone();
+        m.extend(self.profile.points().iter().map(|(k, v)| (k.clone(), *v)));
+        m
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPsd>()?;
+    m.add_class::<PyAlignment>()?;
+    m.add_function(wrap_pyfunction!(irregularity, m)?)?;
+    Ok(())
+}
