@@ -38,10 +38,28 @@ pub struct CompoundSpec {
     pub gravity: f64,
 }
 
+/// The cant (rad, right-handed roll about the forward tangent) of a superelevation `tan`
+/// (rise of the outer side over the width, > 0 raises the outer side whatever the hand) on a
+/// curve of hand `hand` (+1 left-hand, -1 right-hand): `-hand atan(tan)`. The one conversion
+/// between the scenario's superelevation and the model's cant; [`superelevation_of_cant`] is
+/// its inverse.
+#[inline]
+pub fn cant_of_superelevation(tan: f64, hand: f64) -> f64 {
+    -hand * tan.atan()
+}
+
+/// The superelevation (rise over width, > 0 raises the outer side) of a cant on a curve of
+/// hand `hand` (+1 left-hand, -1 right-hand): `-hand tan(cant)`.
+#[inline]
+pub fn superelevation_of_cant(cant: f64, hand: f64) -> f64 {
+    -hand * cant.tan()
+}
+
 /// The balance cant `-atan(v^2 kappa / g)` capped at `atan(0.12)` in magnitude.
 pub fn balance_cant(speed: f64, curvature: f64, gravity: f64) -> f64 {
     let tan = (speed * speed * curvature / gravity).clamp(-MAX_SUPERELEVATION, MAX_SUPERELEVATION);
-    -tan.atan()
+    // The signed ratio carries the hand: a left-hand curve (kappa > 0) gets cant < 0.
+    cant_of_superelevation(tan, 1.0)
 }
 
 /// Build the plan and profile of a compound spec, from station 0 at the lead tangent's start.
@@ -139,6 +157,23 @@ mod tests {
             let (plan, profile) = compound(&spec(d)).unwrap();
             let zh = plan.points()["ZH"];
             assert_eq!(profile.points()["SCP"], zh - d); // D < 0: after ZH
+        }
+    }
+
+    #[test]
+    fn superelevation_and_cant_convert_by_the_section_geometry() {
+        // A 1.5 m wide beam raised 0.09 m on its outer side: tan = 6 %. On a left-hand curve
+        // the outer side is the right one, so the section rolls right side up (cant < 0).
+        let width = 1.5;
+        let rise = 0.09;
+        let left = cant_of_superelevation(rise / width, 1.0);
+        assert!((left + (rise / width).atan()).abs() < 1e-16);
+        // Rise over the horizontal width: the outer (right) edge is `width tan|cant|` higher.
+        assert!(((-left).tan() * width - rise).abs() < 1e-15);
+        assert_eq!(cant_of_superelevation(rise / width, -1.0), -left);
+        for hand in [1.0, -1.0] {
+            let c = cant_of_superelevation(0.06, hand);
+            assert!((superelevation_of_cant(c, hand) - 0.06).abs() < 1e-16);
         }
     }
 

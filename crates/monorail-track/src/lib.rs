@@ -18,7 +18,9 @@ pub mod surfaces;
 pub mod track;
 pub mod vertical;
 
-pub use compound::{CompoundSpec, balance_cant, compound};
+pub use compound::{
+    CompoundSpec, balance_cant, cant_of_superelevation, compound, superelevation_of_cant,
+};
 pub use error::{MAX_ECHO, MAX_LENGTH, TrackError, echo};
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint, PlanState, Relative};
 pub use irregularity::{Profile, Psd, Synthesis, synthesize, synthesize_cancellable};
