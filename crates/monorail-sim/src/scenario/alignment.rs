@@ -125,7 +125,10 @@ impl Scenario {
             Some(c) => {
                 field.check_at(path, c)?;
                 // Positive superelevation raises the outer side: cant < 0 on a left curve.
-                Ok(-radius.signum() * (c / 100.0).atan())
+                Ok(monorail_track::cant_of_superelevation(
+                    c / 100.0,
+                    radius.signum(),
+                ))
             }
             // The design speed is in range (or the train's speed is it): checked with the
             // ranges.

@@ -18,6 +18,7 @@ use crate::error::SimError;
 
 mod alignment;
 mod build;
+mod field;
 pub mod fields;
 mod parse;
 mod presets;
