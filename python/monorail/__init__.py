@@ -72,7 +72,7 @@ def simulate(scenario: Scenario, progress: _Callable[[float], object] | None = N
         The run diverged (the message says when and in which coordinate) or an implicit
         step did not converge.
     """
-    return Result(_native.simulate(scenario.to_json(), progress), scenario)
+    return Result(_native.simulate(scenario._valid, progress), scenario)
 
 
 def presets() -> dict[str, list[str]]:
@@ -96,4 +96,4 @@ def vehicle_modes(scenario: Scenario) -> dict[str, _npt.NDArray[_np.float64] | l
         ``damping_ratio`` (the modal damping of the suspension dampers and the tires' radial
         damping, creep left out).
     """
-    return dict(_native.vehicle_modes(scenario.to_json()))
+    return dict(_native.vehicle_modes(scenario._valid))

@@ -2,8 +2,10 @@
 
 A :class:`Scenario` holds a plain nested dict with the sections ``train``, ``route``,
 ``alignment``, ``irregularity``, ``solver`` and ``output`` (every field, unit, default and
-range is listed in ``docs/scenario.md``). It is immutable; :meth:`Scenario.replace` returns a
-changed copy, validated again. km/h appears only in ``train.speed_kmh``; everything else is SI.
+range is listed in ``docs/scenario.md``), and the core's validated form of it, which a run
+uses as it is (a scenario is validated once, when it is made). It is immutable;
+:meth:`Scenario.replace` returns a changed copy, validated again. km/h appears only in
+``train.speed_kmh``; everything else is SI.
 """
 
 from __future__ import annotations
@@ -121,12 +123,17 @@ class Scenario:
     range, e.g. ``train.speed_kmh: must be > 0 and <= 200, got -5``.
     """
 
-    __slots__ = ("_data",)
+    __slots__ = ("_data", "_valid")
 
     def __init__(self, data: dict[str, Any]) -> None:
         if not isinstance(data, dict):
             raise ValueError(f"scenario: must be a dict of sections, got {type(data).__name__}")
-        self._data = json.loads(_native.scenario_validate(json.dumps(_plain(data, ""))))
+        self._hold(_native.ValidScenario.from_json(json.dumps(_plain(data, ""))))
+
+    def _hold(self, valid: _native.ValidScenario) -> None:
+        """Keep the core's validated scenario and its dict, every default filled in."""
+        self._valid = valid
+        self._data = json.loads(valid.to_json())
 
     @classmethod
     def default(cls) -> Scenario:
@@ -144,7 +151,9 @@ class Scenario:
         Only a regular UTF-8 file of at most 1 MB is read.
         """
         text = _read_text_file(path)
-        return cls(json.loads(_native.scenario_from_toml(text)))
+        scenario = cls.__new__(cls)
+        scenario._hold(_native.ValidScenario.from_toml(text))
+        return scenario
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Scenario:
@@ -160,7 +169,7 @@ class Scenario:
 
         The file is written atomically: never a partial file under ``path``.
         """
-        text = _native.scenario_to_toml(json.dumps(self._data))
+        text = self._valid.to_toml()
         if path is not None:
             from monorail._files import atomic_write
 
@@ -201,11 +210,16 @@ class Scenario:
         """
         from monorail.track import Alignment
 
-        return Alignment(_native.scenario_alignment(self.to_json()))
+        return Alignment(self._valid.alignment())
 
     def __getitem__(self, section: str) -> dict[str, Any]:
         """Return a copy of one section, e.g. ``scenario["train"]``."""
         return copy.deepcopy(self._data[section])
+
+    def __reduce__(self) -> tuple[type[Scenario], tuple[dict[str, Any]]]:
+        # The core's validated form does not pickle: the dict does, validated again when
+        # loaded.
+        return (Scenario, (self.to_dict(),))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scenario) and self._data == other._data

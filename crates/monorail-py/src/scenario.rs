@@ -1,15 +1,56 @@
-//! Bindings of the scenario: parsing and validation, its alignment, the run, the presets and
-//! the train's rigid-track modes.
+//! Bindings of the scenario: parsing and validation into a native validated scenario (the
+//! Python `Scenario` holds one, so a run validates nothing again), its alignment, the run,
+//! the presets, the train's rigid-track modes and the table of fields.
 
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use monorail_sim::ValidScenario;
+
 use crate::errors::{OrRaise, invalid, no_panic};
 use crate::track::PyAlignment;
 
-pub(crate) fn scenario_from_json(text: &str) -> PyResult<monorail_sim::Scenario> {
-    no_panic(|| monorail_sim::Scenario::from_json(text).or_raise())
+pub(crate) fn scenario_from_json(text: &str) -> PyResult<ValidScenario> {
+    no_panic(|| ValidScenario::from_json(text).or_raise())
+}
+
+/// A validated scenario: the scenario as written and what validation built from it.
+#[pyclass(frozen, name = "ValidScenario", module = "monorail._native")]
+pub(crate) struct PyValidScenario(pub(crate) ValidScenario);
+
+#[pymethods]
+impl PyValidScenario {
+    /// Parse and validate a JSON scenario.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        scenario_from_json(text).map(Self)
+    }
+
+    /// Parse and validate a TOML scenario.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        no_panic(|| ValidScenario::from_toml(text).or_raise()).map(Self)
+    }
+
+    /// The scenario as JSON, every default filled in.
+    fn to_json(&self) -> String {
+        self.0.scenario().to_json()
+    }
+
+    /// The scenario as TOML.
+    fn to_toml(&self) -> String {
+        self.0.scenario().to_toml()
+    }
+
+    /// The alignment (plan and profile) the scenario describes.
+    fn alignment(&self) -> PyAlignment {
+        let (plan, profile) = self.0.plan_and_profile();
+        PyAlignment {
+            plan: plan.clone(),
+            profile: profile.clone(),
+        }
+    }
 }
 
 /// The default scenario as JSON.
@@ -28,43 +69,61 @@ fn scenario_from_toml(text: &str) -> PyResult<String> {
     })
 }
 
-/// Validate a JSON scenario; returns it as JSON with every default filled in.
-#[pyfunction]
-fn scenario_validate(text: &str) -> PyResult<String> {
-    Ok(scenario_from_json(text)?.to_json())
+/// How many times a scenario has been validated on this thread (tests count them per run).
+#[pyfunction(name = "_validations")]
+fn validations() -> u64 {
+    monorail_sim::scenario::validations_on_this_thread()
 }
 
-/// The alignment (plan and profile) a JSON scenario describes.
+/// Every row of the scenario's field table: `path`, `section`, `name`, `unit`, `allowed`,
+/// `doc` and `default` (the default as the documentation shows it).
 #[pyfunction]
-fn scenario_alignment(text: &str) -> PyResult<PyAlignment> {
-    let scenario = scenario_from_json(text)?;
-    let (plan, profile) = no_panic(|| scenario.plan_and_profile().or_raise())?;
-    Ok(PyAlignment { plan, profile })
+fn field_docs<'py>(py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    monorail_sim::scenario::field_docs()
+        .iter()
+        .map(|f| {
+            let d = PyDict::new(py);
+            d.set_item("path", f.path)?;
+            d.set_item("section", f.section())?;
+            d.set_item("name", f.name())?;
+            d.set_item("unit", f.unit)?;
+            d.set_item("allowed", f.allowed_text())?;
+            d.set_item("doc", f.doc)?;
+            d.set_item("default", f.default_text())?;
+            Ok(d)
+        })
+        .collect()
 }
 
-/// A JSON scenario as TOML.
+/// The Markdown table of one section of the field table, as docs/scenario.md shows it.
 #[pyfunction]
-fn scenario_to_toml(text: &str) -> PyResult<String> {
-    Ok(scenario_from_json(text)?.to_toml())
+fn field_table(section: &str) -> PyResult<String> {
+    if !monorail_sim::scenario::fields::SECTIONS.contains(&section) {
+        return Err(invalid(
+            "section",
+            &format!("one of {:?}", monorail_sim::scenario::fields::SECTIONS),
+            format!("{section:?}"),
+        ));
+    }
+    Ok(monorail_sim::scenario::fields::markdown_table(section))
 }
 
-/// Run a JSON scenario with the GIL released; returns the record as a dict.
+/// Run a validated scenario with the GIL released; returns the record as a dict.
 #[pyfunction]
-#[pyo3(signature = (text, progress=None))]
+#[pyo3(signature = (scenario, progress=None))]
 fn simulate<'py>(
     py: Python<'py>,
-    text: &str,
+    scenario: &PyValidScenario,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    no_panic(|| simulate_inner(py, text, progress))
+    no_panic(|| simulate_inner(py, &scenario.0, progress))
 }
 
 fn simulate_inner<'py>(
     py: Python<'py>,
-    text: &str,
+    scenario: &ValidScenario,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let scenario = scenario_from_json(text)?;
     // The hook re-attaches to call `progress(fraction)` and to check for Ctrl-C; an
     // exception from either stops the run and is raised here (and every later call stops).
     let mut pending: Option<PyErr> = None;
@@ -87,7 +146,7 @@ fn simulate_inner<'py>(
                 }
             })
         };
-        monorail_sim::simulate_with_progress(&scenario, &mut hook)
+        monorail_sim::simulate_with_progress(scenario, &mut hook)
     });
     if let Some(e) = pending {
         return Err(e);
@@ -156,15 +215,18 @@ fn preset_text(kind: &str, name: &str) -> PyResult<String> {
 /// Natural modes of the scenario's train on rigid track: frequencies (Hz), labels, dominant
 /// coordinates and their kinetic-energy shares.
 #[pyfunction]
-fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
-    no_panic(|| vehicle_modes_inner(py, text))
+fn vehicle_modes<'py>(py: Python<'py>, scenario: &PyValidScenario) -> PyResult<Bound<'py, PyDict>> {
+    no_panic(|| vehicle_modes_inner(py, &scenario.0))
 }
 
-fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
-    // Validated whole; only the train is built (no beam, no irregularity synthesis).
-    let scenario = scenario_from_json(text)?;
-    let train = monorail_vehicle::Train::new(scenario.cars().or_raise()?).or_raise()?;
-    let modes = monorail_vehicle::rigid_track_modes(&train, scenario.solver.gravity).or_raise()?;
+fn vehicle_modes_inner<'py>(
+    py: Python<'py>,
+    scenario: &ValidScenario,
+) -> PyResult<Bound<'py, PyDict>> {
+    // Only the train is built (no irregularity synthesis).
+    let train = monorail_vehicle::Train::new(scenario.cars().to_vec()).or_raise()?;
+    let gravity = scenario.scenario().solver.gravity;
+    let modes = monorail_vehicle::rigid_track_modes(&train, gravity).or_raise()?;
     let d = PyDict::new(py);
     d.set_item(
         "frequency",
@@ -204,12 +266,13 @@ fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario_default, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_from_toml, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_validate, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_to_toml, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_alignment, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(preset_text, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_modes, m)?)?;
+    m.add_function(wrap_pyfunction!(validations, m)?)?;
+    m.add_function(wrap_pyfunction!(field_docs, m)?)?;
+    m.add_function(wrap_pyfunction!(field_table, m)?)?;
+    m.add_class::<PyValidScenario>()?;
     Ok(())
 }

@@ -83,7 +83,7 @@ pub(crate) const SPEED_KMH: Field = field(
         // stability limit) unbounded.
         above(Bound::Closed(0.1), ">= 0.1 (km/h)"),
     ]),
-    "constant running speed",
+    "constant speed",
 );
 
 pub(crate) const BEAM: Field = field(
@@ -406,7 +406,7 @@ pub(crate) const INTEGRATOR: Field = field(
     "solver.integrator",
     "",
     Allowed::Choice(&["zhai", "newmark", "generalized_alpha"]),
-    "zhai (explicit), newmark or generalized_alpha (implicit): docs/integrators.md",
+    "the integration method, explicit or implicit (docs/integrators.md)",
 );
 pub(crate) const DT: Field = field(
     "solver.dt",
