@@ -11,7 +11,7 @@ use monorail_track::Track;
 use monorail_vehicle::StaticEquilibrium;
 
 use crate::error::SimError;
-use crate::scenario::{BuiltScenario, OutputSection, ValidScenario, Validated};
+use crate::scenario::{BuiltScenario, OutputGroup, ValidScenario, Validated};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
 
 /// A contact event with the tire's name.
@@ -184,7 +184,7 @@ pub(crate) fn check_start(
     let (q0, v0) = system.initial_state();
     Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
     let n_samples = ((b.t_end / dt).ceil() as usize) / record_every.max(1) + 1;
-    Ok((channel_list(&system, &valid.scenario().output).0, n_samples))
+    Ok((channel_list(&system, valid.output_groups()).0, n_samples))
 }
 
 /// Run a built model over `track` (the model's own, or another realization of its
@@ -227,7 +227,7 @@ pub(crate) fn run_built(
     }
     let n_steps = steps as usize;
     let n_samples = n_steps / record_every.max(1) + 1;
-    let (channels, units, sources) = channel_list(&system, &scenario.output);
+    let (channels, units, sources) = channel_list(&system, valid.output_groups());
     let needs_suspension = sources
         .iter()
         .any(|s| matches!(s, Source::Suspension { .. }));
@@ -473,7 +473,7 @@ fn dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
 
 fn channel_list(
     system: &TrainOnRoute,
-    output: &OutputSection,
+    groups: &[OutputGroup],
 ) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {
     let mut names = Vec::new();
     let mut units = Vec::new();
@@ -527,7 +527,7 @@ fn channel_list(
         );
         midspan("torsion", "rad", motion(Midspan::Torsion));
     }
-    for group in &output.channels {
+    for &group in groups {
         optional_channels(system, group, &mut names, &mut units, &mut sources);
     }
     (names, units, sources)
@@ -536,7 +536,7 @@ fn channel_list(
 /// The channels of one `[output]` group (docs/scenario.md, `[output]`).
 fn optional_channels(
     system: &TrainOnRoute,
-    group: &str,
+    group: OutputGroup,
     names: &mut Vec<String>,
     units: &mut Vec<&'static str>,
     sources: &mut Vec<Source>,
@@ -548,8 +548,8 @@ fn optional_channels(
         sources.push(source);
     };
     match group {
-        "displacement" | "roll" => {
-            let picks: &[(&str, usize, &str, bool)] = if group == "roll" {
+        OutputGroup::Displacement | OutputGroup::Roll => {
+            let picks: &[(&str, usize, &str, bool)] = if group == OutputGroup::Roll {
                 &[
                     ("roll.relative", 2, "rad", true),
                     ("roll.total", 2, "rad", false),
@@ -573,7 +573,7 @@ fn optional_channels(
                 }
             }
         }
-        "suspension_force" => {
+        OutputGroup::SuspensionForce => {
             for (connection, c) in train.connections().iter().enumerate() {
                 for (axis, dir) in ["along", "lateral", "vertical"].into_iter().enumerate() {
                     let source = Source::Suspension { connection, axis };
@@ -581,6 +581,5 @@ fn optional_channels(
                 }
             }
         }
-        _ => unreachable!("output.channels is validated"),
     }
 }

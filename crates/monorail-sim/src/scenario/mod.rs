@@ -166,6 +166,11 @@ impl ValidScenario {
         &self.surfaces
     }
 
+    /// The optional channel groups of `[output]`, in the order given.
+    pub fn output_groups(&self) -> &[OutputGroup] {
+        &self.groups
+    }
+
     /// Speed (m/s).
     pub fn speed(&self) -> f64 {
         self.speed

@@ -112,6 +112,25 @@ impl SolverSection {
 /// The optional channel groups of `[output]`, beyond the default channels.
 pub const OUTPUT_GROUPS: [&str; 3] = ["displacement", "roll", "suspension_force"];
 
+/// An optional channel group of `[output]`, named as [`OUTPUT_GROUPS`] names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputGroup {
+    Displacement,
+    Roll,
+    SuspensionForce,
+}
+
+impl OutputGroup {
+    /// The group `name` names, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        let all = [Self::Displacement, Self::Roll, Self::SuspensionForce];
+        OUTPUT_GROUPS
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| all[i])
+    }
+}
+
 /// `[output]`: which optional channel groups to record (none by default).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -454,3 +454,24 @@ fn write_the_docs_tables() {
     }
     std::fs::write(DOCS, text).unwrap();
 }
+
+#[test]
+fn output_groups_parse_to_the_group_of_their_name() {
+    let by_hand = [
+        ("displacement", OutputGroup::Displacement),
+        ("roll", OutputGroup::Roll),
+        ("suspension_force", OutputGroup::SuspensionForce),
+    ];
+    for (name, group) in by_hand {
+        assert_eq!(OutputGroup::from_name(name), Some(group));
+    }
+    assert_eq!(OutputGroup::from_name("forces"), None);
+    let v = Scenario::from_toml("[output]\nchannels = [\"suspension_force\", \"roll\"]\n")
+        .unwrap()
+        .validate()
+        .unwrap();
+    assert_eq!(
+        v.output_groups(),
+        [OutputGroup::SuspensionForce, OutputGroup::Roll]
+    );
+}

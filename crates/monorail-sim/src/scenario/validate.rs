@@ -12,7 +12,9 @@ use monorail_vehicle::{CarParams, LoadCase, TrainPreset};
 
 use super::fields::*;
 use super::parse::{no_subnormals, train_preset_file};
-use super::{BeamPreset, IrregularitySection, OUTPUT_GROUPS, Scenario, SurfaceSection};
+use super::{
+    BeamPreset, IrregularitySection, OUTPUT_GROUPS, OutputGroup, Scenario, SurfaceSection,
+};
 use crate::error::SimError;
 
 /// The form of `[alignment]`.
@@ -55,6 +57,7 @@ pub struct ValidScenario {
     pub(super) plan: HorizontalAlignment,
     pub(super) profile: VerticalProfile,
     pub(super) surfaces: [Option<SurfaceSpec>; 3],
+    pub(super) groups: Vec<OutputGroup>,
     pub(super) speed: f64,
     pub(super) dt: f64,
     pub(super) record_every: usize,
@@ -279,14 +282,19 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
-        let groups = &self.output.channels;
-        for (i, g) in groups.iter().enumerate() {
-            check(
-                OUTPUT_GROUPS.contains(&g.as_str()) && !groups[..i].contains(g),
-                &format!("{}[{i}]", CHANNELS.path),
-                &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
-                format!("{g:?}"),
-            )?;
+        let names = &self.output.channels;
+        let mut groups = Vec::with_capacity(names.len());
+        for (i, g) in names.iter().enumerate() {
+            match OutputGroup::from_name(g) {
+                Some(group) if !groups.contains(&group) => groups.push(group),
+                _ => {
+                    return Err(SimError::invalid(
+                        &format!("{}[{i}]", CHANNELS.path),
+                        &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
+                        format!("{g:?}"),
+                    ));
+                }
+            }
         }
         Ok(Model {
             load_case,
@@ -299,6 +307,7 @@ impl Scenario {
             plan,
             profile,
             surfaces: specs,
+            groups,
         })
     }
 
@@ -397,6 +406,7 @@ impl Scenario {
             plan: m.plan,
             profile: m.profile,
             surfaces: m.surfaces,
+            groups: m.groups,
             speed,
             dt,
             record_every,
@@ -418,6 +428,7 @@ struct Model {
     plan: HorizontalAlignment,
     profile: VerticalProfile,
     surfaces: [Option<SurfaceSpec>; 3],
+    groups: Vec<OutputGroup>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.
