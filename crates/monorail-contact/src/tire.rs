@@ -1,4 +1,4 @@
-//! Force laws of one tire.
+//! Force laws of one tire and their derivatives (the implicit integrators' tangent).
 
 use thiserror::Error;
 
@@ -87,6 +87,22 @@ pub fn radial_force_unclipped(p: &TireParams, compression: f64, compression_rate
     p.preload + p.radial_stiffness * compression + p.radial_damping * compression_rate
 }
 
+/// Derivatives of the radial law with respect to compression and its rate,
+/// `(dF/dd, dF/dd_dot) = (k, c)`: those of [`radial_force`] while the tire presses
+/// ([`radial_force_unclipped`] > 0); once it has separated the force, and with it every
+/// derivative, is zero.
+#[inline]
+pub fn radial_force_derivatives(p: &TireParams) -> (f64, f64) {
+    (p.radial_stiffness, p.radial_damping)
+}
+
+/// The slip angle of [`side_force_and_moment`] (rad):
+/// `alpha = side_slip_velocity / speed - heading`.
+#[inline]
+pub fn slip_angle(speed: f64, side_slip_velocity: f64, heading: f64) -> f64 {
+    side_slip_velocity / speed - heading
+}
+
 /// Side force and aligning moment from the slip of the contact point.
 ///
 /// `alpha = side_slip_velocity / speed - heading`, where `side_slip_velocity` is the velocity
@@ -101,8 +117,17 @@ pub fn side_force_and_moment(
     side_slip_velocity: f64,
     heading: f64,
 ) -> (f64, f64) {
-    let alpha = side_slip_velocity / speed - heading;
+    let alpha = slip_angle(speed, side_slip_velocity, heading);
     (-p.cornering_stiffness * alpha, p.aligning_stiffness * alpha)
+}
+
+/// Derivatives of [`side_force_and_moment`] with respect to the slip angle,
+/// `(dF_a/dalpha, dM_a/dalpha) = (-K_alpha, K_m)`. Through [`slip_angle`], a derivative with
+/// respect to the side-slip velocity is the one with respect to `alpha` over the speed, and
+/// one with respect to the heading is minus it.
+#[inline]
+pub fn side_force_and_moment_derivatives(p: &TireParams) -> (f64, f64) {
+    (-p.cornering_stiffness, p.aligning_stiffness)
 }
 
 /// The creep forces of a tire pressed on with radial force `radial` (N) under Coulomb's
@@ -119,14 +144,78 @@ pub fn friction_limited(
     moment: f64,
     longitudinal: f64,
 ) -> (f64, f64, f64, f64) {
+    match binding_friction_limit(p, radial, side, longitudinal) {
+        None => (side, moment, longitudinal, 1.0),
+        Some((limit, demand2)) => {
+            let scale = limit / demand2.sqrt();
+            (side * scale, moment * scale, longitudinal * scale, scale)
+        }
+    }
+}
+
+/// Coulomb's limit `mu N` and the squared creep demand `|F|^2` of [`friction_limited`] when
+/// the limit binds (`|F| > mu N`), else `None`. Compared squared: the square root only when
+/// the limit binds.
+#[inline]
+fn binding_friction_limit(
+    p: &TireParams,
+    radial: f64,
+    side: f64,
+    longitudinal: f64,
+) -> Option<(f64, f64)> {
     let limit = p.friction * radial.max(0.0);
     let demand2 = side * side + longitudinal * longitudinal;
-    // Compared squared: the square root only when the limit binds.
     if demand2 <= limit * limit {
-        return (side, moment, longitudinal, 1.0);
+        None
+    } else {
+        Some((limit, demand2))
     }
-    let scale = limit / demand2.sqrt();
-    (side * scale, moment * scale, longitudinal * scale, scale)
+}
+
+/// The factor [`friction_limited`] puts on the creep forces and its derivatives with respect
+/// to the radial force and the unlimited side and longitudinal creep forces. A limited force
+/// `X scale` then has the derivative `scale dX + X dscale`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionScale {
+    pub scale: f64,
+    pub d_radial: f64,
+    pub d_side: f64,
+    pub d_longitudinal: f64,
+}
+
+/// [`FrictionScale`] at radial force `radial` and unlimited creep forces `side` and
+/// `longitudinal` (N). Below the limit the scale is 1 and its derivatives zero; where it
+/// binds, `scale = mu N / |F|` with `|F| = (side^2 + longitudinal^2)^(1/2)`, so
+/// `dscale/dN = mu / |F|` (zero for `N <= 0`, where the limit is clipped at zero) and
+/// `dscale/dF_i = -scale F_i / |F|^2`.
+pub fn friction_limited_derivatives(
+    p: &TireParams,
+    radial: f64,
+    side: f64,
+    longitudinal: f64,
+) -> FrictionScale {
+    match binding_friction_limit(p, radial, side, longitudinal) {
+        None => FrictionScale {
+            scale: 1.0,
+            d_radial: 0.0,
+            d_side: 0.0,
+            d_longitudinal: 0.0,
+        },
+        Some((limit, demand2)) => {
+            let demand = demand2.sqrt();
+            let scale = limit / demand;
+            FrictionScale {
+                scale,
+                d_radial: if radial > 0.0 {
+                    p.friction / demand
+                } else {
+                    0.0
+                },
+                d_side: -scale * side / demand2,
+                d_longitudinal: -scale * longitudinal / demand2,
+            }
+        }
+    }
 }
 
 /// Longitudinal creep force (N) of a running tire whose contact point slips forward at
@@ -134,6 +223,13 @@ pub fn friction_limited(
 #[inline]
 pub fn longitudinal_force(p: &TireParams, speed: f64, slip_velocity: f64) -> f64 {
     -p.longitudinal_stiffness * slip_velocity / speed
+}
+
+/// Derivative of [`longitudinal_force`] with respect to the slip ratio
+/// `slip_velocity / speed`: `-K_x`.
+#[inline]
+pub fn longitudinal_force_derivative(p: &TireParams) -> f64 {
+    -p.longitudinal_stiffness
 }
 
 #[cfg(test)]
@@ -155,7 +251,7 @@ mod tests {
         let (s, m, x, _) = friction_limited(&p, 0.0, -600.0, 50.0, 800.0);
         assert_eq!((s, m, x), (0.0, 0.0, 0.0));
     }
-    use crate::kinematics::{add_point_force, point_jacobian, point_motion};
+    use monorail_kinematics::{add_point_force, point_jacobian, point_motion};
 
     fn running() -> TireParams {
         TireParams {
@@ -210,6 +306,109 @@ mod tests {
         // Heading turned to follow the velocity exactly: no slip, no force.
         let (fa, ma) = side_force_and_moment(&p, 10.0, 0.1, 0.01);
         assert!(fa.abs() < 1e-9 && ma.abs() < 1e-9);
+    }
+
+    /// Central difference of `f` at `x` with step `h`.
+    fn central(f: impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+        (f(x + h) - f(x - h)) / (2.0 * h)
+    }
+
+    #[test]
+    fn radial_derivatives_are_the_central_differences_of_the_clipped_force() {
+        // The law is linear in contact, so the central difference is exact but for rounding:
+        // forces ~5e4 N at ulp 7e-12 N over 2h = 2e-6 m (2e-4 m/s) leave 1e-5 N/m (1e-7 N s/m)
+        // against k = 1.2e6 (c = 3.5e3): 1e-9 relative covers it with margin.
+        let p = running();
+        let (k, c) = radial_force_derivatives(&p);
+        assert_eq!((k, c), (1.2e6, 3.5e3));
+        for (d, d_dot) in [(0.01, 0.1), (-0.02, 0.5), (0.0, -1.0)] {
+            let fd_k = central(|x| radial_force(&p, x, d_dot), d, 1e-6);
+            let fd_c = central(|x| radial_force(&p, d, x), d_dot, 1e-4);
+            assert!((fd_k - k).abs() <= 1e-9 * k, "{d} {d_dot}: {fd_k}");
+            assert!((fd_c - c).abs() <= 1e-9 * c, "{d} {d_dot}: {fd_c}");
+        }
+        // Separated (P0 + k d = 40e3 - 48e3 N): the clipped force is flat, the derivatives
+        // apply only in contact.
+        assert_eq!(central(|x| radial_force(&p, x, 0.0), -0.04, 1e-6), 0.0);
+    }
+
+    #[test]
+    fn side_derivatives_carry_through_the_slip_angle() {
+        // By hand: F_a = -K_alpha (w / v - h), M_a = K_m (w / v - h), so dF/dw = -K_alpha / v,
+        // dF/dh = K_alpha, dM/dw = K_m / v, dM/dh = -K_m. Linear: the central differences are
+        // exact but for rounding (forces ~1e3 N, steps 1e-4: 1e-9 relative holds).
+        let p = running();
+        let (v, w, h) = (12.5, 0.07, -0.003);
+        let (dfa, dma) = side_force_and_moment_derivatives(&p);
+        assert_eq!((dfa, dma), (-250e3, 5e3));
+        let force = |w: f64, h: f64| side_force_and_moment(&p, v, w, h);
+        let by_w = [0, 1].map(|k| central(|x| [force(x, h).0, force(x, h).1][k], w, 1e-4));
+        let by_h = [0, 1].map(|k| central(|x| [force(w, x).0, force(w, x).1][k], h, 1e-4));
+        let expected_w = [-250e3 / v, 5e3 / v];
+        let expected_h = [250e3, -5e3];
+        for k in 0..2 {
+            assert!((by_w[k] - expected_w[k]).abs() <= 1e-9 * expected_w[k].abs());
+            assert!((by_h[k] - expected_h[k]).abs() <= 1e-9 * expected_h[k].abs());
+        }
+        assert_eq!([dfa / v, dma / v], expected_w);
+        assert_eq!([-dfa, -dma], expected_h);
+        assert_eq!(slip_angle(v, w, h), w / v - h);
+    }
+
+    #[test]
+    fn longitudinal_derivative_is_per_slip_ratio() {
+        // By hand: F_x = -K_x s / v, so dF_x/ds = -K_x / v = (dF_x/d(s/v)) / v. Linear; the
+        // central difference is exact but for rounding (1e-9 relative).
+        let p = running();
+        let v = 8.0;
+        let fd = central(|s| longitudinal_force(&p, v, s), 0.02, 1e-4);
+        let expected = -300e3 / v;
+        assert_eq!(longitudinal_force_derivative(&p), -300e3);
+        assert!((fd - expected).abs() <= 1e-9 * expected.abs());
+    }
+
+    #[test]
+    fn friction_scale_derivatives_match_hand_values_and_central_differences() {
+        let p = running();
+        // By hand at N = 1000 N, F = (-600, 800) N: |F| = 1000, scale = 0.7 N / |F| = 0.7,
+        // dscale/dN = 0.7 / 1000, dscale/dF_s = -0.7 (-600) / 1e6, dscale/dF_x = -0.7 800 / 1e6.
+        let d = friction_limited_derivatives(&p, 1000.0, -600.0, 800.0);
+        let hand = [0.7, 7e-4, 4.2e-4, -5.6e-4];
+        let got = [d.scale, d.d_radial, d.d_side, d.d_longitudinal];
+        for k in 0..4 {
+            assert!((got[k] - hand[k]).abs() <= 1e-15, "{k}: {got:?}");
+        }
+        // Against the scale of `friction_limited` by central differences where the limit
+        // binds: the scale (~0.5) is smooth there; steps of 1e-3 N on forces ~1e3 N leave a
+        // truncation ~h^2 scale / |F|^3 ~1e-16 and a rounding ~1e-16 / 2e-3 = 5e-14, against
+        // derivatives ~1e-3: 1e-7 of dscale/dN is a wide margin.
+        let scale = |n: f64, s: f64, x: f64| friction_limited(&p, n, s, 1.0, x).3;
+        for (n, s, x) in [
+            (1000.0, -600.0, 800.0),
+            (400.0, 300.0, -450.0),
+            (50.0, 0.0, 90.0),
+        ] {
+            let d = friction_limited_derivatives(&p, n, s, x);
+            let fd = [
+                central(|y| scale(y, s, x), n, 1e-3),
+                central(|y| scale(n, y, x), s, 1e-3),
+                central(|y| scale(n, s, y), x, 1e-3),
+            ];
+            let got = [d.d_radial, d.d_side, d.d_longitudinal];
+            assert_eq!(d.scale, scale(n, s, x));
+            for k in 0..3 {
+                assert!(
+                    (got[k] - fd[k]).abs() <= 1e-7 * d.d_radial.abs(),
+                    "{k}: {got:?} {fd:?}"
+                );
+            }
+        }
+        // Below the limit: the creep forces pass unscaled, nothing to differentiate; lifted
+        // off (N <= 0): the limit is clipped at zero, so the scale is flat in N.
+        let below = friction_limited_derivatives(&p, 2000.0, -600.0, 800.0);
+        assert_eq!((below.scale, below.d_radial, below.d_side), (1.0, 0.0, 0.0));
+        let lifted = friction_limited_derivatives(&p, -5.0, -600.0, 800.0);
+        assert_eq!((lifted.scale, lifted.d_radial), (0.0, 0.0));
     }
 
     #[test]

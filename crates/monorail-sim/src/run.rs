@@ -1,8 +1,8 @@
 //! Running a scenario and recording its channels.
 
 use monorail_beam::{Direction, ModeShapes, PointEntry, Span, Spectrum};
-use monorail_contact::BODY_DOF;
 use monorail_integrate::{Integrator, Method, ZhaiParams};
+use monorail_kinematics::BODY_DOF;
 use monorail_vehicle::BodyKind;
 
 use std::sync::Arc;

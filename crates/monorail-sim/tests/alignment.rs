@@ -2,8 +2,9 @@
 //! curve, the unbalanced centrifugal force above it, the vertical curve's load `m v^2 / R_v`,
 //! and dt independence where a sharp slope change or a linear cant ramp begins.
 
-use monorail_contact::{BODY_DOF, TireKind};
+use monorail_contact::TireKind;
 use monorail_integrate::Method;
+use monorail_kinematics::BODY_DOF;
 use monorail_sim::{Scenario, TrainOnRoute, simulate};
 use monorail_track::{CantRamp, Element, HorizontalAlignment, SlopeChange, Track, VerticalProfile};
 use monorail_vehicle::BodyKind;

@@ -300,7 +300,7 @@ fn at_balance_speed_on_a_canted_arc_the_car_body_feels_no_lateral_acceleration()
             method,
             |sys, t, q, _, a| {
                 let kappa = sys.track().plan.curvature(sys.body_station(car_body, t));
-                let o = car_body * monorail_contact::BODY_DOF;
+                let o = car_body * monorail_kinematics::BODY_DOF;
                 let (sp, cp) = q[o + 2].sin_cos();
                 sum += cp * (a[o] + v * v * kappa) + sp * (G + a[o + 1]);
                 n += 1;

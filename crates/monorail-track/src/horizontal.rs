@@ -5,7 +5,7 @@
 //! tangent straight into an arc) is an error naming the station unless explicitly allowed.
 //! Beyond both ends the alignment continues as a tangent along its end heading.
 
-use monorail_contact::sin_cos;
+use monorail_kinematics::sin_cos;
 use std::collections::BTreeMap;
 
 use crate::error::{TrackError, length_m};

@@ -9,7 +9,7 @@
 //! `zeta = phi' C phi / (2 omega phi' M phi)` for the undamped mode shape `phi` (exact when `C`
 //! is diagonal in the modes, the usual estimate otherwise; the creep terms are left out).
 
-use monorail_contact::BODY_DOF;
+use monorail_kinematics::BODY_DOF;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use crate::error::VehicleError;

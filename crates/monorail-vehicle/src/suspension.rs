@@ -11,7 +11,7 @@
 //! every rotation is the identity, `c` is the level spacing and `D = G_a q_a - G_b q_b`.
 //! Derivations: `docs/vehicle-model.md` and `docs/alignment-coupling.md`.
 
-use monorail_contact::{BODY_DOF, PointJacobian, Rotation, point_jacobian};
+use monorail_kinematics::{BODY_DOF, PointJacobian, Rotation, point_jacobian};
 
 use crate::train::Connection;
 
@@ -73,7 +73,7 @@ impl ConnectionFrame {
 /// `G q` for the 5 coordinates `q` of one body (the one point map of monorail-contact).
 #[inline]
 fn motion(g: &PointJacobian, q: &[f64]) -> [f64; 3] {
-    monorail_contact::point_motion(g, q)
+    monorail_kinematics::point_motion(g, q)
 }
 
 impl Connection {

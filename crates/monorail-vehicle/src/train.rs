@@ -2,9 +2,10 @@
 //!
 //! Coordinates: 5 per body, `(y, z, phi, theta, psi)`, bodies in the order car body, front
 //! bogie (1), rear bogie (2) of each car, cars front to back. Every connection and tire acts
-//! at a point whose small motion is `G(r) q_body` ([`monorail_contact::point_jacobian`]).
+//! at a point whose small motion is `G(r) q_body` ([`monorail_kinematics::point_jacobian`]).
 
-use monorail_contact::{BODY_DOF, TireKind, TireParams, point_jacobian};
+use monorail_contact::{TireKind, TireParams, radial_force_derivatives, radial_force_unclipped};
+use monorail_kinematics::{BODY_DOF, point_jacobian, point_motion};
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::VehicleError;
@@ -343,12 +344,12 @@ impl Train {
 
     /// Radial stiffness of every tire on rigid ground, `sum k G' n n' G` (N/m, N m/rad).
     pub fn rigid_track_tire_stiffness(&self) -> DMatrix<f64> {
-        self.rigid_track_tire_matrix(|p| p.radial_stiffness)
+        self.rigid_track_tire_matrix(|p| radial_force_derivatives(p).0)
     }
 
     /// Radial damping of every tire on rigid ground, `sum c G' n n' G` (N s/m, N m s/rad).
     pub fn rigid_track_tire_damping(&self) -> DMatrix<f64> {
-        self.rigid_track_tire_matrix(|p| p.radial_damping)
+        self.rigid_track_tire_matrix(|p| radial_force_derivatives(p).1)
     }
 
     /// `sum coefficient(tire) G' n n' G` over the tires (dense): the radial spring or damper
@@ -411,7 +412,7 @@ impl Train {
         })?;
         let q = q.as_slice().to_vec();
         let motion = |body: usize, r: [f64; 3]| -> [f64; 3] {
-            monorail_contact::kinematics::point_motion(
+            point_motion(
                 &point_jacobian(r),
                 &q[body * BODY_DOF..(body + 1) * BODY_DOF],
             )
@@ -422,7 +423,8 @@ impl Train {
             .map(|t| {
                 let u = motion(t.body, t.offset);
                 let un: f64 = (0..3).map(|d| t.normal[d] * u[d]).sum();
-                t.params.preload + t.params.radial_stiffness * (-un)
+                // At rest: no compression rate.
+                radial_force_unclipped(&t.params, -un, 0.0)
             })
             .collect();
         let body_q = |b: usize| &q[b * BODY_DOF..(b + 1) * BODY_DOF];

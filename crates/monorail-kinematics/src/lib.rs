@@ -1,5 +1,7 @@
-//! Small-motion kinematics of a point fixed on a rigid body.
+//! Small-motion kinematics of a point fixed on a rigid body, shared by the tire contact, the
+//! suspension and the track alignment (its small-angle trigonometry); no force law lives here.
 //!
+//! Frames (docs/vehicle-model.md section 1): x forward, y left, z up.
 //! A body with coordinates `q = (y, z, phi, theta, psi)` moves a point at offset
 //! `r = (rx, ry, rz)` from its centre of gravity (body axes = track axes at rest) by
 //! `u = (0, y, z) + (phi, theta, psi) x r`:
