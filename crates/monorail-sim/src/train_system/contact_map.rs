@@ -234,3 +234,108 @@ impl TrainOnRoute {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::PI;
+
+    use monorail_integrate::SecondOrderSystem;
+
+    use super::super::test_support::{
+        SHEAR_CENTRE_DEPTH, front_bogie, front_bogie_on_span, head_car,
+    };
+    use super::*;
+
+    #[test]
+    fn on_level_straight_track_the_body_columns_are_the_rigid_body_point_motion() {
+        // By hand: a point at offset r from the centre of gravity of a body moving by
+        // (y, z, phi, theta, psi) moves by (0, y, z) + (phi, theta, psi) x r; on level straight
+        // track the rest pose is level, so this is the tire point's motion, and its rest
+        // geometry `delta` and rate vanish (the contact sits under the tire). Rounding of
+        // products ~1e-2 m: 1e-15 m.
+        let mut sys = front_bogie_on_span(head_car());
+        let n = sys.n_dof();
+        let qb = [0.011, -0.007, 0.013, -0.004, 0.009];
+        for i in 0..sys.model.tires.len() {
+            let tire = sys.train().tires()[i].clone();
+            let mut q = vec![0.0; n];
+            q[tire.body * BODY_DOF..(tire.body + 1) * BODY_DOF].copy_from_slice(&qb);
+            sys.build_map(i, 0.2);
+            sys.gather(&q, &q);
+            let u = sys.map_times(&sys.map.r, &sys.local_q);
+            let [rx, ry, rz] = tire.offset;
+            let [y, z, phi, theta, psi] = qb;
+            let hand = [
+                theta * rz - psi * ry,
+                y + psi * rx - phi * rz,
+                z + phi * ry - theta * rx,
+            ];
+            let g = sys.map.geometry;
+            for d in 0..3 {
+                assert!((u[d] - hand[d]).abs() < 1e-15, "{i}: {u:?} vs {hand:?}");
+                assert!(g.delta[d].abs() < 1e-15 && g.delta_rate[d].abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn the_beam_columns_are_minus_the_surface_point_motion_of_the_mode_shapes() {
+        // By hand (Euler span, docs/beam-model.md section 7): with vertical W_1, lateral V_1,
+        // torsion Phi_1 and longitudinal U_1 at station x of a span of length L, a point
+        // `y` left of the symmetry plane and `h` above the shear centre moves by
+        // (U_1 sin(pi x / 2L), (V_1 - h Phi_1) sin(kx), (W_1 + y Phi_1) sin(kx)), k = pi / L,
+        // and the slopes along x are (0, (V_1 - h Phi_1) k cos(kx), (W_1 + y Phi_1) k cos(kx)).
+        // The map holds `R = -B` (tire minus surface) and `C = +B_x`; on level straight track
+        // the section axes are the bogie's. The fast path of the force evaluation must give
+        // the same relative motion. Values ~1e-3 m: 1e-15 m.
+        let mut sys = front_bogie_on_span(head_car());
+        let n = sys.n_dof();
+        let nv = sys.beam_offset();
+        let span = sys.route().spans()[0].clone();
+        let (w, vl, phi, ul) = (2e-3, -1.5e-3, 4e-4, 7e-4);
+        let mut q = vec![0.0; n];
+        q[nv + span.vertical_dof(1)] = w;
+        q[nv + span.lateral_dof(1)] = vl;
+        q[nv + span.torsion_dof(1)] = phi;
+        q[nv + span.longitudinal_dof(1)] = ul;
+        let v: Vec<f64> = q.iter().map(|x| 3.0 * x).collect();
+        let bogie = front_bogie(&sys);
+        let length = span.length();
+        let k = PI / length;
+        for i in 0..sys.model.tires.len() {
+            let tire = sys.train().tires()[i].clone();
+            if tire.body != bogie {
+                continue;
+            }
+            sys.build_map(i, 0.0);
+            sys.gather(&q, &v);
+            let (_, x) = sys.route().locate(sys.map.geometry.station).unwrap();
+            let y = tire.offset[1];
+            let h = tire.offset[2] + sys.train().bodies()[bogie].cg_height + SHEAR_CENTRE_DEPTH;
+            let (sn, cn) = (k * x).sin_cos();
+            let surface = [
+                ul * (0.5 * k * x).sin(),
+                (vl - h * phi) * sn,
+                (w + y * phi) * sn,
+            ];
+            let slope = [0.0, (vl - h * phi) * k * cn, (w + y * phi) * k * cn];
+            let rq = sys.map_times(&sys.map.r, &sys.local_q);
+            let cq = sys.map_times(&sys.map.cv, &sys.local_q);
+            for d in 0..3 {
+                assert!(
+                    (rq[d] + surface[d]).abs() < 1e-15,
+                    "{i}: {rq:?} vs {surface:?}"
+                );
+                assert!((cq[d] - slope[d]).abs() < 1e-15, "{i}: {cq:?} vs {slope:?}");
+            }
+            let dense = sys.tire_state(i);
+            sys.update_geometry(0.0);
+            sys.station_motion = None;
+            let (fast, located) = sys.contact(i, &q, &v);
+            assert_eq!(located.map(|(s, _)| s), Some(0));
+            for (a, b) in [(dense.0, fast.0), (dense.1, fast.1), (dense.2, fast.2)] {
+                assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0), "{i}: {a} vs {b}");
+            }
+        }
+    }
+}

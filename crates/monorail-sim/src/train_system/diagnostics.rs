@@ -200,3 +200,165 @@ impl TrainOnRoute {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use monorail_contact::TireKind;
+    use monorail_integrate::{Integrator, Method, SecondOrderSystem};
+    use monorail_track::Track;
+
+    use super::super::test_support::{
+        front_bogie, front_bogie_on_span, head_car, one_span, system, undamped,
+    };
+    use super::*;
+
+    #[test]
+    fn the_energy_of_a_sunk_and_moving_car_is_the_hand_sum() {
+        // By hand on level straight rigid ground: every body moved down by dz compresses only
+        // the running tires (k dz^2 / 2 each; the suspension is not deformed by a common
+        // translation, the static loads' stiffness acts on rotations only, and rigid ground
+        // takes no work from the static loads), and the velocities give sum m v^2 / 2.
+        // Energies ~1e2 J: 1e-12 relative bounds rounding.
+        let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let (dz, w, u) = (3e-3, 0.05, -0.02);
+        let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
+        let bodies = sys.train().bodies().to_vec();
+        for b in 0..bodies.len() {
+            q[b * BODY_DOF + 1] = -dz;
+            v[b * BODY_DOF + 1] = w;
+        }
+        v[0] = u; // the first body's lateral rate
+        let tires: f64 = sys
+            .train()
+            .tires()
+            .iter()
+            .filter(|t| t.kind == TireKind::Running)
+            .map(|t| 0.5 * t.params.radial_stiffness * dz * dz)
+            .sum();
+        let kinetic: f64 = bodies
+            .iter()
+            .map(|b| 0.5 * b.inertia.mass * w * w)
+            .sum::<f64>()
+            + 0.5 * bodies[0].inertia.mass * u * u;
+        let e = sys.mechanical_energy(0.4, &q, &v);
+        assert!(
+            (e - tires - kinetic).abs() < 1e-12 * e,
+            "{e} vs {}",
+            tires + kinetic
+        );
+        assert_eq!(sys.explicit_power(0.4, &q), 0.0);
+    }
+
+    #[test]
+    fn an_undamped_car_on_rigid_ground_keeps_its_energy() {
+        // Conservation law: without dampers and creep, on rigid level straight ground the
+        // system is linear and time-invariant, and Newmark's average acceleration conserves
+        // a linear undamped system's energy exactly but for the Newton iteration's and the
+        // solver's rounding (measured ~1e-13 of the energy); 1e-9 catches any force that is
+        // not the gradient of the energy (a wrong sign or factor changes it by > 1e-3).
+        let mut sys = system(undamped(head_car()), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let bogie = front_bogie(&sys);
+        let (mut q, v) = (vec![0.0; n], vec![0.0; n]);
+        q[1] = -4e-3; // car body bounce
+        q[3] = 2e-3; // car body pitch
+        q[bogie * BODY_DOF] = 1e-3; // bogie lateral
+        q[bogie * BODY_DOF + 2] = -1e-3; // bogie roll
+        let e0 = sys.mechanical_energy(0.0, &q, &v);
+        let method = Method::from_name("newmark").unwrap();
+        let mut integ = Integrator::new(&mut sys, method, 1e-3, 0.0, &q, &v).unwrap();
+        let mut worst = 0.0f64;
+        for _ in 0..200 {
+            integ.step(&mut sys).unwrap();
+            let s = integ.state();
+            let (t, q, v) = (s.t, s.q.clone(), s.v.clone());
+            worst = worst.max((sys.mechanical_energy(t, &q, &v) - e0).abs());
+        }
+        assert!(e0 > 1.0);
+        assert!(worst < 1e-9 * e0, "{worst} of {e0}");
+    }
+
+    #[test]
+    fn lifting_a_bogie_past_its_static_deflection_loses_its_running_tires() {
+        // By hand: a running tire carries F0 at the static deflection F0 / k; lifted by
+        // 1.5 F0 / k it loses contact, lowered back it regains it; nothing else changes.
+        let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let bogie = front_bogie(&sys);
+        let f0 = sys.static_tire_forces();
+        let lift = sys
+            .train()
+            .tires()
+            .iter()
+            .zip(&f0)
+            .filter(|(t, _)| t.body == bogie && t.kind == TireKind::Running)
+            .map(|(t, f)| 1.5 * f / t.params.radial_stiffness)
+            .fold(0.0, f64::max);
+        let z = vec![0.0; n];
+        let mut q = z.clone();
+        q[bogie * BODY_DOF + 1] = lift;
+        sys.observe_contacts(0.1, &q, &z);
+        sys.observe_contacts(0.2, &z, &z);
+        let running: Vec<usize> = (0..f0.len())
+            .filter(|&i| {
+                let t = &sys.train().tires()[i];
+                t.body == bogie && t.kind == TireKind::Running
+            })
+            .collect();
+        let events = sys.contact_monitor().events();
+        assert_eq!(events.len(), 2 * running.len(), "{events:?}");
+        for (k, &i) in running.iter().enumerate() {
+            assert_eq!(
+                (events[k].tire, events[k].t, events[k].lost),
+                (i, 0.1, true)
+            );
+            let back = &events[running.len() + k];
+            assert_eq!((back.tire, back.t, back.lost), (i, 0.2, false));
+        }
+    }
+
+    #[test]
+    fn the_stiffest_tire_mode_of_a_bogie_is_the_hand_trace_bound() {
+        // By hand: a tire of stiffness k at offset r with normal n pushes its bogie with the
+        // generalized force (n_y, n_z, r x n) per unit compression, so over the bogie's
+        // inertias (m, m, I_roll, I_pitch, I_yaw) the trace bound is
+        // omega^2 = sum k (n_y^2 / m + n_z^2 / m + sum_j (r x n)_j^2 / I_j). Rounding: 1e-12.
+        let sys = front_bogie_on_span(head_car());
+        let bogie = front_bogie(&sys);
+        let i = sys.train().bodies()[bogie].inertia;
+        let inertia = [
+            i.mass,
+            i.mass,
+            i.roll_inertia,
+            i.pitch_inertia,
+            i.yaw_inertia,
+        ];
+        let mut w2 = 0.0;
+        for t in sys.train().tires().iter().filter(|t| t.body == bogie) {
+            let (r, n) = (t.offset, t.normal);
+            let m = [
+                r[1] * n[2] - r[2] * n[1],
+                r[2] * n[0] - r[0] * n[2],
+                r[0] * n[1] - r[1] * n[0],
+            ];
+            let gn = [n[1], n[2], m[0], m[1], m[2]];
+            w2 += (0..5)
+                .map(|k| t.params.radial_stiffness * gn[k] * gn[k] / inertia[k])
+                .sum::<f64>();
+        }
+        let name = format!("the tires of {}", sys.train().body_name(bogie));
+        let modes = sys.stiffest_modes();
+        let mode = modes.iter().find(|m| m.source == name).unwrap();
+        assert!((mode.omega - w2.sqrt()).abs() < 1e-12 * mode.omega);
+        // The coordinates' names: the train's, then the spans'.
+        assert_eq!(
+            sys.dof_name(bogie * BODY_DOF + 1),
+            format!("{}.bounce", sys.train().body_name(bogie))
+        );
+        assert_eq!(
+            sys.dof_name(sys.beam_offset()),
+            "span 1 vertical deflection mode 1"
+        );
+    }
+}

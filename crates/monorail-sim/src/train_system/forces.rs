@@ -301,3 +301,120 @@ impl SecondOrderSystem for TrainOnRoute {
         self.coordinate_name(dof)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use monorail_contact::TireKind;
+    use monorail_integrate::SecondOrderSystem;
+    use monorail_track::Track;
+
+    use super::super::test_support::{GRAVITY, SPEED, front_bogie, head_car, one_span, system};
+    use super::*;
+
+    #[test]
+    fn at_rest_on_level_track_the_running_tires_carry_the_weight_and_nothing_moves() {
+        // Hand statics: on level straight rigid ground the running tires carry the car's whole
+        // weight (the side wheels push horizontally, in pairs), and at the rest state every
+        // generalized force vanishes. Forces ~1e5 N: 1e-9 of the weight bounds rounding.
+        let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let z = vec![0.0; n];
+        let mut f = vec![1.0; n];
+        sys.force(0.3, &z, &z, &mut f);
+        let weight: f64 = sys
+            .train()
+            .bodies()
+            .iter()
+            .map(|b| b.inertia.mass)
+            .sum::<f64>()
+            * GRAVITY;
+        let running: f64 = sys
+            .train()
+            .tires()
+            .iter()
+            .zip(sys.radial_forces())
+            .filter(|(t, _)| t.kind == TireKind::Running)
+            .map(|(_, f)| f)
+            .sum();
+        assert!(
+            (running - weight).abs() < 1e-9 * weight,
+            "{running} vs {weight}"
+        );
+        assert!(f.iter().all(|x| x.abs() < 1e-9 * weight), "{f:?}");
+    }
+
+    #[test]
+    fn a_bogie_pushed_down_and_left_compresses_its_tires_by_hand() {
+        // By hand: the front bogie moved down by dz and left by dy (no rotation) compresses
+        // each of its running tires (normal +z) by dz and each side wheel by -dy on the left
+        // face (normal +y) and +dy on the right (normal -y): F = F0 + k d. The rear bogie's
+        // tires keep their static forces. Forces ~1e4 N: 1e-9 N/N rounding.
+        let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let bogie = front_bogie(&sys);
+        let (dz, dy) = (2e-3, 1.5e-3);
+        let mut q = vec![0.0; n];
+        q[bogie * BODY_DOF] = dy;
+        q[bogie * BODY_DOF + 1] = -dz;
+        let mut f = vec![0.0; n];
+        sys.force(0.0, &q, &vec![0.0; n], &mut f);
+        let f0 = sys.static_tire_forces();
+        for (i, tire) in sys.train().tires().iter().enumerate() {
+            let d = if tire.body != bogie {
+                0.0
+            } else if tire.kind == TireKind::Running {
+                dz
+            } else if tire.offset[1] > 0.0 {
+                -dy
+            } else {
+                dy
+            };
+            let hand = f0[i] + tire.params.radial_stiffness * d;
+            let got = sys.radial_forces()[i];
+            assert!((got - hand).abs() < 1e-9 * hand, "{i}: {got} vs {hand}");
+        }
+    }
+
+    #[test]
+    fn a_bogie_sliding_sideways_feels_the_cornering_force_and_the_side_wheel_damping() {
+        // By hand: the front bogie sliding left at w gives its running tires the slip angle
+        // w / v and the cornering force -K_alpha w / v each (far below the friction limit),
+        // along y; each side wheel's radial damper resists the sliding with -c w (the left
+        // wheels unload at rate w, the right ones load); nothing else changes. Forces ~1e4 N:
+        // 1e-9 of the change ~1e3 N bounds rounding.
+        let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let n = sys.n_dof();
+        let bogie = front_bogie(&sys);
+        let z = vec![0.0; n];
+        let w = 0.02;
+        let mut v = z.clone();
+        v[bogie * BODY_DOF] = w;
+        let lateral = |forces: Vec<[f64; 3]>, sys: &TrainOnRoute| -> f64 {
+            sys.train()
+                .tires()
+                .iter()
+                .zip(&forces)
+                .filter(|(t, _)| t.body == bogie)
+                .map(|(_, f)| f[1])
+                .sum()
+        };
+        let at_rest = sys.tire_force_vectors(0.0, &z, &z);
+        let sliding = sys.tire_force_vectors(0.0, &z, &v);
+        let change = lateral(sliding, &sys) - lateral(at_rest, &sys);
+        let hand: f64 = sys
+            .train()
+            .tires()
+            .iter()
+            .filter(|t| t.body == bogie)
+            .map(|t| match t.kind {
+                TireKind::Running => -t.params.cornering_stiffness * w / SPEED,
+                _ => -t.params.radial_damping * w,
+            })
+            .sum();
+        assert!(hand.abs() > 1e3);
+        assert!(
+            (change - hand).abs() < 1e-9 * hand.abs(),
+            "{change} vs {hand}"
+        );
+    }
+}

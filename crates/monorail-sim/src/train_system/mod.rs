@@ -37,6 +37,8 @@ mod diagnostics;
 mod forces;
 mod rest;
 mod tangent;
+#[cfg(test)]
+mod test_support;
 
 use std::sync::Arc;
 

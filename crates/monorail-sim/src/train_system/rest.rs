@@ -450,3 +450,113 @@ impl TrainOnRoute {
         self.connection_geometry = conns;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use monorail_integrate::SecondOrderSystem;
+    use monorail_vehicle::BodyKind;
+
+    use super::super::test_support::{SPEED, graded_and_canted, head_car, one_span, system};
+
+    const GRADE: f64 = 0.04;
+    const CANT: f64 = 0.08;
+    /// Lengths here are metres to tens of metres, angles below 0.1 rad: the small-angle series
+    /// agree with libm to a few ulp (4e-16) and the products round at ~1e-15 m, so 1e-12 m
+    /// (1e-12 rad) catches any wrong term (each is > 1e-4 here) with a wide margin.
+    const TOL: f64 = 1e-12;
+
+    #[test]
+    fn a_body_rests_pitched_by_the_grade_and_rolled_by_the_cant_by_hand() {
+        // By hand on a straight track of constant grade G and cant c: the body pitches nose up
+        // by g = atan G (pitch is right-handed about y, left, so nose up is -g) and rolls by c
+        // (about x, forward: the left side up); its centre of gravity sits at
+        // Ry(-g) Rx(c) (0, 0, H) = (-H sin g cos c, -H sin c, H cos g cos c) from the running
+        // surface under its station, whose elevation is G s; its vertical coordinate is
+        // measured from the level rest height H. A bogie's offset from the car body is along
+        // the car, so its (horizontal) station is that offset times cos g from the car
+        // body's. At constant speed v the pose only climbs, at v G.
+        let sys = system(
+            head_car(),
+            graded_and_canted(GRADE, CANT),
+            one_span(1e5),
+            0.0,
+        );
+        let t = 0.7;
+        let g = GRADE.atan();
+        let bodies = sys.train().bodies();
+        let car_body = bodies.iter().find(|b| b.kind == BodyKind::CarBody).unwrap();
+        for (b, body) in bodies.iter().enumerate() {
+            let h = body.cg_height;
+            let s_car = SPEED * t + car_body.station_offset;
+            let s = s_car + (body.station_offset - car_body.station_offset) * g.cos();
+            assert!((sys.body_station(b, t) - s).abs() < TOL, "{b}");
+            let hand = [
+                -h * CANT.sin(),
+                GRADE * s + h * (g.cos() * CANT.cos() - 1.0),
+                CANT,
+                -g,
+                0.0,
+            ];
+            let pose = sys.rest_pose(b, t);
+            for k in 0..5 {
+                assert!(
+                    (pose[k] - hand[k]).abs() < TOL,
+                    "{b} {k}: {pose:?} vs {hand:?}"
+                );
+            }
+            let rest = sys.body_rest_at(b, t);
+            assert!((rest.x + h * g.sin() * CANT.cos()).abs() < TOL);
+            let rate = [0.0, SPEED * GRADE, 0.0, 0.0, 0.0];
+            for k in 0..5 {
+                assert!((rest.v[k] - rate[k]).abs() < TOL, "{b} {k}: {:?}", rest.v);
+            }
+            assert!(rest.x_rate.abs() < TOL);
+        }
+    }
+
+    #[test]
+    fn at_the_rest_pose_every_contact_sits_on_its_surface_and_rolls_without_slip() {
+        // By hand on a straight track of constant grade and cant, for a tire at level offset
+        // (l, eta, zeta - H) from its bogie's centre of gravity (zeta its height above the
+        // running surface): the tire point is the surface point under the bogie plus
+        // R0 (l, eta, zeta), and the surface point at the contact's station (l cos g ahead)
+        // is that same point plus (l cos g, 0, l sin g) + T (0, eta, zeta) with T = R0:
+        // the same point, since R0 (l, 0, 0) = (l cos g, 0, l sin g). So the relative motion
+        // `R q + delta` vanishes at the rest pose, and so does its rate (the bogie climbs at
+        // v G as the contact does): no compression beyond the static one, no slip.
+        let mut sys = system(
+            head_car(),
+            graded_and_canted(GRADE, CANT),
+            one_span(1e5),
+            0.0,
+        );
+        let t = 0.7;
+        let n = sys.n_dof();
+        let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
+        for b in 0..sys.train().bodies().len() {
+            let rest = sys.body_rest_at(b, t);
+            q[b * 5..b * 5 + 5].copy_from_slice(&rest.q);
+            v[b * 5..b * 5 + 5].copy_from_slice(&rest.v);
+        }
+        let g = GRADE.atan();
+        for i in 0..sys.model.tires.len() {
+            sys.build_map(i, t);
+            sys.gather(&q, &v);
+            let geometry = sys.map.geometry;
+            let u = sys.map_times(&sys.map.r, &sys.local_q);
+            let ud = sys.map_times(&sys.map.r, &sys.local_v);
+            for d in 0..3 {
+                assert!(
+                    (u[d] + geometry.delta[d]).abs() < TOL,
+                    "{i}: {u:?} {geometry:?}"
+                );
+                assert!((ud[d] + geometry.delta_rate[d]).abs() < TOL, "{i}: {ud:?}");
+            }
+            // The contact station: the bogie's plus the tire's offset along it times cos g.
+            let tire = &sys.train().tires()[i];
+            let expected = sys.body_station(tire.body, t) + tire.offset[0] * g.cos();
+            assert!((geometry.station - expected).abs() < TOL);
+            assert!((sys.tire_station(i, t + 0.1) - expected - SPEED * 0.1).abs() < 1e-9);
+        }
+    }
+}

@@ -178,3 +178,108 @@ impl TangentSystem for TrainOnRoute {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use monorail_integrate::SecondOrderSystem;
+    use monorail_integrate::sparse::SparseLu;
+
+    use super::super::test_support::{front_bogie_on_span, head_car};
+    use super::*;
+
+    /// The tangent `cm M + cc C_t + ck K_t` of `sys` at `(t, q, v)` as a dense matrix.
+    fn dense_tangent(
+        sys: &mut TrainOnRoute,
+        (t, q, v): (f64, &[f64], &[f64]),
+        (cm, cc, ck): (f64, f64, f64),
+    ) -> Vec<Vec<f64>> {
+        let n = sys.n_dof();
+        let mut pattern = Vec::new();
+        sys.pattern(t, &mut pattern);
+        let mut lu = SparseLu::new(n, &pattern).unwrap();
+        {
+            let mut asm = lu.assembler();
+            sys.tangent(t, q, v, cm, cc, ck, &mut asm);
+        }
+        (0..n)
+            .map(|i| (0..n).map(|j| lu.get(i, j)).collect())
+            .collect()
+    }
+
+    #[test]
+    fn the_mass_part_is_the_bodies_inertia_and_the_spans_modal_mass() {
+        // By hand: each body's diagonal is (m, m, I_roll, I_pitch, I_yaw); the beam's part is
+        // the route's mass matrix (checked on its own in monorail-beam), so only its presence
+        // is checked here. Exact: the values are copied, not computed.
+        let mut sys = front_bogie_on_span(head_car());
+        let n = sys.n_dof();
+        let z = vec![0.0; n];
+        let m = dense_tangent(&mut sys, (0.0, &z, &z), (1.0, 0.0, 0.0));
+        for (b, body) in sys.train().bodies().iter().enumerate() {
+            let i = body.inertia;
+            let hand = [
+                i.mass,
+                i.mass,
+                i.roll_inertia,
+                i.pitch_inertia,
+                i.yaw_inertia,
+            ];
+            for k in 0..BODY_DOF {
+                for c in 0..n {
+                    let expected = if c == b * BODY_DOF + k { hand[k] } else { 0.0 };
+                    assert_eq!(m[b * BODY_DOF + k][c], expected, "body {b} row {k} col {c}");
+                }
+            }
+        }
+        let nv = sys.beam_offset();
+        assert!((nv..n).all(|i| m[i][i] > 0.0));
+    }
+
+    #[test]
+    fn the_tangent_is_the_central_difference_of_the_forces() {
+        // A self-consistency check (the tangent against the code's own forces, not an
+        // independent reference): K_t = -df/dq and C_t = -df/dq' by central differences at a
+        // perturbed state with the front bogie's tires on the span, all in contact and below
+        // the friction limit. The forces are piecewise linear in (q, q') there, so the
+        // truncation vanishes; rounding ~eps |f| / h = 1e-16 1e5 / 1e-7 = 1e-4 against column
+        // maxima of 1e5..1e10: 1e-7 of each column's largest entry.
+        let mut sys = front_bogie_on_span(head_car());
+        let n = sys.n_dof();
+        let q: Vec<f64> = (0..n)
+            .map(|i| 1e-4 * (((i * 37) % 17) as f64 / 8.0 - 1.0))
+            .collect();
+        let v: Vec<f64> = (0..n)
+            .map(|i| 1e-3 * (((i * 53) % 13) as f64 / 6.0 - 1.0))
+            .collect();
+        let t = 0.1;
+        let mut f = vec![0.0; n];
+        sys.force(t, &q, &v, &mut f);
+        assert!(sys.radial_forces().iter().all(|&r| r > 0.0));
+        for (cc, ck) in [(0.0, 1.0), (1.0, 0.0)] {
+            let k = dense_tangent(&mut sys, (t, &q, &v), (0.0, cc, ck));
+            let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+            let h = 1e-7;
+            for j in 0..n {
+                let (mut qp, mut qm, mut vp, mut vm) = (q.clone(), q.clone(), v.clone(), v.clone());
+                if ck == 1.0 {
+                    qp[j] += h;
+                    qm[j] -= h;
+                } else {
+                    vp[j] += h;
+                    vm[j] -= h;
+                }
+                sys.force(t, &qp, &vp, &mut fp);
+                sys.force(t, &qm, &vm, &mut fm);
+                let column_max = (0..n).map(|i| k[i][j].abs()).fold(1.0, f64::max);
+                for i in 0..n {
+                    let fd = -(fp[i] - fm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - k[i][j]).abs() < 1e-7 * column_max,
+                        "cc {cc} ck {ck} ({i}, {j}): {} vs {fd}",
+                        k[i][j]
+                    );
+                }
+            }
+        }
+    }
+}
