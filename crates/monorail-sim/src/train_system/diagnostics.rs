@@ -2,7 +2,7 @@
 //! the static loads, the mechanical energy and the contacts' power (the conservation check),
 //! the stiffest modes that bound an explicit step, and the coordinates' names.
 
-use monorail_contact::ContactMonitor;
+use monorail_contact::{ContactMonitor, radial_force_unclipped};
 #[cfg(doc)]
 use monorail_integrate::SecondOrderSystem;
 use monorail_integrate::StiffMode;
@@ -112,7 +112,8 @@ impl TrainOnRoute {
             let n = self.map.geometry.n;
             let d = -dot3(n, self.map_times(&self.map.r, &self.local_q));
             let nc = dot3(n, self.map_times(&self.map.cv, &self.local_q));
-            p += (tire.law.preload + tire.law.radial_stiffness * d) * self.model.opts.speed * nc;
+            // The undamped radial force: the energy balance holds with the dampers off.
+            p += radial_force_unclipped(&tire.law, d, 0.0) * self.model.opts.speed * nc;
         }
         p
     }
