@@ -27,6 +27,21 @@ pub enum IsoWeighting {
     Wd,
 }
 
+impl std::str::FromStr for IsoWeighting {
+    type Err = EvalError;
+    fn from_str(s: &str) -> Result<Self, EvalError> {
+        match s {
+            "Wk" | "wk" => Ok(Self::Wk),
+            "Wd" | "wd" => Ok(Self::Wd),
+            other => Err(EvalError::invalid(
+                "weighting",
+                "one of \"Wk\", \"Wd\"",
+                format!("{other:?}"),
+            )),
+        }
+    }
+}
+
 fn response(weighting: IsoWeighting, f: f64) -> Complex<f64> {
     let w = |x: f64| 2.0 * std::f64::consts::PI * x;
     let s = Complex::new(0.0, w(f));

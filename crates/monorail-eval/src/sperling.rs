@@ -37,6 +37,51 @@ pub enum SperlingMethod {
     Filter,
 }
 
+impl std::str::FromStr for Direction {
+    type Err = EvalError;
+    fn from_str(s: &str) -> Result<Self, EvalError> {
+        match s {
+            "vertical" => Ok(Self::Vertical),
+            "lateral" => Ok(Self::Lateral),
+            other => Err(EvalError::invalid(
+                "direction",
+                "one of \"vertical\", \"lateral\"",
+                format!("{other:?}"),
+            )),
+        }
+    }
+}
+
+impl std::str::FromStr for Window {
+    type Err = EvalError;
+    fn from_str(s: &str) -> Result<Self, EvalError> {
+        match s {
+            "rectangular" | "none" => Ok(Self::Rectangular),
+            "hann" => Ok(Self::Hann),
+            other => Err(EvalError::invalid(
+                "window",
+                "one of \"rectangular\", \"hann\"",
+                format!("{other:?}"),
+            )),
+        }
+    }
+}
+
+impl std::str::FromStr for SperlingMethod {
+    type Err = EvalError;
+    fn from_str(s: &str) -> Result<Self, EvalError> {
+        match s {
+            "fft" => Ok(Self::Fft),
+            "filter" => Ok(Self::Filter),
+            other => Err(EvalError::invalid(
+                "method",
+                "one of \"fft\", \"filter\"",
+                format!("{other:?}"),
+            )),
+        }
+    }
+}
+
 /// Settings of the index: defaults as docs/evaluation.md says (5 s segments, 0.5-40 Hz, no
 /// window).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,6 +10,11 @@ pub mod run;
 pub mod scenario;
 pub mod sprung_mass;
 pub mod train_system;
+pub mod vehicle_modes;
+
+// The lower crates as the Python bindings see them (see face.rs).
+mod face;
+pub use face::{beam, eval, integrate, track, vehicle};
 
 pub use batch::{Batch, KeptChannels, SampleOutcome, SampleOutput, sample_seed};
 pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, moving_sprung_mass};
@@ -20,6 +25,7 @@ pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario};
 pub use sprung_mass::SprungMass;
 pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};
+pub use vehicle_modes::vehicle_modes;
 
 /// The route's modal blocks as the integrators' linear blocks, shifted by `offset` (the
 /// route's first coordinate in the system).

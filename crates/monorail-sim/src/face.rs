@@ -1,0 +1,37 @@
+//! What the Python bindings use of the lower crates, by domain, so that they depend on this
+//! crate alone. Only what they use: add a name here when a binding needs it.
+
+/// Sections, spans and their enums.
+pub mod beam {
+    pub use monorail_beam::{
+        BeamError, Direction, Section, SectionOptions, Span, Spectrum, Theory,
+    };
+}
+
+/// Integration methods and Zhai's stability limit.
+pub mod integrate {
+    pub use monorail_integrate::zhai::critical_omega_h;
+    pub use monorail_integrate::{IntegrateError, Method, ZhaiParams};
+}
+
+/// Irregularity spectra and their synthesis, alignments.
+pub mod track {
+    pub use monorail_track::{
+        CantRamp, CompoundSpec, HorizontalAlignment, Psd, Synthesis, TrackError, VerticalProfile,
+        compound, synthesize_cancellable,
+    };
+}
+
+/// The evaluation kernels on recorded series.
+pub mod eval {
+    pub use monorail_eval::{
+        Direction, EvalError, IsoWeighting, SperlingMethod, SperlingSettings, Window,
+        acceleration_indices, amplitude_spectrum, dynamic_amplification, iso2631_gain,
+        iso2631_weighted_rms, lowpass, sperling, sperling_grade, sperling_weighting, tire_indices,
+    };
+}
+
+/// The train presets and modes.
+pub mod vehicle {
+    pub use monorail_vehicle::{TrainPreset, VehicleError, VehicleMode};
+}
