@@ -1,17 +1,12 @@
 //! Bindings of a single span: its section, its modal model and the moving-load benchmarks.
 
-use monorail_beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
-use monorail_integrate::Method;
+use monorail_sim::beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_sim::integrate::{Method, ZhaiParams, critical_omega_h};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{OrRaise, invalid, no_panic};
-
-/// A core enum from its name, with the core's message for an unknown one.
-fn parse<T: std::str::FromStr<Err = monorail_beam::BeamError>>(s: &str) -> PyResult<T> {
-    s.parse::<T>().or_raise()
-}
+use crate::errors::{OrRaise, count, invalid, no_panic, parse};
 
 fn method(name: &str) -> PyResult<Method> {
     Method::from_name(name).or_raise()
@@ -189,13 +184,11 @@ impl PySpan {
         n_modes: i64,
     ) -> PyResult<Self> {
         let theory: Theory = parse(theory)?;
-        let n = usize::try_from(n_modes).map_err(|_| {
-            invalid(
-                "n_modes",
-                &format!("an integer in [1, {}]", Span::MAX_MODES),
-                n_modes,
-            )
-        })?;
+        let n = count(
+            "n_modes",
+            n_modes,
+            &format!("an integer in [1, {}]", Span::MAX_MODES),
+        )?;
         let inner = Span::new(length, section.inner, theory, n).or_raise()?;
         Ok(Self {
             inner,
@@ -320,11 +313,11 @@ fn moving_sprung_mass<'py>(
 #[pyfunction]
 #[pyo3(signature = (damping_ratio, psi=0.5, phi=0.5))]
 fn zhai_critical_omega_h(damping_ratio: f64, psi: f64, phi: f64) -> PyResult<f64> {
-    let p = monorail_integrate::ZhaiParams::new(psi, phi).or_raise()?;
+    let p = ZhaiParams::new(psi, phi).or_raise()?;
     if !(damping_ratio.is_finite() && (0.0..1.0).contains(&damping_ratio)) {
         return Err(invalid("damping_ratio", "in [0, 1)", damping_ratio));
     }
-    Ok(monorail_integrate::zhai::critical_omega_h(p, damping_ratio))
+    Ok(critical_omega_h(p, damping_ratio))
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

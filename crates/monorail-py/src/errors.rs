@@ -3,12 +3,12 @@
 //! Every binding raises a core error through [`OrRaise::or_raise`]; the bindings' own checks
 //! of their arguments go through [`invalid`] and [`malformed`], so they read as the core's.
 
-use monorail_beam::BeamError;
-use monorail_eval::EvalError;
-use monorail_integrate::IntegrateError;
 use monorail_sim::SimError;
-use monorail_track::TrackError;
-use monorail_vehicle::VehicleError;
+use monorail_sim::beam::BeamError;
+use monorail_sim::eval::EvalError;
+use monorail_sim::integrate::IntegrateError;
+use monorail_sim::track::TrackError;
+use monorail_sim::vehicle::VehicleError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -77,6 +77,16 @@ impl<T, E: Into<PySimError>> OrRaise<T> for Result<T, E> {
     }
 }
 
+/// A core enum from its name by the core's parser, with the core's message for a name that
+/// is none of its names.
+pub(crate) fn parse<T>(name: &str) -> PyResult<T>
+where
+    T: std::str::FromStr,
+    T::Err: Into<PySimError>,
+{
+    name.parse::<T>().or_raise()
+}
+
 /// An argument outside its range: "`field`: must be `allowed`, got `got`".
 pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> PyErr {
     PySimError(SimError::InvalidParameter {
@@ -85,6 +95,12 @@ pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -
         got: got.to_string(),
     })
     .into()
+}
+
+/// A count from a Python int, a negative one refused as outside `allowed` (not wrapped or
+/// clamped into range).
+pub(crate) fn count(field: &str, value: i64, allowed: &str) -> PyResult<usize> {
+    usize::try_from(value).map_err(|_| invalid(field, allowed, value))
 }
 
 /// An argument of the wrong shape or layout: "`field`: `reason`".

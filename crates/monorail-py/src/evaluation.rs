@@ -1,63 +1,15 @@
-//! Bindings of `monorail-eval`: the evaluation kernels on NumPy arrays.
+//! Bindings of the evaluation kernels on NumPy arrays.
 
-use monorail_eval::{Direction, IsoWeighting, SperlingMethod, SperlingSettings, Window};
+use monorail_sim::eval::{self, Direction, IsoWeighting, SperlingMethod, SperlingSettings, Window};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::errors::{OrRaise, invalid, malformed};
+use crate::errors::{OrRaise, malformed, parse};
 use crate::track::ArrayPair;
 
 fn slice<'a>(x: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
     x.as_slice()
         .map_err(|_| malformed(name, "must be a contiguous float array"))
-}
-
-fn direction(d: &str) -> PyResult<Direction> {
-    match d {
-        "vertical" => Ok(Direction::Vertical),
-        "lateral" => Ok(Direction::Lateral),
-        other => Err(invalid(
-            "direction",
-            "one of \"vertical\", \"lateral\"",
-            format!("{other:?}"),
-        )),
-    }
-}
-
-fn window(w: &str) -> PyResult<Window> {
-    match w {
-        "rectangular" | "none" => Ok(Window::Rectangular),
-        "hann" => Ok(Window::Hann),
-        other => Err(invalid(
-            "window",
-            "one of \"rectangular\", \"hann\"",
-            format!("{other:?}"),
-        )),
-    }
-}
-
-pub(crate) fn sperling_method(name: &str) -> PyResult<SperlingMethod> {
-    match name {
-        "fft" => Ok(SperlingMethod::Fft),
-        "filter" => Ok(SperlingMethod::Filter),
-        other => Err(invalid(
-            "method",
-            "one of \"fft\", \"filter\"",
-            format!("{other:?}"),
-        )),
-    }
-}
-
-fn weighting(w: &str) -> PyResult<IsoWeighting> {
-    match w {
-        "Wk" | "wk" => Ok(IsoWeighting::Wk),
-        "Wd" | "wd" => Ok(IsoWeighting::Wd),
-        other => Err(invalid(
-            "weighting",
-            "one of \"Wk\", \"Wd\"",
-            format!("{other:?}"),
-        )),
-    }
 }
 
 /// Sperling index of every segment: (max, segments, segment length in s).
@@ -75,17 +27,17 @@ fn sperling(
     band_high: f64,
     window_name: &str,
 ) -> PyResult<(f64, Vec<f64>, f64)> {
-    let method = sperling_method(method)?;
+    let method: SperlingMethod = parse(method)?;
     let settings = SperlingSettings {
         segment,
         band: (band_low, band_high),
-        window: window(window_name)?,
+        window: parse(window_name)?,
         method,
     };
-    let d = direction(direction_name)?;
+    let d: Direction = parse(direction_name)?;
     let x = slice(&acceleration, "acceleration")?;
     let r = py
-        .detach(|| monorail_eval::sperling(x, sample_rate, d, settings))
+        .detach(|| eval::sperling(x, sample_rate, d, settings))
         .or_raise()?;
     Ok((r.max, r.segments, r.segment_length))
 }
@@ -93,7 +45,7 @@ fn sperling(
 /// The grade of a Sperling index.
 #[pyfunction]
 fn sperling_grade(w: f64) -> &'static str {
-    monorail_eval::sperling_grade(w)
+    eval::sperling_grade(w)
 }
 
 /// The Sperling frequency weighting F(f) at frequencies f (Hz).
@@ -103,9 +55,9 @@ fn sperling_weighting<'py>(
     direction_name: &str,
     f: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let d = direction(direction_name)?;
+    let d: Direction = parse(direction_name)?;
     Ok(f.iter()
-        .map(|&x| monorail_eval::sperling_weighting(d, x))
+        .map(|&x| eval::sperling_weighting(d, x))
         .collect::<Vec<_>>()
         .into_pyarray(py))
 }
@@ -117,9 +69,8 @@ fn iso2631_weighted_rms(
     sample_rate: f64,
     weighting_name: &str,
 ) -> PyResult<f64> {
-    let w = weighting(weighting_name)?;
-    monorail_eval::iso2631_weighted_rms(slice(&acceleration, "acceleration")?, sample_rate, w)
-        .or_raise()
+    let w: IsoWeighting = parse(weighting_name)?;
+    eval::iso2631_weighted_rms(slice(&acceleration, "acceleration")?, sample_rate, w).or_raise()
 }
 
 /// |W(f)| of an ISO 2631-1 weighting at frequencies f (Hz).
@@ -129,9 +80,9 @@ fn iso2631_gain<'py>(
     weighting_name: &str,
     f: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let w = weighting(weighting_name)?;
+    let w: IsoWeighting = parse(weighting_name)?;
     Ok(f.iter()
-        .map(|&x| monorail_eval::iso2631_gain(w, x))
+        .map(|&x| eval::iso2631_gain(w, x))
         .collect::<Vec<_>>()
         .into_pyarray(py))
 }
@@ -145,7 +96,7 @@ fn lowpass<'py>(
     cutoff: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     Ok(
-        monorail_eval::lowpass(slice(&signal, "signal")?, sample_rate, cutoff)
+        eval::lowpass(slice(&signal, "signal")?, sample_rate, cutoff)
             .or_raise()?
             .into_pyarray(py),
     )
@@ -159,10 +110,10 @@ fn amplitude_spectrum<'py>(
     sample_rate: f64,
     window_name: &str,
 ) -> PyResult<ArrayPair<'py>> {
-    let (f, a) = monorail_eval::amplitude_spectrum(
+    let (f, a) = eval::amplitude_spectrum(
         slice(&signal, "signal")?,
         sample_rate,
-        window(window_name)?,
+        parse::<Window>(window_name)?,
     )
     .or_raise()?;
     Ok((f.into_pyarray(py), a.into_pyarray(py)))
@@ -174,7 +125,7 @@ fn tire_indices(
     force: PyReadonlyArray1<'_, f64>,
     static_force: f64,
 ) -> PyResult<(f64, f64, f64, f64)> {
-    let t = monorail_eval::tire_indices(slice(&force, "force")?, static_force).or_raise()?;
+    let t = eval::tire_indices(slice(&force, "force")?, static_force).or_raise()?;
     Ok((t.max, t.min, t.dynamic_load_factor, t.unloading))
 }
 
@@ -186,12 +137,8 @@ fn acceleration_indices(
     sample_rate: f64,
     cutoff: Option<f64>,
 ) -> PyResult<(f64, f64)> {
-    let a = monorail_eval::acceleration_indices(
-        slice(&acceleration, "acceleration")?,
-        sample_rate,
-        cutoff,
-    )
-    .or_raise()?;
+    let a = eval::acceleration_indices(slice(&acceleration, "acceleration")?, sample_rate, cutoff)
+        .or_raise()?;
     Ok((a.max_abs, a.rms))
 }
 
@@ -201,7 +148,7 @@ fn dynamic_amplification(
     response: PyReadonlyArray1<'_, f64>,
     reference: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<Option<f64>> {
-    monorail_eval::dynamic_amplification(
+    eval::dynamic_amplification(
         slice(&response, "response")?,
         slice(&reference, "reference")?,
     )

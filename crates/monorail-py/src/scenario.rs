@@ -130,7 +130,7 @@ fn simulate_inner<'py>(
 #[pyfunction]
 fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("train", monorail_vehicle::TrainPreset::names())?;
+    d.set_item("train", monorail_sim::vehicle::TrainPreset::names())?;
     d.set_item("beam", monorail_sim::BeamPreset::names())?;
     Ok(d)
 }
@@ -139,7 +139,7 @@ fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 fn preset_text(kind: &str, name: &str) -> PyResult<String> {
     match kind {
-        "train" => Ok(monorail_vehicle::TrainPreset::embedded_text(name)
+        "train" => Ok(monorail_sim::vehicle::TrainPreset::embedded_text(name)
             .or_raise()?
             .to_owned()),
         "beam" => Ok(monorail_sim::BeamPreset::embedded_text(name, "name")
@@ -161,10 +161,8 @@ fn vehicle_modes<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict
 }
 
 fn vehicle_modes_inner<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
-    // Validated whole; only the train is built (no beam, no irregularity synthesis).
     let scenario = scenario_from_json(text)?;
-    let train = monorail_vehicle::Train::new(scenario.cars().or_raise()?).or_raise()?;
-    let modes = monorail_vehicle::rigid_track_modes(&train, scenario.solver.gravity).or_raise()?;
+    let modes = monorail_sim::vehicle_modes(&scenario).or_raise()?;
     let d = PyDict::new(py);
     d.set_item(
         "frequency",

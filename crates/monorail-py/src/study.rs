@@ -4,7 +4,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use monorail_eval::SperlingSettings;
+use monorail_sim::eval::{self, SperlingSettings};
 use monorail_sim::{
     Batch, IndexSettings, KeptChannels, NamedEvent, RecordIndices, RecordView, SampleOutcome,
     record_indices,
@@ -13,7 +13,7 @@ use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::errors::{OrRaise, malformed, no_panic};
+use crate::errors::{OrRaise, malformed, no_panic, parse};
 use crate::scenario::scenario_from_json;
 
 /// Index settings from the arguments of `Result.indices`.
@@ -27,7 +27,7 @@ fn settings(
         sperling: SperlingSettings {
             segment,
             band,
-            method: crate::evaluation::sperling_method(method)?,
+            method: parse(method)?,
             ..SperlingSettings::default()
         },
         acceleration_lowpass: lowpass,
@@ -55,10 +55,7 @@ fn indices_dict<'py>(py: Python<'py>, r: &RecordIndices) -> PyResult<Bound<'py, 
             for (dir, x) in [("vertical", &car.vertical), ("lateral", &car.lateral)] {
                 if key == format!("sperling_{dir}") {
                     d.set_item(format!("{key}_segments"), x.sperling_segments.clone())?;
-                    d.set_item(
-                        format!("{key}_grade"),
-                        monorail_eval::sperling_grade(x.sperling),
-                    )?;
+                    d.set_item(format!("{key}_grade"), eval::sperling_grade(x.sperling))?;
                 }
             }
         }

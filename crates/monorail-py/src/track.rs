@@ -3,13 +3,15 @@
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 
-use crate::errors::{OrRaise, no_panic, signal_hook};
+use monorail_sim::track;
+
+use crate::errors::{OrRaise, count, no_panic, signal_hook};
 
 /// A one-sided PSD of a beam-surface irregularity, SI: m^2/(rad/m) over Omega in rad/m.
 #[pyclass(frozen, skip_from_py_object, name = "Psd", module = "monorail._native")]
 #[derive(Clone)]
 struct PyPsd {
-    inner: monorail_track::Psd,
+    inner: track::Psd,
     name: String,
 }
 
@@ -25,16 +27,10 @@ impl PyPsd {
         unit: &str,
         two_sided: bool,
     ) -> PyResult<Self> {
-        monorail_track::Psd::preset(name).or_raise()?;
+        track::Psd::preset(name).or_raise()?;
         Ok(Self {
-            inner: monorail_track::Psd::preset_with(
-                name,
-                wavelength_min,
-                wavelength_max,
-                unit,
-                two_sided,
-            )
-            .or_raise()?,
+            inner: track::Psd::preset_with(name, wavelength_min, wavelength_max, unit, two_sided)
+                .or_raise()?,
             name: name.to_owned(),
         })
     }
@@ -43,7 +39,7 @@ impl PyPsd {
     #[staticmethod]
     fn table(omega: Vec<f64>, psd: Vec<f64>) -> PyResult<Self> {
         Ok(Self {
-            inner: monorail_track::Psd::table(omega, psd).or_raise()?,
+            inner: track::Psd::table(omega, psd).or_raise()?,
             name: "table".into(),
         })
     }
@@ -92,15 +88,16 @@ fn irregularity<'py>(
     scale: f64,
 ) -> PyResult<ArrayPair<'py>> {
     let p = psd.inner.clone();
-    let settings = monorail_track::Synthesis {
-        harmonics: usize::try_from(harmonics).unwrap_or(0),
+    let settings = track::Synthesis {
+        // The core's range; a negative count is below it, not 0.
+        harmonics: count("harmonics", harmonics, "in [1, 1000000]")?,
         jitter,
         scale,
     };
     let mut pending: Option<PyErr> = None;
     let prof = no_panic(|| {
         py.detach(|| {
-            monorail_track::synthesize_cancellable(
+            track::synthesize_cancellable(
                 &p,
                 0.0,
                 length,
@@ -129,8 +126,8 @@ fn irregularity<'py>(
 /// A spatial alignment: plan (curvature, cant) and profile (elevation, grade).
 #[pyclass(frozen, name = "Alignment", module = "monorail._native")]
 pub(crate) struct PyAlignment {
-    pub(crate) plan: monorail_track::HorizontalAlignment,
-    pub(crate) profile: monorail_track::VerticalProfile,
+    pub(crate) plan: track::HorizontalAlignment,
+    pub(crate) profile: track::VerticalProfile,
 }
 
 #[pymethods]
@@ -157,7 +154,7 @@ impl PyAlignment {
         smooth_cant_ramp: bool,
         gravity: f64,
     ) -> PyResult<Self> {
-        let spec = monorail_track::CompoundSpec {
+        let spec = track::CompoundSpec {
             radius,
             transition_length,
             arc_length,
@@ -171,13 +168,13 @@ impl PyAlignment {
             cant,
             design_speed,
             cant_ramp: if smooth_cant_ramp {
-                monorail_track::CantRamp::Smooth
+                track::CantRamp::Smooth
             } else {
-                monorail_track::CantRamp::Linear
+                track::CantRamp::Linear
             },
             gravity,
         };
-        let (plan, profile) = monorail_track::compound(&spec).or_raise()?;
+        let (plan, profile) = track::compound(&spec).or_raise()?;
         Ok(Self { plan, profile })
     }
 
