@@ -8,6 +8,7 @@ use pyo3::types::PyDict;
 use crate::errors::{OrRaise, invalid, no_panic};
 use crate::track::PyAlignment;
 
+/// A JSON scenario, parsed and validated whole.
 pub(crate) fn scenario_from_json(text: &str) -> PyResult<monorail_sim::Scenario> {
     no_panic(|| monorail_sim::Scenario::from_json(text).or_raise())
 }
@@ -139,12 +140,12 @@ fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 fn preset_text(kind: &str, name: &str) -> PyResult<String> {
     match kind {
-        "train" => Ok(monorail_sim::vehicle::TrainPreset::embedded_text(name)
-            .or_raise()?
-            .to_owned()),
-        "beam" => Ok(monorail_sim::BeamPreset::embedded_text(name, "name")
-            .or_raise()?
-            .to_owned()),
+        "train" => monorail_sim::vehicle::TrainPreset::embedded_text(name)
+            .map(str::to_owned)
+            .or_raise(),
+        "beam" => monorail_sim::BeamPreset::embedded_text(name, "name")
+            .map(str::to_owned)
+            .or_raise(),
         other => Err(invalid(
             "kind",
             "one of \"train\", \"beam\"",

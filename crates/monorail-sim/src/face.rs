@@ -31,7 +31,7 @@ pub mod eval {
     };
 }
 
-/// The train presets and modes.
+/// The train presets.
 pub mod vehicle {
-    pub use monorail_vehicle::{TrainPreset, VehicleError, VehicleMode};
+    pub use monorail_vehicle::{TrainPreset, VehicleError};
 }
