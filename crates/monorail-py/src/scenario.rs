@@ -189,7 +189,7 @@ fn simulate_inner<'py>(
 #[pyfunction]
 fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("train", monorail_vehicle::TrainPreset::names())?;
+    d.set_item("train", monorail_sim::vehicle::TrainPreset::names())?;
     d.set_item("beam", monorail_sim::BeamPreset::names())?;
     Ok(d)
 }
@@ -198,12 +198,12 @@ fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 fn preset_text(kind: &str, name: &str) -> PyResult<String> {
     match kind {
-        "train" => Ok(monorail_vehicle::TrainPreset::embedded_text(name)
-            .or_raise()?
-            .to_owned()),
-        "beam" => Ok(monorail_sim::BeamPreset::embedded_text(name, "name")
-            .or_raise()?
-            .to_owned()),
+        "train" => monorail_sim::vehicle::TrainPreset::embedded_text(name)
+            .map(str::to_owned)
+            .or_raise(),
+        "beam" => monorail_sim::BeamPreset::embedded_text(name, "name")
+            .map(str::to_owned)
+            .or_raise(),
         other => Err(invalid(
             "kind",
             "one of \"train\", \"beam\"",
@@ -223,10 +223,7 @@ fn vehicle_modes_inner<'py>(
     py: Python<'py>,
     scenario: &ValidScenario,
 ) -> PyResult<Bound<'py, PyDict>> {
-    // Only the train is built (no irregularity synthesis).
-    let train = monorail_vehicle::Train::new(scenario.cars().to_vec()).or_raise()?;
-    let gravity = scenario.scenario().solver.gravity;
-    let modes = monorail_vehicle::rigid_track_modes(&train, gravity).or_raise()?;
+    let modes = monorail_sim::vehicle_modes(scenario).or_raise()?;
     let d = PyDict::new(py);
     d.set_item(
         "frequency",
