@@ -24,6 +24,7 @@ impl Scenario {
     /// ramp, the fields another kind would ignore, then the kind's own.
     pub(super) fn alignment_checked(
         &self,
+        kind: Result<AlignmentKind, ()>,
     ) -> Result<(AlignmentKind, HorizontalAlignment, VerticalProfile), SimError> {
         let a = &self.alignment;
         let ramp = CANT_RAMP.choose(&a.cant_ramp, |r| match r {
@@ -32,7 +33,6 @@ impl Scenario {
             _ => Err(()),
         })?;
         // An unknown kind is reported after the fields it would ignore.
-        let kind = a.kind.parse::<AlignmentKind>();
         if matches!(kind, Ok(AlignmentKind::Compound | AlignmentKind::Straight)) {
             for (field, empty) in [
                 (&ELEMENTS, a.elements.is_empty()),

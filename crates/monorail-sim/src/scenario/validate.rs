@@ -103,13 +103,15 @@ impl Scenario {
     /// the scenario with what the checks built.
     pub fn validate(&self) -> Result<ValidScenario, SimError> {
         VALIDATIONS.with(|n| n.set(n.get() + 1));
-        let method = self.check_ranges()?;
-        let model = self.check_model()?;
+        // Read once; an unknown kind is reported where the alignment is built.
+        let kind = self.alignment.kind.parse::<AlignmentKind>();
+        let method = self.check_ranges(kind)?;
+        let model = self.check_model(kind)?;
         self.check_work(method, model)
     }
 
     /// The range of every scalar field, independent of the others; no subnormal numbers.
-    fn check_ranges(&self) -> Result<Method, SimError> {
+    fn check_ranges(&self, kind: Result<AlignmentKind, ()>) -> Result<Method, SimError> {
         no_subnormals(&serde_json::to_value(self).unwrap_or_default(), "")?;
         let s = &self.solver;
         let method = INTEGRATOR.choose(&s.integrator, Method::from_name)?;
@@ -142,7 +144,7 @@ impl Scenario {
         APPROACH.check(r.approach)?;
         EXIT.check(r.exit)?;
         let a = &self.alignment;
-        if a.kind == "compound" {
+        if kind == Ok(AlignmentKind::Compound) {
             TRANSITION_LENGTH.check(a.transition_length)?;
             ARC_LENGTH.check(a.arc_length)?;
             LEAD_TANGENT.check(a.lead_tangent)?;
@@ -213,7 +215,7 @@ impl Scenario {
     }
 
     /// What the fields build: presets, vehicle, route, alignment and irregularity specs.
-    fn check_model(&self) -> Result<Model, SimError> {
+    fn check_model(&self, kind: Result<AlignmentKind, ()>) -> Result<Model, SimError> {
         let t = &self.train;
         let load_case = LOAD_CASE.choose(&t.load_case, str::parse::<LoadCase>)?;
         let preset = match &t.preset_file {
@@ -261,7 +263,7 @@ impl Scenario {
         )?;
         let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
         let route = Route::new(vec![span; r.n_spans], r.approach)?;
-        let (kind, plan, profile) = self.alignment_checked()?;
+        let (kind, plan, profile) = self.alignment_checked(kind)?;
         let ir = &self.irregularity;
         let mut specs = [None, None, None];
         for (spec, (name, sf)) in specs.iter_mut().zip(surfaces(ir)) {
