@@ -402,7 +402,7 @@ def write_netcdf(path: Path, ds: Any, **options: Any) -> Path:
         For ``ds.to_netcdf`` (``engine``, ``encoding``, ...).
     """
     try:
-        data = bytes(ds.to_netcdf(**options))
+        data = ds.to_netcdf(**options)  # bytes, or a memoryview of the buffer (not copied)
     except ValueError:
         return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, **options))
     return atomic_write(path, lambda tmp: tmp.write_bytes(data))

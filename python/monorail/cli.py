@@ -193,13 +193,6 @@ _OUTPUTS = (
 
 
 def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from monorail import plot
-
     written = []
     text = json.dumps(indices, indent=2)
     written.append(
@@ -208,6 +201,15 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
     p = out / "result.nc"
     result.to_netcdf(p)  # atomic
     written.append(p)
+    # Imported after the NetCDF file is written: its buffers are freed before matplotlib's
+    # memory adds to the peak.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from monorail import plot
+
     car = result.cars[0]
     figures = {
         "car_body_accelerations.png": lambda ax: plot.car_body_accelerations(result, car, ax=ax),

@@ -4,6 +4,12 @@ Time plots mark the moments the chosen car's centre passes the alignment's named
 (ZH, HY, YH, HZ, SCP), so a response can be read against the geometry that caused it. Points
 closer together than ``LABEL_GAP`` of the axis span share one label: names at the same station
 are joined by " = " ("ZH = SCP" for D = 0), nearly coinciding ones by ", " in station order.
+
+A time series longer than twice the figure's width in pixels is drawn through its envelope
+(:func:`envelope`): in every pixel column the samples' minimum and maximum, in time order, so
+every peak stays visible while a line has at most about two points per column. Zoomed in
+further than the figure's pixels (an interactive window), a line shows that envelope, not
+every sample.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ __all__ = [
     "alignment_profile",
     "beam_deflection",
     "car_body_accelerations",
+    "envelope",
     "spectrum",
     "superelevation",
     "tire_forces",
@@ -40,6 +47,44 @@ def _axes(ax: Axes | None) -> Axes:
     import matplotlib.pyplot as plt
 
     return plt.figure().add_subplot()
+
+
+def envelope(x: Any, y: Any, columns: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the points of ``(x, y)`` that draw it in ``columns`` pixel columns.
+
+    The range of ``x`` (increasing) is cut into ``columns`` columns of equal width; each
+    column keeps its samples' minimum and maximum of ``y`` (the first of equal ones), in
+    their order, and the first and last samples are kept so the line spans the whole range.
+    So the drawn line reaches every peak and trough a column holds, with at most
+    ``2 columns + 2`` points. A record short enough already (at most ``2 columns`` points),
+    with NaN in ``y``, or with ``x`` not increasing is returned as it is.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = len(x)
+    if n <= 2 * columns or np.isnan(y).any() or not np.all(np.diff(x) > 0):
+        return x, y
+    column = np.minimum(((x - x[0]) * (columns / (x[-1] - x[0]))).astype(np.intp), columns - 1)
+    starts = np.concatenate(([0], np.flatnonzero(np.diff(column)) + 1))
+    counts = np.diff(np.append(starts, n))
+    keep = [np.array([0, n - 1])]
+    for reduce in (np.minimum, np.maximum):
+        extreme = np.repeat(reduce.reduceat(y, starts), counts)
+        hits = np.flatnonzero(y == extreme)
+        # The first hit at or after each column's start lies in that column (its extreme is
+        # one of its samples).
+        keep.append(hits[np.searchsorted(hits, starts)])
+    picked = np.unique(np.concatenate(keep))
+    return x[picked], y[picked]
+
+
+def _plot_series(ax: Axes, x: Any, y: Any, **style: Any) -> Any:
+    """Plot a time series through its :func:`envelope` at the figure's width in pixels."""
+    fig = ax.get_figure()
+    assert fig is not None
+    columns = max(1, int(round(fig.get_figwidth() * fig.dpi)))
+    xs, ys = envelope(x, y, columns)
+    return ax.plot(xs, ys, **style)
 
 
 _POINT_ORDER = ("ZH", "HY", "YH", "HZ", "SCP")
@@ -108,7 +153,8 @@ def car_body_accelerations(result: Result, car: str = "MCF", ax: Axes | None = N
     """Plot a car body's vertical and lateral accelerations against time."""
     ax = _axes(ax)
     for direction in ("vertical", "lateral"):
-        ax.plot(
+        _plot_series(
+            ax,
             result.t,
             result.channel(f"{car}.car_body.acceleration.{direction}"),
             lw=0.7,
@@ -129,7 +175,8 @@ def tire_forces(
     if not names:
         raise ValueError(f"kind: must be one of 'running', 'guide', 'stabilizing', got {kind!r}")
     for n in names:
-        ax.plot(result.t, result.channel(f"{n}.force") / 1e3, lw=0.7, label=n.split(".", 1)[1])
+        force = result.channel(f"{n}.force") / 1e3
+        _plot_series(ax, result.t, force, lw=0.7, label=n.split(".", 1)[1])
     _mark_points(ax, result, car)
     ax.set(xlabel="t (s)", ylabel="radial force (kN)", title=f"{car} {kind} tires")
     ax.legend(fontsize=6, ncol=2, loc="lower right")
@@ -140,10 +187,15 @@ def beam_deflection(result: Result, spans: list[int] | None = None, ax: Axes | N
     """Plot mid-span deflections (positive downward) and their quasi-static references."""
     ax = _axes(ax)
     for s in spans or result.spans:
-        (line,) = ax.plot(
-            result.t, 1e3 * result.channel(f"span{s}.midspan.deflection"), lw=0.8, label=f"span {s}"
+        (line,) = _plot_series(
+            ax,
+            result.t,
+            1e3 * result.channel(f"span{s}.midspan.deflection"),
+            lw=0.8,
+            label=f"span {s}",
         )
-        ax.plot(
+        _plot_series(
+            ax,
             result.t,
             1e3 * result.channel(f"span{s}.midspan.static_deflection"),
             lw=0.6,

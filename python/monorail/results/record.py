@@ -1,10 +1,11 @@
-"""Results of a simulation: named time series as NumPy arrays, the paper's indices, xarray."""
+"""The record of one run: its channels as NumPy arrays, stations, provenance and indices.
+
+:class:`Result` holds the data; its tables (:mod:`monorail.results.tables`) and its files
+(:mod:`monorail.results.files`) are made from it there.
+"""
 
 from __future__ import annotations
 
-import json
-import textwrap
-import tomllib
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -14,6 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from monorail import _checks, _native, evaluation
+from monorail.results import files, tables
 
 if TYPE_CHECKING:
     import xarray
@@ -23,76 +25,6 @@ if TYPE_CHECKING:
 __all__ = ["ContactEvent", "Result"]
 
 FloatArray = npt.NDArray[np.float64]
-
-# Mid-span channels: name, unit, long name.
-_MIDSPAN = (
-    ("deflection", "m", "mid-span deflection, positive downward"),
-    ("acceleration", "m/s^2", "mid-span acceleration, positive downward"),
-    ("static_deflection", "m", "quasi-static mid-span deflection"),
-    ("lateral_deflection", "m", "mid-span lateral deflection of the shear centre, positive left"),
-    ("torsion", "rad", "mid-span roll about the beam axis, positive up on the left"),
-)
-# Optional per-body channels: variable, channel suffix, unit, long name.
-_DISPLACEMENT = (
-    ("body_lateral_displacement", "displacement.lateral", "m", "lateral, from the rest pose"),
-    ("body_bounce_displacement", "displacement.bounce", "m", "bounce, from the rest pose"),
-    ("body_pitch", "displacement.pitch", "rad", "pitch, from the rest pose"),
-    ("body_yaw", "displacement.yaw", "rad", "yaw, from the rest pose"),
-)
-_ROLL = (
-    ("body_roll", "roll.relative", "rad", "roll from the rest pose (the cant), positive left up"),
-    ("body_roll_total", "roll.total", "rad", "roll in total, cant included, positive left up"),
-)
-
-
-def _netcdf_engine() -> str:
-    """Return the installed NetCDF-4 engine of xarray (h5netcdf preferred)."""
-    import importlib.util
-
-    for engine, module in (("h5netcdf", "h5netcdf"), ("netcdf4", "netCDF4")):
-        if importlib.util.find_spec(module) is not None:
-            return engine
-    raise ImportError("to_netcdf: needs h5netcdf (pip install h5netcdf) or netCDF4")
-
-
-# Rows of the summary table: label, per-car index key, unit, format ("kN": shown in kN).
-_SUMMARY_ROWS = tuple(
-    [
-        row
-        for d, sym in (("vertical", "z"), ("lateral", "y"))
-        for row in (
-            (f"{d} acceleration max", f"{d}_acceleration_max", "m/s^2", "{:.3f}"),
-            (f"{d} acceleration RMS", f"{d}_acceleration_rms", "m/s^2", "{:.3f}"),
-            (
-                f"{d} acceleration over bogies max",
-                f"{d}_acceleration_over_bogies_max",
-                "m/s^2",
-                "{:.3f}",
-            ),
-            (
-                f"{d} acceleration over bogies RMS",
-                f"{d}_acceleration_over_bogies_rms",
-                "m/s^2",
-                "{:.3f}",
-            ),
-            (f"Sperling W_{sym}", f"sperling_{d}", "-", "{:.2f}"),
-            (f"Sperling grade {d}", f"sperling_{d}_grade", "grade", "{}"),
-        )
-    ]
-    + [
-        ("ISO 2631 vertical Wk RMS", "iso2631_vertical_wk", "m/s^2", "{:.3f}"),
-        ("ISO 2631 lateral Wd RMS", "iso2631_lateral_wd", "m/s^2", "{:.3f}"),
-        ("running tire force max", "running_tire_force_max", "kN", "{:.1f}"),
-        ("running tire force min", "running_tire_force_min", "kN", "{:.1f}"),
-        ("running tire dynamic load factor", "running_tire_dynamic_load_factor", "-", "{:.3f}"),
-        ("running tire unloading max", "running_tire_unloading_max", "-", "{:.3f}"),
-        ("guide wheel force max", "guide_wheel_force_max", "kN", "{:.1f}"),
-        ("guide wheel force min", "guide_wheel_force_min", "kN", "{:.1f}"),
-        ("stabilizing wheel force max", "stabilizing_wheel_force_max", "kN", "{:.1f}"),
-        ("stabilizing wheel force min", "stabilizing_wheel_force_min", "kN", "{:.1f}"),
-        ("contact loss events", "contact_loss_events", "count", "{:d}"),
-    ]
-)
 
 
 @dataclass(frozen=True)
@@ -227,6 +159,28 @@ class Result:
         s_bogie = s_car + bogie * self._cos_grade(s_car)
         return s_bogie + along * self._cos_grade(s_bogie)
 
+    def _tire_stations(self, tires: list[str], time: slice = slice(None)) -> FloatArray:
+        """Return :meth:`tire_station` of each of ``tires`` over ``time``, one row per tire.
+
+        The same numbers, with the grade looked up once per car and bogie, not per tire.
+        """
+        cars: dict[str, tuple[FloatArray, FloatArray]] = {}
+        bogies: dict[tuple[str, float], tuple[FloatArray, FloatArray]] = {}
+        out = np.empty((len(tires), len(self.t[time])))
+        for row, tire in zip(out, tires, strict=True):
+            car = tire.split(".")[0]
+            bogie, along = self.tire_offsets[tire]
+            if car not in cars:
+                s_car = self.car_station(car)[time]
+                cars[car] = (s_car, self._cos_grade(s_car))
+            if (car, bogie) not in bogies:
+                s_car, cos_car = cars[car]
+                s_bogie = s_car + bogie * cos_car
+                bogies[car, bogie] = (s_bogie, self._cos_grade(s_bogie))
+            s_bogie, cos_bogie = bogies[car, bogie]
+            np.add(s_bogie, along * cos_bogie, out=row)
+        return out
+
     def _cos_grade(self, s: FloatArray) -> FloatArray:
         if self.scenario is None:
             return np.ones_like(s)
@@ -344,32 +298,7 @@ class Result:
         The radius is the smallest one the train's front met (``straight`` when none) and the
         grades the lowest and highest it met, sampled every 0.5 m.
         """
-        rate = f"{self.sample_rate:g} Hz recorded"
-        span_t = f"{self.t[-1] - self.t[0]:.2f} s" if len(self.t) else "0 s"
-        if self.scenario is None:
-            return f"{len(self.cars)} cars at {3.6 * self.speed:.1f} km/h; {span_t}, {rate}"
-        sc = self.scenario
-        train, route, solver = sc["train"], sc["route"], sc["solver"]
-        from monorail import preset_text
-
-        beam = tomllib.loads(preset_text("beam", route["beam"]))
-        length = route["span_length"] or beam["span_length"]
-        end = float(self.station()[-1]) if len(self.t) else 0.0
-        st = np.arange(0.0, max(end, 0.0) + 0.5, 0.5)
-        alignment = sc.alignment()
-        kappa = float(np.max(np.abs(alignment.curvature(st))))
-        radius = "straight" if kappa == 0.0 else f"min radius {1 / kappa:.0f} m"
-        grade = 100 * alignment.grade(st)
-        return "\n".join(
-            [
-                f"train: {len(self.cars)} cars of {train['preset']} ({train['load_case']}) at "
-                f"{train['speed_kmh']:g} km/h",
-                f"line: {sc['alignment']['kind']}, {radius}, grade {grade.min():+.2f} % to "
-                f"{grade.max():+.2f} %; {route['n_spans']} x {length:g} m {route['theory']} "
-                f"spans ({route['beam']})",
-                f"solver: {solver['integrator']}, dt = {self.step:g} s, {span_t} simulated, {rate}",
-            ]
-        )
+        return tables.header(self)
 
     def summary(self, **kwargs: Any) -> str:
         """Return the run's header and every scalar index as a table, with units.
@@ -378,65 +307,9 @@ class Result:
         per-segment lists aside), the tires that lost contact by car, and the beam's mid-span
         peaks with the dynamic amplification over the spans the train fully crossed.
         """
-        ind = self.indices(**kwargs)
-        cars = list(ind["cars"])
-        width = max(len(f"{r[0]} ({r[2]})") for r in _SUMMARY_ROWS) + 2
-        col = max(11, max(len(c) for c in cars) + 2)  # "excellent" and a gap
-        lines = [self.header(), ""]
-        lines.append(f"{'index (unit)':<{width}}" + "".join(f"{c:>{col}}" for c in cars))
-        for label, key, unit, fmt in _SUMMARY_ROWS:
-            cells = []
-            for c in cars:
-                v = ind["cars"][c][key]
-                cells.append(fmt.format(v / 1e3 if unit == "kN" else v))
-            lines.append(f"{f'{label} ({unit})':<{width}}" + "".join(f"{x:>{col}}" for x in cells))
-        lost = [e for e in self.events if e.lost]
-        for c in cars:
-            tires = ind["cars"][c]["contact_loss_tires"]
-            if tires:
-                counts = ", ".join(
-                    f"{t[len(c) + 1 :]} ({sum(e.tire == t for e in lost)}x)" for t in tires
-                )
-                lines += textwrap.wrap(
-                    f"contact lost on {c}: {counts}", width=100, subsequent_indent="    "
-                )
-        if not lost:
-            lines.append("contact lost: no tire")
-        b = ind["beam"]
-        if b.get("deflection_max") is not None:
-            bands = {v["acceleration_band_hz"] for v in b["spans"].values()}
-            band = (
-                f" (deck band, <= {max(bands):.0f} Hz)"
-                if None not in bands and len(bands) == 1
-                else ""
-            )
-            lines.append(
-                f"beam mid-span, all {len(b['spans'])} spans: deflection max "
-                f"{1e3 * b['deflection_max']:.3f} mm, acceleration max{band} "
-                f"{b['acceleration_max']:.3f} m/s^2"
-            )
-            crossed = b["dynamic_amplification_spans"]
-            if b["dynamic_amplification"] is None:
-                lines.append("beam dynamic amplification (-): none, no span fully crossed")
-            else:
-                which = (
-                    f"spans {crossed[0]}-{crossed[-1]}"
-                    if crossed == list(range(crossed[0], crossed[-1] + 1))
-                    else "spans " + ", ".join(map(str, crossed))
-                )
-                lines.append(
-                    f"beam dynamic amplification (-): {b['dynamic_amplification']:.3f}, the "
-                    f"largest over the {len(crossed)} spans the train fully crossed ({which})"
-                )
-        st = ind["settings"]
-        lines.append(
-            f"(Sperling: {st['sperling_method']} method, {st['sperling_segment_s']} s segments, "
-            f"{st['sperling_band_hz'][0]}-{st['sperling_band_hz'][1]} Hz; "
-            f"{len(self.t)} samples at {st['sample_rate_hz']:g} Hz)"
-        )
-        return "\n".join(lines)
+        return tables.summary(self, **kwargs)
 
-    # ----------------------------------------------------------------- xarray
+    # ------------------------------------------------------------------ files
     def to_xarray(self) -> xarray.Dataset:
         """Return the time series as an ``xarray.Dataset`` (float64, in memory).
 
@@ -451,123 +324,7 @@ class Result:
         static force; the attributes hold the provenance (:meth:`provenance`), the scenario
         as TOML and JSON, and the contact events as JSON.
         """
-        import xarray as xr
-
-        cars, tires, spans = self.cars, self.tires, self.spans
-
-        def stack(names: list[str]) -> FloatArray:
-            return np.array([self.channel(n) for n in names]).reshape(len(names), len(self.t))
-
-        places = ("car_body", "car_body.over_bogie1", "car_body.over_bogie2")
-
-        def per_place(direction: str) -> FloatArray:
-            return np.stack(
-                [stack([f"{c}.{p}.acceleration.{direction}" for p in places]) for c in cars]
-            )
-
-        data_vars: dict[str, Any] = {
-            "car_body_acceleration_vertical": (
-                ("car", "position", "time"),
-                per_place("vertical"),
-                {"units": "m/s^2", "long_name": "car-body vertical acceleration"},
-            ),
-            "car_body_acceleration_lateral": (
-                ("car", "position", "time"),
-                per_place("lateral"),
-                {"units": "m/s^2", "long_name": "car-body lateral acceleration felt in the floor"},
-            ),
-            "tire_force": (
-                ("tire", "time"),
-                stack([f"{n}.force" for n in tires]),
-                {"units": "N", "long_name": "tire radial force"},
-            ),
-        }
-        for what, unit, long_name in _MIDSPAN:
-            data_vars[f"midspan_{what}"] = (
-                ("span", "time"),
-                stack([f"span{s}.midspan.{what}" for s in spans]),
-                {"units": unit, "long_name": long_name},
-            )
-        t = np.asarray(self.t)
-        coords: dict[str, Any] = {
-            "time": ("time", t, {"units": "s"}),
-            "station": ("time", self.station(), {"units": "m", "long_name": "front station"}),
-            "car": ("car", np.array(cars, dtype=str)),
-            "car_offset": ("car", np.array([self.car_offsets[c] for c in cars]), {"units": "m"}),
-            "car_station": (
-                ("car", "time"),
-                np.array([self.car_station(c) for c in cars]).reshape(len(cars), len(t)),
-                {"units": "m", "long_name": "station of the car body's centre"},
-            ),
-            "position": ("position", np.array(["cg", "over_bogie1", "over_bogie2"], dtype=str)),
-            "tire": ("tire", np.array(tires, dtype=str)),
-            "tire_car": ("tire", np.array([n.split(".")[0] for n in tires], dtype=str)),
-            "tire_kind": ("tire", np.array([n.split(".")[2] for n in tires], dtype=str)),
-            "tire_static_force": (
-                "tire",
-                np.array([self.static_tire_forces.get(n, np.nan) for n in tires]),
-                {"units": "N"},
-            ),
-            "span": ("span", np.array(spans, dtype=np.int64)),
-        }
-        if tires and self.tire_offsets:
-            coords["tire_station"] = (
-                ("tire", "time"),
-                np.array([self.tire_station(n) for n in tires]).reshape(len(tires), len(t)),
-                {"units": "m", "long_name": "station of the tire's contact point"},
-            )
-        suffix = ".displacement.lateral"
-        bodies = [c[: -len(suffix)] for c in self.channels if c.endswith(suffix)]
-        rolls = [c[: -len(".roll.total")] for c in self.channels if c.endswith(".roll.total")]
-        for body_names, group in ((bodies, _DISPLACEMENT), (rolls, _ROLL)):
-            if not body_names:
-                continue
-            if "body" in coords and list(coords["body"][1]) != body_names:
-                raise ValueError("to_xarray: the displacement and roll channels differ in bodies")
-            coords["body"] = ("body", np.array(body_names, dtype=str))
-            for var, suffix, unit, long_name in group:
-                data_vars[var] = (
-                    ("body", "time"),
-                    stack([f"{b}.{suffix}" for b in body_names]),
-                    {"units": unit, "long_name": long_name},
-                )
-        connections = [
-            c[: -len(".force.along")] for c in self.channels if c.endswith(".force.along")
-        ]
-        if connections:
-            directions = ("along", "lateral", "vertical")
-            coords["connection"] = ("connection", np.array(connections, dtype=str))
-            coords["direction"] = ("direction", np.array(directions, dtype=str))
-            data_vars["suspension_force"] = (
-                ("connection", "direction", "time"),
-                np.stack([stack([f"{c}.force.{d}" for d in directions]) for c in connections]),
-                {
-                    "units": "N",
-                    "long_name": "dynamic suspension force on the bogie (static part removed), "
-                    "in the bogie's frame rolled by the cant",
-                },
-            )
-        prov = self.provenance()
-        attrs = {
-            "title": "monorail simulation",
-            "software": prov["software"],
-            "version": prov["version"],
-            "created": prov["created"],
-            "seed": -1 if prov["seed"] is None else prov["seed"],
-            "step": prov["step"],
-            "step_units": "s",
-            "t_end": prov["t_end"],
-            "t_end_units": "s",
-            "scenario_toml": prov["scenario_toml"],
-            "scenario_json": self.scenario.to_json() if self.scenario is not None else "",
-            "sample_rate": self.sample_rate,
-            "sample_rate_units": "Hz",
-            "speed": self.speed,
-            "speed_units": "m/s",
-            "front_station": self.front_station,
-            "events_json": json.dumps([e.__dict__ for e in self.events]),
-        }
-        return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+        return files.to_xarray(self)
 
     def to_netcdf(self, path: str | Path, float32: bool = True, complevel: int = 4) -> None:
         """Write :meth:`to_xarray` to a compressed NetCDF-4 file.
@@ -579,27 +336,7 @@ class Result:
         the per-tire and per-car constants stay float64. Needs ``h5netcdf`` (or ``netCDF4``).
         The file is written atomically: ``path`` never holds a partial file.
         """
-        ds = self.to_xarray()
-        n = ds.sizes["time"]
-        encoding: dict[str, dict[str, Any]] = {}
-        for name, var in {**ds.data_vars, **ds.coords}.items():
-            if "time" not in var.dims or name in ("time", "station"):
-                continue
-            enc: dict[str, Any] = {
-                "zlib": True,
-                "complevel": complevel,
-                "shuffle": True,
-                "chunksizes": tuple(min(n, 4096) if d == "time" else ds.sizes[d] for d in var.dims),
-            }
-            if float32:
-                enc["dtype"] = "float32"
-            encoding[str(name)] = enc
-        # Made in memory, then written atomically (a temporary file in the same directory,
-        # renamed into place when complete): ``path`` never holds a partial file, and a full
-        # disk is an OSError naming it, not an HDF5 failure on a half-written file.
-        from monorail._files import write_netcdf
-
-        write_netcdf(Path(path), ds, engine=_netcdf_engine(), encoding=encoding)
+        files.to_netcdf(self, Path(path), float32=float32, complevel=complevel)
 
     def __repr__(self) -> str:
         return f"Result({len(self.channels)} channels x {len(self.t)} samples)"
