@@ -192,6 +192,10 @@ _OUTPUTS = (
 )
 
 
+#: The margins of ``run --out``'s figures (fractions of the 9 x 4.5 in figure).
+_MARGINS = {"left": 0.08, "right": 0.92, "bottom": 0.11, "top": 0.93}
+
+
 def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path]:
     written = []
     text = json.dumps(indices, indent=2)
@@ -202,11 +206,8 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
     result.to_netcdf(p)  # atomic
     written.append(p)
     # Imported after the NetCDF file is written: its buffers are freed before matplotlib's
-    # memory adds to the peak.
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # memory adds to the peak. Figures without pyplot: no GUI backend, no global state.
+    from matplotlib.figure import Figure
 
     from monorail import plot
 
@@ -227,14 +228,15 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
         figures["alignment_plan.png"] = lambda ax: plot.alignment_plan(alignment, ax=ax)
         figures["alignment_profile.png"] = lambda ax: plot.alignment_profile(alignment, ax=ax)
     for name, draw in figures.items():
-        fig, ax = plt.subplots(figsize=(9, 4.5), constrained_layout=True)
-        draw(ax)
-        try:
-            written.append(
-                atomic_write(out / name, lambda t, f=fig: f.savefig(t, dpi=100, format="png"))
-            )
-        finally:
-            plt.close(fig)
+        fig = Figure(figsize=(9, 4.5))
+        # Fixed margins, room for tick labels and a label on either side (the spectrum and
+        # the profile have a second axis on the right): a layout engine would measure every
+        # text once more and double the time of a figure.
+        fig.subplots_adjust(**_MARGINS)
+        draw(fig.add_subplot())
+        written.append(
+            atomic_write(out / name, lambda t, f=fig: f.savefig(t, dpi=100, format="png"))
+        )
     return written
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import io
 import json
+import os
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -279,7 +281,11 @@ def to_netcdf(result: Result, path: Path, float32: bool = True, complevel: int =
     engine = _netcdf_engine()
     coords, data_vars, attrs = _layout(result)
     n = len(result.t)
-    sizes = {d: v.array().shape[0] for d, v in coords.items() if v.dims == (d,)}
+    # In the order xarray creates them, by first use over the data variables, then the
+    # coordinates: the dimensions' ids in the file are xarray's.
+    lengths = {d: v.array().shape[0] for d, v in coords.items() if v.dims == (d,)}
+    used = [d for v in (*data_vars.values(), *coords.values()) for d in v.dims]
+    sizes = {d: lengths[d] for d in dict.fromkeys(used)}
 
     def encoding(name: str, v: _Variable) -> dict[str, Any]:
         if "time" not in v.dims or name in ("time", "station"):
@@ -314,6 +320,8 @@ def to_netcdf(result: Result, path: Path, float32: bool = True, complevel: int =
         if mine:
             coordinates[name] = " ".join(mine)
     leftover = sorted(set(extra) - named)
+    # complevel 0 asks xarray for zlib at h5py's default level, 4: kept so.
+    level = complevel or 4
     buffer = io.BytesIO()
     # In memory, then written atomically (a temporary file in the same directory, renamed
     # into place when complete): ``path`` never holds a partial file, and a full disk is an
@@ -332,7 +340,7 @@ def to_netcdf(result: Result, path: Path, float32: bool = True, complevel: int =
             if enc:
                 options = {
                     "compression": "gzip",
-                    "compression_opts": complevel,
+                    "compression_opts": level,
                     "shuffle": True,
                     "chunks": enc["chunksizes"],
                 }
@@ -342,19 +350,59 @@ def to_netcdf(result: Result, path: Path, float32: bool = True, complevel: int =
             if name in coordinates:
                 out.attrs["coordinates"] = coordinates[name]
             if enc:
-                blocks.append((out, v, dtype))
+                blocks.append((out, v, dtype, enc["chunksizes"]))
             else:
                 values = v.array()
                 out[...] = values.astype(object if dtype.kind == "O" else dtype, copy=False)
-        # Along time, a chunk's worth at a time: no whole-record copy is ever made.
-        for start in range(0, n, _CHUNK):
-            time = slice(start, min(start + _CHUNK, n))
-            for out, v, dtype in blocks:
-                out[..., time] = v.array(time).astype(dtype, copy=False)
+        _write_chunks(blocks, n, level)
         f.attrs.update(attrs)
         if leftover:
             f.attrs["coordinates"] = " ".join(leftover)
     atomic_write(path, lambda tmp: tmp.write_bytes(buffer.getbuffer()))
+
+
+def _filtered_chunk(block: np.ndarray, shape: tuple[int, ...], level: int) -> bytes:
+    """Return a chunk as HDF5 stores it with the shuffle and deflate filters, in that order.
+
+    An edge chunk (the record's end) is padded to the chunk's shape with the fill value,
+    NaN. The shuffle puts the first bytes of every value first, then the second bytes, ...;
+    deflate is zlib's stream at ``level``, as HDF5's filter writes it. Runs without the GIL
+    (NumPy's copies, zlib), so chunks compress on every core.
+    """
+    if block.shape != shape:
+        full = np.full(shape, np.nan, dtype=block.dtype)
+        full[..., : block.shape[-1]] = block
+        block = full
+    planes = np.ascontiguousarray(block).view(np.uint8).reshape(-1, block.dtype.itemsize).T
+    return zlib.compress(np.ascontiguousarray(planes), level)
+
+
+def _write_chunks(
+    blocks: list[tuple[Any, _Variable, np.dtype, tuple[int, ...]]], n: int, level: int
+) -> None:
+    """Write every variable along time, one chunk (a whole block of time) at a time.
+
+    Each chunk is cast, shuffled and compressed in a thread pool and written as it is
+    (``write_direct_chunk``), in order, with a bounded number in flight: the memory is a few
+    chunks, never a copy of the record.
+    """
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+
+    workers = max(1, min(4, os.cpu_count() or 1))
+    with ThreadPoolExecutor(workers) as pool:
+        pending: deque[tuple[Any, tuple[int, ...], Any]] = deque()
+        for start in range(0, n, _CHUNK):
+            time = slice(start, min(start + _CHUNK, n))
+            for out, v, dtype, shape in blocks:
+                block = v.array(time).astype(dtype, copy=False)
+                offset = (0,) * (len(shape) - 1) + (start,)
+                pending.append((out, offset, pool.submit(_filtered_chunk, block, shape, level)))
+                while len(pending) > workers:
+                    done, at, future = pending.popleft()
+                    done._h5ds.id.write_direct_chunk(at, future.result())
+        for done, at, future in pending:
+            done._h5ds.id.write_direct_chunk(at, future.result())
 
 
 def __dir__() -> list[str]:
