@@ -322,7 +322,8 @@ class Result:
         ``tire_station`` (each tire), so ``ds.tire_force.sel(tire=name).plot(x="tire_station")``
         plots against the line. The tire coordinate has ``tire_car``, ``tire_kind`` and the
         static force; the attributes hold the provenance (:meth:`provenance`), the scenario
-        as TOML and JSON, and the contact events as JSON.
+        as TOML and JSON, and the contact events as JSON. The channel variables are read-only
+        views of :attr:`data`, not copies (``ds.copy(deep=True)`` gives arrays to change).
         """
         return files.to_xarray(self)
 
@@ -334,7 +335,9 @@ class Result:
         car stations are stored in single precision, a relative rounding of 6e-8 (0.03 mm
         on a 500 m station), far below the model's accuracy; time, the front station and
         the per-tire and per-car constants stay float64. Needs ``h5netcdf`` (or ``netCDF4``).
-        The file is written atomically: ``path`` never holds a partial file.
+        The file is written atomically: ``path`` never holds a partial file. It is written
+        from the record's arrays a chunk at a time, compressed on every core, never holding
+        a whole-record copy.
         """
         files.to_netcdf(self, Path(path), float32=float32, complevel=complevel)
 
