@@ -87,6 +87,16 @@ def _plot_series(ax: Axes, x: Any, y: Any, **style: Any) -> Any:
     return ax.plot(xs, ys, **style)
 
 
+def _title(ax: Axes, text: str) -> None:
+    """Title the axes at their top edge.
+
+    No plot here has tick labels above the axes, which is where matplotlib would otherwise
+    look for room, at each draw, measuring every tick label of the axes and their twins
+    (a third of the time of a figure).
+    """
+    ax.set_title(text, y=1.0)
+
+
 _POINT_ORDER = ("ZH", "HY", "YH", "HZ", "SCP")
 
 
@@ -161,7 +171,8 @@ def car_body_accelerations(result: Result, car: str = "MCF", ax: Axes | None = N
             label=direction,
         )
     _mark_points(ax, result, car)
-    ax.set(xlabel="t (s)", ylabel="acceleration (m/s^2)", title=f"{car} car body")
+    ax.set(xlabel="t (s)", ylabel="acceleration (m/s^2)")
+    _title(ax, f"{car} car body")
     ax.legend(loc="lower right")
     return ax
 
@@ -178,7 +189,8 @@ def tire_forces(
         force = result.channel(f"{n}.force") / 1e3
         _plot_series(ax, result.t, force, lw=0.7, label=n.split(".", 1)[1])
     _mark_points(ax, result, car)
-    ax.set(xlabel="t (s)", ylabel="radial force (kN)", title=f"{car} {kind} tires")
+    ax.set(xlabel="t (s)", ylabel="radial force (kN)")
+    _title(ax, f"{car} {kind} tires")
     ax.legend(fontsize=6, ncol=2, loc="lower right")
     return ax
 
@@ -204,11 +216,8 @@ def beam_deflection(result: Result, spans: list[int] | None = None, ax: Axes | N
         )
     if result.cars:
         _mark_points(ax, result, result.cars[0])
-    ax.set(
-        xlabel="t (s)",
-        ylabel="mid-span deflection (mm)",
-        title="Beam mid-span deflection (dotted: quasi-static)",
-    )
+    ax.set(xlabel="t (s)", ylabel="mid-span deflection (mm)")
+    _title(ax, "Beam mid-span deflection (dotted: quasi-static)")
     ax.legend(fontsize=6, ncol=2, loc="upper right")
     return ax
 
@@ -239,11 +248,8 @@ def spectrum(
         f, w_line, lw=0.7, color="C1", label="Sperling W_i of each line (right axis, -)"
     )
     ax2.set_ylabel("Sperling W_i of each line (-)")
-    ax.set(
-        xlabel="f (Hz)",
-        ylabel="acceleration amplitude (m/s^2)",
-        title=f"{car} {direction}: spectrum of the whole record",
-    )
+    ax.set(xlabel="f (Hz)", ylabel="acceleration amplitude (m/s^2)")
+    _title(ax, f"{car} {direction}: spectrum of the whole record")
     # The legend lives on the returned axes, drawn above the twin's curve.
     ax.set_zorder(ax2.get_zorder() + 1)
     ax.patch.set_visible(False)
@@ -264,7 +270,8 @@ def alignment_plan(alignment: Alignment, s: Any = None, ax: Axes | None = None) 
     extent = float(np.ptp(xyh[:, :2], axis=0).max())
     for label, p in _label_groups(xy, LABEL_GAP * extent):
         ax.annotate(label, (p[0], p[1]), textcoords="offset points", xytext=(5, -10), fontsize=8)
-    ax.set(xlabel="X (m)", ylabel="Y (m)", title="Plan", aspect="equal")
+    ax.set(xlabel="X (m)", ylabel="Y (m)", aspect="equal")
+    _title(ax, "Plan")
     return ax
 
 
@@ -324,7 +331,8 @@ def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = Non
     ax2.set_ylabel("curvature (1/km), superelevation (%)")
     ax2.legend(handles=[z_line, k_line, e_line], fontsize=7, loc="center left")
     _mark_stations(ax, pts, float(stations.max() - stations.min()))
-    ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and superelevation")
+    ax.set(xlabel="s (m)", ylabel="elevation (m)")
+    _title(ax, "Profile, curvature and superelevation")
     return ax
 
 
