@@ -169,6 +169,14 @@ def test_the_netcdf_file_is_what_xarray_writes_of_to_xarray(run, tmp_path, float
     ref = tmp_path / "xarray.nc"
     ds.to_netcdf(ref, engine="h5netcdf", encoding=reference_encoding(ds, float32))
     assert layout(p) == layout(ref)
+    # The first chunk of every chunked variable is stored byte for byte as HDF5's own
+    # shuffle and deflate filters store it (the edge chunk's padding is HDF5's to choose).
+    with h5py.File(p) as a, h5py.File(ref) as b:
+        chunked = [k for k in a if a[k].chunks]
+        assert chunked
+        for k in chunked:
+            first = (0,) * a[k].ndim
+            assert a[k].id.read_direct_chunk(first) == b[k].id.read_direct_chunk(first), k
     with xr.open_dataset(p) as a, xr.open_dataset(ref) as b:
         xr.testing.assert_identical(a.load(), b.load())
         if float32:
