@@ -389,6 +389,8 @@ def _write_chunks(
     from collections import deque
     from concurrent.futures import ThreadPoolExecutor
 
+    # h5netcdf has no call for a chunk already filtered: its variable's h5py dataset
+    # (``_h5ds``) has, ``write_direct_chunk``.
     workers = max(1, min(4, os.cpu_count() or 1))
     with ThreadPoolExecutor(workers) as pool:
         pending: deque[tuple[Any, tuple[int, ...], Any]] = deque()
