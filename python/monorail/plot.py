@@ -4,6 +4,12 @@ Time plots mark the moments the chosen car's centre passes the alignment's named
 (ZH, HY, YH, HZ, SCP), so a response can be read against the geometry that caused it. Points
 closer together than ``LABEL_GAP`` of the axis span share one label: names at the same station
 are joined by " = " ("ZH = SCP" for D = 0), nearly coinciding ones by ", " in station order.
+
+A time series longer than twice the figure's width in pixels is drawn through its envelope
+(:func:`envelope`): in every pixel column the samples' minimum and maximum, in time order, so
+every peak stays visible while a line has at most about two points per column. Zoomed in
+further than the figure's pixels (an interactive window), a line shows that envelope, not
+every sample.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ __all__ = [
     "alignment_profile",
     "beam_deflection",
     "car_body_accelerations",
+    "envelope",
     "spectrum",
     "superelevation",
     "tire_forces",
@@ -40,6 +47,54 @@ def _axes(ax: Axes | None) -> Axes:
     import matplotlib.pyplot as plt
 
     return plt.figure().add_subplot()
+
+
+def envelope(x: Any, y: Any, columns: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the points of ``(x, y)`` that draw it in ``columns`` pixel columns.
+
+    The range of ``x`` (increasing) is cut into ``columns`` columns of equal width; each
+    column keeps its samples' minimum and maximum of ``y`` (the first of equal ones), in
+    their order, and the first and last samples are kept so the line spans the whole range.
+    So the drawn line reaches every peak and trough a column holds, with at most
+    ``2 columns + 2`` points. A record short enough already (at most ``2 columns`` points),
+    with NaN in ``y``, or with ``x`` not increasing is returned as it is.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = len(x)
+    if n <= 2 * columns or np.isnan(y).any() or not np.all(np.diff(x) > 0):
+        return x, y
+    column = np.minimum(((x - x[0]) * (columns / (x[-1] - x[0]))).astype(np.intp), columns - 1)
+    starts = np.concatenate(([0], np.flatnonzero(np.diff(column)) + 1))
+    counts = np.diff(np.append(starts, n))
+    keep = [np.array([0, n - 1])]
+    for reduce in (np.minimum, np.maximum):
+        extreme = np.repeat(reduce.reduceat(y, starts), counts)
+        hits = np.flatnonzero(y == extreme)
+        # The first hit at or after each column's start lies in that column (its extreme is
+        # one of its samples).
+        keep.append(hits[np.searchsorted(hits, starts)])
+    picked = np.unique(np.concatenate(keep))
+    return x[picked], y[picked]
+
+
+def _plot_series(ax: Axes, x: Any, y: Any, **style: Any) -> Any:
+    """Plot a time series through its :func:`envelope` at the figure's width in pixels."""
+    fig = ax.get_figure()
+    assert fig is not None
+    columns = max(1, int(round(fig.get_figwidth() * fig.dpi)))
+    xs, ys = envelope(x, y, columns)
+    return ax.plot(xs, ys, **style)
+
+
+def _title(ax: Axes, text: str) -> None:
+    """Title the axes at their top edge.
+
+    No plot here has tick labels above the axes, which is where matplotlib would otherwise
+    look for room, at each draw, measuring every tick label of the axes and their twins
+    (a third of the time of a figure).
+    """
+    ax.set_title(text, y=1.0)
 
 
 _POINT_ORDER = ("ZH", "HY", "YH", "HZ", "SCP")
@@ -108,14 +163,16 @@ def car_body_accelerations(result: Result, car: str = "MCF", ax: Axes | None = N
     """Plot a car body's vertical and lateral accelerations against time."""
     ax = _axes(ax)
     for direction in ("vertical", "lateral"):
-        ax.plot(
+        _plot_series(
+            ax,
             result.t,
             result.channel(f"{car}.car_body.acceleration.{direction}"),
             lw=0.7,
             label=direction,
         )
     _mark_points(ax, result, car)
-    ax.set(xlabel="t (s)", ylabel="acceleration (m/s^2)", title=f"{car} car body")
+    ax.set(xlabel="t (s)", ylabel="acceleration (m/s^2)")
+    _title(ax, f"{car} car body")
     ax.legend(loc="lower right")
     return ax
 
@@ -129,9 +186,11 @@ def tire_forces(
     if not names:
         raise ValueError(f"kind: must be one of 'running', 'guide', 'stabilizing', got {kind!r}")
     for n in names:
-        ax.plot(result.t, result.channel(f"{n}.force") / 1e3, lw=0.7, label=n.split(".", 1)[1])
+        force = result.channel(f"{n}.force") / 1e3
+        _plot_series(ax, result.t, force, lw=0.7, label=n.split(".", 1)[1])
     _mark_points(ax, result, car)
-    ax.set(xlabel="t (s)", ylabel="radial force (kN)", title=f"{car} {kind} tires")
+    ax.set(xlabel="t (s)", ylabel="radial force (kN)")
+    _title(ax, f"{car} {kind} tires")
     ax.legend(fontsize=6, ncol=2, loc="lower right")
     return ax
 
@@ -140,10 +199,15 @@ def beam_deflection(result: Result, spans: list[int] | None = None, ax: Axes | N
     """Plot mid-span deflections (positive downward) and their quasi-static references."""
     ax = _axes(ax)
     for s in spans or result.spans:
-        (line,) = ax.plot(
-            result.t, 1e3 * result.channel(f"span{s}.midspan.deflection"), lw=0.8, label=f"span {s}"
+        (line,) = _plot_series(
+            ax,
+            result.t,
+            1e3 * result.channel(f"span{s}.midspan.deflection"),
+            lw=0.8,
+            label=f"span {s}",
         )
-        ax.plot(
+        _plot_series(
+            ax,
             result.t,
             1e3 * result.channel(f"span{s}.midspan.static_deflection"),
             lw=0.6,
@@ -152,11 +216,8 @@ def beam_deflection(result: Result, spans: list[int] | None = None, ax: Axes | N
         )
     if result.cars:
         _mark_points(ax, result, result.cars[0])
-    ax.set(
-        xlabel="t (s)",
-        ylabel="mid-span deflection (mm)",
-        title="Beam mid-span deflection (dotted: quasi-static)",
-    )
+    ax.set(xlabel="t (s)", ylabel="mid-span deflection (mm)")
+    _title(ax, "Beam mid-span deflection (dotted: quasi-static)")
     ax.legend(fontsize=6, ncol=2, loc="upper right")
     return ax
 
@@ -187,11 +248,8 @@ def spectrum(
         f, w_line, lw=0.7, color="C1", label="Sperling W_i of each line (right axis, -)"
     )
     ax2.set_ylabel("Sperling W_i of each line (-)")
-    ax.set(
-        xlabel="f (Hz)",
-        ylabel="acceleration amplitude (m/s^2)",
-        title=f"{car} {direction}: spectrum of the whole record",
-    )
+    ax.set(xlabel="f (Hz)", ylabel="acceleration amplitude (m/s^2)")
+    _title(ax, f"{car} {direction}: spectrum of the whole record")
     # The legend lives on the returned axes, drawn above the twin's curve.
     ax.set_zorder(ax2.get_zorder() + 1)
     ax.patch.set_visible(False)
@@ -212,7 +270,8 @@ def alignment_plan(alignment: Alignment, s: Any = None, ax: Axes | None = None) 
     extent = float(np.ptp(xyh[:, :2], axis=0).max())
     for label, p in _label_groups(xy, LABEL_GAP * extent):
         ax.annotate(label, (p[0], p[1]), textcoords="offset points", xytext=(5, -10), fontsize=8)
-    ax.set(xlabel="X (m)", ylabel="Y (m)", title="Plan", aspect="equal")
+    ax.set(xlabel="X (m)", ylabel="Y (m)", aspect="equal")
+    _title(ax, "Plan")
     return ax
 
 
@@ -272,7 +331,8 @@ def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = Non
     ax2.set_ylabel("curvature (1/km), superelevation (%)")
     ax2.legend(handles=[z_line, k_line, e_line], fontsize=7, loc="center left")
     _mark_stations(ax, pts, float(stations.max() - stations.min()))
-    ax.set(xlabel="s (m)", ylabel="elevation (m)", title="Profile, curvature and superelevation")
+    ax.set(xlabel="s (m)", ylabel="elevation (m)")
+    _title(ax, "Profile, curvature and superelevation")
     return ax
 
 
