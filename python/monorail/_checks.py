@@ -1,10 +1,13 @@
-"""Argument checks of the public Python API: one place, one message format.
+"""Argument checks of the public Python API: types and shapes, one message format.
 
 Every refusal is a :class:`ValueError` of one line, ``name: must be <allowed>, got <value>``,
 the same form the core's messages take (``"finite and > 0, in [0.01, 1e5] (m)"``), so that
-an argument checked here and one checked in the core read alike.
+an argument checked here and one checked in the core read alike. Physical ranges are the
+core's: it checks them and words their messages; here a value is only made something the
+core can take (a float, an int that fits, a contiguous array).
 
-- :func:`number` -- a real scalar (not bool, not complex, not a string) in a range;
+- :func:`real` -- a real scalar (not bool, not complex, not a string), its range the core's;
+- :func:`number` -- a real scalar in a range given here (a limit the core does not know);
 - :func:`integer` -- an integer in a range, checked as a Python int (no overflow);
 - :func:`array` -- a real array (not bool, complex, object or strings) of a given dimension,
   finite and in a range everywhere;
@@ -92,6 +95,22 @@ def is_number(value: Any) -> bool:
     if isinstance(value, int | float | np.integer | np.floating):
         return True
     return isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+
+
+def real(value: Any, name: str) -> float:
+    """Return ``value`` as a float after checking it is a real number.
+
+    Bools, complex numbers, strings, None and arrays of more than one value are refused (a
+    0-d NumPy array is a number). NaN and infinities pass: the core refuses them with the
+    argument's range.
+    """
+    if not is_number(value):
+        what = "a real number" if isinstance(value, complex | np.complexfloating) else "a number"
+        raise ValueError(f"{name}: must be {what}, got {echo(value)}")
+    try:
+        return float(value)
+    except OverflowError:  # an int beyond the float range
+        raise ValueError(f"{name}: must be a number within the float range, got {value}") from None
 
 
 def number(

@@ -38,83 +38,16 @@ __all__ = [
 Integrator = Literal["zhai", "newmark", "generalized_alpha"]
 FloatArray = _npt.NDArray[_np.float64]
 
-# Physical ranges of the arguments: a concrete or steel track beam, or a laboratory model of
-# one. Each bound keeps out what has no meaning (NaN, infinities, signs) and magnitudes that
-# only look like numbers (a 5e-324 Pa modulus, a 1e308 m span), which the core would accept
-# and which end as a run that "diverged" or frequencies [0, 0].
-
-#: Young's modulus E (Pa): from 0.1 GPa (polymers, timber across the grain) to 1 TPa, above
-#: every structural material (concrete 30-45 GPa, steel 210 GPa, carbon fibre ~600 GPa).
-_YOUNGS_MODULUS_PA = (1e8, 1e12)
-#: Shear modulus G (Pa): E / (2 (1 + nu)) lies in (E / 3, E / 2] for nu in [0, 0.5); the
-#: range of E with a decade's margin below for orthotropic or cracked sections.
-_SHEAR_MODULUS_PA = (1e7, 1e12)
-#: Density (kg/m^3): from 100 (a hollow section's mass smeared over a solid outline, foams)
-#: to 2e4, above the densest structural metals (steel 7850, lead 11300).
-_DENSITY_KG_M3 = (100.0, 2e4)
-#: Cross-section dimensions (m): from 1 cm (a laboratory model, a plate) to 100 m, ten times
-#: the deepest box girder.
-_DIMENSION_M = (0.01, 100.0)
-#: Area (m^2): the squares of the dimension bounds.
-_AREA_M2 = (1e-4, 1e4)
-#: Second moments, torsion and polar constants (m^4): the fourth powers of the dimension
-#: bounds, with a decade more below for thin walls and a rectangle's 1/12
-#: (0.01^4 / 12 = 8e-10).
-_INERTIA_M4 = (1e-10, 1e8)
-#: Warping constant (m^6): 0 (compact sections) to the sixth power of the largest dimension.
-_WARPING_M6 = (0.0, 1e12)
-#: Timoshenko shear coefficient (-): from 0.1 (thin-walled sections, the web's share of the
-#: area) to 1.5 (the core's bound); 5/6 for a solid rectangle.
-_SHEAR_COEFFICIENT = (0.1, 1.5)
-#: Poisson's ratio (-): [0, 0.5); concrete ~0.2, steel 0.3. Negative ratios are auxetic foams,
-#: not beams; 0.5 is an incompressible material.
-_POISSON = (0.0, 0.5)
-#: Modal damping ratio (-): [0, 1), the under-damped modes the model integrates.
-_DAMPING_RATIO = (0.0, 1.0)
-#: Shear-centre offset (m): within the largest section dimension.
-_OFFSET_M = (-100.0, 100.0)
-#: Span length (m): from 10 cm (a laboratory model) to 1 km, above every simply supported
-#: span (the longest are ~300 m).
-_LENGTH_M = (0.1, 1000.0)
-#: Modes per direction: the core's bound (``Span.MAX_MODES``).
-_MAX_MODES = 200
-#: Moving force (N): from 1 N (the problem is linear: a smaller force is the same run scaled
-#: down) to 1e8 N (ten thousand tonnes, a hundred trains' axle loads on one point).
-_FORCE_N = (1.0, 1e8)
-#: Speed (m/s): from 0.1 km/h (the scenario's slowest train) to 1000 m/s. Not 200 m/s (above
-#: every rail vehicle): the moving-load benchmarks are run in terms of the beam's critical
-#: speed 2 f1 L, up to and past it, and that is 220 m/s for the 22 m concrete span of
-#: :mod:`monorail.verification` (its alpha = 0.9 case runs at 206 m/s) and more for
-#: shorter, stiffer spans.
-_SPEED_M_S = (0.1 / 3.6, 1000.0)
-#: Time step (s): from 1e-7 s (the scenario's smallest step: 10 MHz, above every beam mode
-#: kept) to 1 s (slower than a span's lowest mode, ~0.1 Hz for 1 km).
-_DT_S = (1e-7, 1.0)
-#: End time (s): from 1 us (a step or a few) to 1e4 s (the scenario's longest run).
-_T_END_S = (1e-6, 1e4)
-#: Sprung mass (kg): from 1 kg (a laboratory model) to 1000 t (five loaded six-car trains).
-_MASS_KG = (1.0, 1e6)
-#: Spring stiffness (N/m): from 1 kN/m (softer than any suspension: 1 t on it bounces at
-#: 0.16 Hz) to 1e10 N/m (a rigid contact).
-_STIFFNESS_N_M = (1e3, 1e10)
-#: Dashpot coefficient (N s/m): 0 to 1e9, five times the largest critical damping
-#: 2 sqrt(k m) of the mass and stiffness ranges (2e8).
-_DAMPING_N_S_M = (0.0, 1e9)
-#: Gravity (m/s^2): 0 (no weight: the dynamic problem alone) to 100, ten g (the alignment's
-#: bound).
-_GRAVITY_M_S2 = (0.0, 100.0)
-#: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
-#: vanishes to rounding) to 1; 1/2 is the method's recommended value.
-_ZHAI_PARAMETER = (0.01, 1.0)
+# The physical ranges of every argument are the core's (monorail-beam's sections and spans,
+# monorail-sim's beam benchmarks): it checks them and words the messages. Here only types.
 
 _THEORIES = ("timoshenko", "euler")
 _DIRECTIONS = ("vertical", "lateral", "torsion", "longitudinal")
 _SPECTRA = ("bending", "shear")
 _INTEGRATORS = ("zhai", "newmark", "generalized_alpha")
-
-
-def _damping_ratio(value: float) -> float:
-    return _checks.number(value, "damping_ratio", *_DAMPING_RATIO, high_open=True)
+#: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
+#: vanishes to rounding) to 1; 1/2 is the method's recommended value.
+_ZHAI_PARAMETER = (0.01, 1.0)
 
 
 class Section:
@@ -174,22 +107,20 @@ class Section:
         damping_ratio: float = 0.0,
         shear_centre_offset: float = 0.0,
     ) -> None:
-        num = _checks.number
+        real = _checks.real
         native = _native.Section(
-            num(youngs_modulus, "youngs_modulus", *_YOUNGS_MODULUS_PA, unit="Pa"),
-            num(shear_modulus, "shear_modulus", *_SHEAR_MODULUS_PA, unit="Pa"),
-            num(density, "density", *_DENSITY_KG_M3, unit="kg/m^3"),
-            num(area, "area", *_AREA_M2, unit="m^2"),
-            num(inertia_vertical, "inertia_vertical", *_INERTIA_M4, unit="m^4"),
-            num(inertia_lateral, "inertia_lateral", *_INERTIA_M4, unit="m^4"),
-            num(torsion_constant, "torsion_constant", *_INERTIA_M4, unit="m^4"),
-            num(warping_constant, "warping_constant", *_WARPING_M6, unit="m^6"),
-            None
-            if polar_inertia is None
-            else num(polar_inertia, "polar_inertia", *_INERTIA_M4, unit="m^4"),
-            num(shear_coefficient, "shear_coefficient", *_SHEAR_COEFFICIENT),
-            _damping_ratio(damping_ratio),
-            num(shear_centre_offset, "shear_centre_offset", *_OFFSET_M, unit="m"),
+            real(youngs_modulus, "youngs_modulus"),
+            real(shear_modulus, "shear_modulus"),
+            real(density, "density"),
+            real(area, "area"),
+            real(inertia_vertical, "inertia_vertical"),
+            real(inertia_lateral, "inertia_lateral"),
+            real(torsion_constant, "torsion_constant"),
+            real(warping_constant, "warping_constant"),
+            None if polar_inertia is None else real(polar_inertia, "polar_inertia"),
+            real(shear_coefficient, "shear_coefficient"),
+            real(damping_ratio, "damping_ratio"),
+            real(shear_centre_offset, "shear_centre_offset"),
         )
         object.__setattr__(self, "_native", native)
 
@@ -221,14 +152,14 @@ class Section:
         damping_ratio : float
             Modal damping ratio (-), in [0, 1).
         """
-        num = _checks.number
+        real = _checks.real
         native = _native.Section.rectangle(
-            num(width, "width", *_DIMENSION_M, unit="m"),
-            num(height, "height", *_DIMENSION_M, unit="m"),
-            num(youngs_modulus, "youngs_modulus", *_YOUNGS_MODULUS_PA, unit="Pa"),
-            num(poisson, "poisson", *_POISSON, high_open=True),
-            num(density, "density", *_DENSITY_KG_M3, unit="kg/m^3"),
-            _damping_ratio(damping_ratio),
+            real(width, "width"),
+            real(height, "height"),
+            real(youngs_modulus, "youngs_modulus"),
+            real(poisson, "poisson"),
+            real(density, "density"),
+            real(damping_ratio, "damping_ratio"),
         )
         return cls._wrap(native)
 
@@ -317,7 +248,7 @@ class Span:
     theory : {"timoshenko", "euler"}
         Beam theory of the bending modes.
     n_modes : int
-        Modes per direction, an integer in [1, 200].
+        Modes per direction, an integer in [1, 200] (``monorail._native.Span.MAX_MODES``).
 
     Raises
     ------
@@ -338,10 +269,11 @@ class Span:
                 f"section: must be a monorail.beam.Section, got {type(section).__name__}"
             )
         native = _native.Span(
-            _checks.number(length, "length", *_LENGTH_M, unit="m"),
+            _checks.real(length, "length"),
             section._native,
             _checks.text(theory, "theory", _THEORIES),
-            _checks.integer(n_modes, "n_modes", 1, _MAX_MODES),
+            # An int that fits the core's; its bound read from the core.
+            _checks.integer(n_modes, "n_modes", 1, _native.Span.MAX_MODES),
         )
         object.__setattr__(self, "_native", native)
         object.__setattr__(self, "_section", section)
@@ -494,14 +426,14 @@ def moving_force(
     monorail.SimulationError
         The run diverged.
     """
-    num = _checks.number
+    real = _checks.real
     out = _native.moving_force(
         _span(span),
-        num(force, "force", *_FORCE_N, unit="N"),
-        num(speed, "speed", *_SPEED_M_S, unit="m/s"),
-        num(dt, "dt", *_DT_S, unit="s"),
+        real(force, "force"),
+        real(speed, "speed"),
+        real(dt, "dt"),
         _checks.text(integrator, "integrator", _INTEGRATORS),
-        None if t_end is None else num(t_end, "t_end", *_T_END_S, unit="s"),
+        None if t_end is None else real(t_end, "t_end"),
         _checks.text(direction, "direction", ("vertical", "lateral")),
     )
     return MovingForceResult(**out)
@@ -555,16 +487,16 @@ def moving_sprung_mass(
     monorail.SimulationError
         The run diverged.
     """
-    num = _checks.number
+    real = _checks.real
     out = _native.moving_sprung_mass(
         _span(span),
-        num(mass, "mass", *_MASS_KG, unit="kg"),
-        num(stiffness, "stiffness", *_STIFFNESS_N_M, unit="N/m"),
-        num(speed, "speed", *_SPEED_M_S, unit="m/s"),
-        num(dt, "dt", *_DT_S, unit="s"),
-        num(damping, "damping", *_DAMPING_N_S_M, unit="N s/m"),
+        real(mass, "mass"),
+        real(stiffness, "stiffness"),
+        real(speed, "speed"),
+        real(dt, "dt"),
+        real(damping, "damping"),
         _checks.text(integrator, "integrator", _INTEGRATORS),
-        num(gravity, "gravity", *_GRAVITY_M_S2, unit="m/s^2"),
+        real(gravity, "gravity"),
     )
     return SprungMassResult(**out)
 
@@ -585,7 +517,7 @@ def zhai_critical_omega_h(damping_ratio: float, psi: float = 0.5, phi: float = 0
         The critical ``omega * dt`` (2 for an undamped mode with the default parameters).
     """
     return _native.zhai_critical_omega_h(
-        _damping_ratio(damping_ratio),
+        _checks.real(damping_ratio, "damping_ratio"),
         _checks.number(psi, "psi", *_ZHAI_PARAMETER),
         _checks.number(phi, "phi", *_ZHAI_PARAMETER),
     )

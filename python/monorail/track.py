@@ -32,8 +32,6 @@ _PROFILE_LENGTH_M = (0.01, 1e6)
 #: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), as the
 #: scenario; above, the core bounds it by the band (two samples per shortest wavelength).
 _DX_M = (1e-4, None)
-#: Most harmonics of one synthesis (the core's bound; it also bounds harmonics x samples).
-_MAX_HARMONICS = 1_000_000
 #: Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
 #: scenario's ``scale``.
 _SCALE = (0.0, 100.0)
@@ -177,7 +175,8 @@ def irregularity(
         _checks.number(length, "length", *_PROFILE_LENGTH_M, unit="m"),
         _checks.number(dx, "dx", *_DX_M, unit="m"),
         _checks.integer(seed, "seed", 0, _MAX_SEED),
-        _checks.integer(harmonics, "harmonics", 1, _MAX_HARMONICS),
+        # An int that fits the core's; its bound read from the core.
+        _checks.integer(harmonics, "harmonics", 1, _native.MAX_HARMONICS),
         _checks.boolean(jitter, "jitter"),
         _checks.number(scale, "scale", *_SCALE),
     )
@@ -229,45 +228,27 @@ class Alignment:
         ``|cant| <= 0.2`` rad; ``design_speed_kmh`` in [0.1, 200]; ``gravity`` in (0, 100]
         m/s^2. Every bad argument raises :class:`ValueError` naming it.
         """
-        num = _checks.number
-        # The core checks the ranges of these (naming them as the scenario does); here their
-        # types, so that a string or None is a ValueError too.
-        geometry = {
-            "alignment.radius": radius,
-            "alignment.transition_length": transition_length,
-            "alignment.arc_length": arc_length,
-            "alignment.lead_tangent": lead_tangent,
-            "alignment.exit_tangent": exit_tangent,
-            "alignment.grade_before": grade_before,
-            "alignment.grade_after": grade_after,
-            "alignment.offset_d": offset_d,
-            "gravity": gravity,
-        }
-        g = {name: num(v, name) for name, v in geometry.items()}
-        # Checked here, the core does not: a vertical curve of 1e-300 m would be accepted
-        # as a kink, a design speed of 1e300 km/h as the 12 % cap.
-        rv = (
-            None
-            if vertical_radius is None
-            else num(vertical_radius, "alignment.vertical_radius", 10.0, 1e6, unit="m")
-        )
-        v_kmh = num(design_speed_kmh, "alignment.design_speed_kmh", 0.1, 200.0, unit="km/h")
+        real = _checks.real
+        # Types only: the core checks every range, naming the argument as the scenario does,
+        # and converts the design speed from km/h.
         return cls(
             _native.Alignment.compound(
-                g["alignment.radius"],
-                g["alignment.transition_length"],
-                g["alignment.arc_length"],
-                g["alignment.lead_tangent"],
-                g["alignment.exit_tangent"],
-                g["alignment.grade_before"],
-                g["alignment.grade_after"],
-                g["alignment.offset_d"],
-                rv,
+                real(radius, "alignment.radius"),
+                real(transition_length, "alignment.transition_length"),
+                real(arc_length, "alignment.arc_length"),
+                real(lead_tangent, "alignment.lead_tangent"),
+                real(exit_tangent, "alignment.exit_tangent"),
+                real(grade_before, "alignment.grade_before"),
+                real(grade_after, "alignment.grade_after"),
+                real(offset_d, "alignment.offset_d"),
+                None
+                if vertical_radius is None
+                else real(vertical_radius, "alignment.vertical_radius"),
                 _checks.boolean(allow_sharp, "alignment.allow_sharp"),
-                None if cant is None else num(cant, "alignment.cant"),
-                v_kmh / 3.6,
+                None if cant is None else real(cant, "alignment.cant"),
+                real(design_speed_kmh, "alignment.design_speed_kmh"),
                 _checks.boolean(smooth_cant_ramp, "alignment.smooth_cant_ramp"),
-                g["gravity"],
+                real(gravity, "gravity"),
             )
         )
 

@@ -26,8 +26,7 @@ from typing import Any
 import numpy as _np
 import numpy.typing as _npt
 
-from monorail import _checks
-from monorail import beam as _beam
+from monorail import _checks, _native
 from monorail.beam import Section, Span, moving_force
 
 __all__ = [
@@ -79,8 +78,8 @@ def _span_args(section: Section, length: float, n_modes: int) -> tuple[float, in
     if not isinstance(section, Section):
         raise ValueError(f"section: must be a monorail.beam.Section, got {type(section).__name__}")
     return (
-        _checks.number(length, "length", *_beam._LENGTH_M, unit="m"),
-        _checks.integer(n_modes, "n_modes", 1, _beam._MAX_MODES),
+        _native.check_beam_argument("length", _checks.real(length, "length")),
+        _checks.integer(n_modes, "n_modes", 1, _native.Span.MAX_MODES),
     )
 
 
@@ -100,8 +99,9 @@ def fryba_midspan_deflection(
     arguments in the ranges of :class:`monorail.beam.Span` and :func:`monorail.beam.moving_force`.
     """
     length, n_modes = _span_args(section, length, n_modes)
-    force = _checks.number(force, "force", *_beam._FORCE_N, unit="N")
-    speed = _checks.number(speed, "speed", *_beam._SPEED_M_S, unit="m/s")
+    # The ranges of moving_force, checked by the core: the closed form shares only them.
+    force = _native.check_beam_argument("force", _checks.real(force, "force"))
+    speed = _native.check_beam_argument("speed", _checks.real(speed, "speed"))
     t = _checks.array(t, "t", ndim=None, low=0.0, unit="s")
     mu = section.density * section.area
     ei = section.youngs_modulus * section.inertia_vertical

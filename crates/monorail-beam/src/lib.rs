@@ -10,7 +10,7 @@ pub mod route;
 pub mod section;
 pub mod span;
 
-pub use error::BeamError;
+pub use error::{BeamError, Range};
 pub use modes::ModeShapes;
 pub use route::Route;
 pub use section::{Section, SectionOptions};

@@ -13,7 +13,7 @@
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
-use crate::error::{BeamError, positive};
+use crate::error::{BeamError, Range};
 use crate::modes::ModeShapes;
 use crate::section::Section;
 
@@ -251,18 +251,22 @@ pub struct Span {
     static_flexibility: Vec<f64>,
 }
 
+/// Span length (m): from 10 cm (a laboratory model) to 1 km, above every simply supported
+/// span (the longest are ~300 m).
+pub const LENGTH_M: Range = Range::closed(0.1, 1000.0, "m");
+
 impl Span {
     /// Largest number of modes per direction accepted.
     pub const MAX_MODES: usize = 200;
 
-    /// Build the modal model. `length > 0`, `1 <= n_modes <= 200`.
+    /// Build the modal model: `length` in [`LENGTH_M`], `1 <= n_modes <= MAX_MODES`.
     pub fn new(
         length: f64,
         section: Section,
         theory: Theory,
         n_modes: usize,
     ) -> Result<Self, BeamError> {
-        let length = positive("length", length)?;
+        let length = LENGTH_M.check("length", length)?;
         if n_modes == 0 || n_modes > Self::MAX_MODES {
             return Err(BeamError::invalid(
                 "n_modes",
@@ -981,6 +985,25 @@ fn modal_damping(block: &mut Block, xi: f64) -> (Vec<f64>, DMatrix<f64>) {
 mod tests {
     use super::*;
     use crate::Section;
+
+    #[test]
+    fn the_span_length_is_held_to_its_range_by_name() {
+        let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+        let span = |l: f64| Span::new(l, s, Theory::EulerBernoulli, 1);
+        assert!(span(0.1).is_ok() && span(1000.0).is_ok());
+        for bad in [0.1 * (1.0 - 1e-12), 1000.0 * (1.0 + 1e-12), 0.0, f64::NAN] {
+            let e = span(bad).unwrap_err().to_string();
+            assert!(
+                e.starts_with("length: must be finite and > 0, in [0.1, 1000] (m), got "),
+                "{e}"
+            );
+        }
+        let e = Span::new(22.0, s, Theory::EulerBernoulli, Span::MAX_MODES + 1).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "n_modes: must be an integer in [1, 200], got 201"
+        );
+    }
 
     #[test]
     fn static_deflection_converges_to_the_closed_form() {

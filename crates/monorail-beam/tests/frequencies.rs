@@ -80,17 +80,11 @@ fn timoshenko_tends_to_rayleigh_and_euler_as_shear_stiffens_and_beam_lengthens()
     // (halved for the frequency, plus round-off), so a missing rotary-inertia or shear term,
     // of order I k^2 / A ~ 1e-2 here, would fail it.
     let base = chongqing();
-    let stiff = Section::new(
-        base.youngs_modulus,
-        base.shear_modulus * 1e3,
-        base.density,
-        base.area,
-        base.inertia_vertical,
-        base.inertia_lateral,
-        base.torsion_constant,
-        SectionOptions::default(),
-    )
-    .unwrap();
+    // A limit case outside the physical range of G (1e12 Pa), so built field by field.
+    let stiff = Section {
+        shear_modulus: base.shear_modulus * 1e3,
+        ..base
+    };
     let span = Span::new(22.0, stiff, Theory::Timoshenko, 6).unwrap();
     let f = span
         .frequencies(Direction::Vertical, Spectrum::Bending)

@@ -8,6 +8,7 @@
 pub mod error;
 pub mod iso2631;
 pub mod safety;
+pub mod settings;
 pub mod signal;
 pub mod sperling;
 
@@ -15,6 +16,9 @@ pub use error::EvalError;
 pub use iso2631::{IsoWeighting, iso2631_gain, iso2631_weighted_rms};
 pub use safety::{
     AccelerationIndices, TireIndices, acceleration_indices, dynamic_amplification, tire_indices,
+};
+pub use settings::{
+    FREQUENCY_HZ, SEGMENT_S, band_allowed, check_band, check_cutoff, check_segment,
 };
 pub use signal::{Stats, amplitude_spectrum, lowpass, stats};
 pub use sperling::{

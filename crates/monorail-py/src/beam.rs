@@ -1,6 +1,7 @@
 //! Bindings of a single span: its section, its modal model and the moving-load benchmarks.
 
-use monorail_sim::beam::{Direction, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_sim::beam::{Direction, LENGTH_M, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_sim::beam_benchmarks::{FORCE_N, SPEED_M_S};
 use monorail_sim::integrate::{Method, ZhaiParams, critical_omega_h};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -175,6 +176,10 @@ struct PySpan {
 
 #[pymethods]
 impl PySpan {
+    /// Largest number of modes per direction.
+    #[classattr]
+    const MAX_MODES: usize = Span::MAX_MODES;
+
     #[new]
     #[pyo3(signature = (length, section, theory="timoshenko", n_modes=10))]
     fn new(
@@ -320,11 +325,32 @@ fn zhai_critical_omega_h(damping_ratio: f64, psi: f64, phi: f64) -> PyResult<f64
     Ok(critical_omega_h(p, damping_ratio))
 }
 
+/// `value` checked against the core's range of the beam argument `name` (`"length"` of a
+/// span, `"force"` and `"speed"` of the moving force), with the core's message: for the
+/// closed-form references, which take the same arguments but compute outside the core.
+#[pyfunction]
+fn check_beam_argument(name: &str, value: f64) -> PyResult<f64> {
+    let range = match name {
+        "length" => LENGTH_M,
+        "force" => FORCE_N,
+        "speed" => SPEED_M_S,
+        other => {
+            return Err(invalid(
+                "name",
+                "one of \"length\", \"force\", \"speed\"",
+                format!("{other:?}"),
+            ));
+        }
+    };
+    range.check(name, value).or_raise()
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
     m.add_class::<PySpan>()?;
     m.add_function(wrap_pyfunction!(moving_force, m)?)?;
     m.add_function(wrap_pyfunction!(moving_sprung_mass, m)?)?;
     m.add_function(wrap_pyfunction!(zhai_critical_omega_h, m)?)?;
+    m.add_function(wrap_pyfunction!(check_beam_argument, m)?)?;
     Ok(())
 }

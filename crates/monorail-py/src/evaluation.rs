@@ -155,6 +155,28 @@ fn dynamic_amplification(
     .or_raise()
 }
 
+/// A Sperling segment length (s), checked against its physical range.
+#[pyfunction]
+fn check_segment(segment: f64) -> PyResult<f64> {
+    eval::check_segment(segment).or_raise()
+}
+
+/// A band (Hz), checked against its physical range and, given a sample rate, its Nyquist
+/// frequency.
+#[pyfunction]
+#[pyo3(signature = (low, high, sample_rate=None))]
+fn check_band(low: f64, high: f64, sample_rate: Option<f64>) -> PyResult<(f64, f64)> {
+    eval::check_band((low, high), sample_rate).or_raise()
+}
+
+/// A low-pass cut-off (Hz) named `name`, checked against its physical range and, given a
+/// sample rate, its Nyquist frequency.
+#[pyfunction]
+#[pyo3(signature = (name, cutoff, sample_rate=None))]
+fn check_cutoff(name: &str, cutoff: f64, sample_rate: Option<f64>) -> PyResult<f64> {
+    eval::check_cutoff(name, cutoff, sample_rate).or_raise()
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tire_indices, m)?)?;
     m.add_function(wrap_pyfunction!(acceleration_indices, m)?)?;
@@ -166,5 +188,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(iso2631_gain, m)?)?;
     m.add_function(wrap_pyfunction!(lowpass, m)?)?;
     m.add_function(wrap_pyfunction!(amplitude_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(check_segment, m)?)?;
+    m.add_function(wrap_pyfunction!(check_band, m)?)?;
+    m.add_function(wrap_pyfunction!(check_cutoff, m)?)?;
+    m.add("BAND_ALLOWED", eval::band_allowed())?;
     Ok(())
 }

@@ -90,7 +90,7 @@ fn irregularity<'py>(
     let p = psd.inner.clone();
     let settings = track::Synthesis {
         // The core's range; a negative count is below it, not 0.
-        harmonics: count("harmonics", harmonics, "in [1, 1000000]")?,
+        harmonics: count("harmonics", harmonics, &track::harmonics_allowed())?,
         jitter,
         scale,
     };
@@ -132,10 +132,11 @@ pub(crate) struct PyAlignment {
 
 #[pymethods]
 impl PyAlignment {
-    /// The paper's compound case (see monorail.track.Alignment.compound).
+    /// The paper's compound case (see monorail.track.Alignment.compound); the design speed
+    /// in km/h, as the user gives it.
     #[staticmethod]
     #[pyo3(signature = (radius, transition_length, arc_length, lead_tangent, exit_tangent,
-        grade_before, grade_after, offset_d, vertical_radius, allow_sharp, cant, design_speed,
+        grade_before, grade_after, offset_d, vertical_radius, allow_sharp, cant, design_speed_kmh,
         smooth_cant_ramp, gravity))]
     #[allow(clippy::too_many_arguments)]
     fn compound(
@@ -150,7 +151,7 @@ impl PyAlignment {
         vertical_radius: Option<f64>,
         allow_sharp: bool,
         cant: Option<f64>,
-        design_speed: f64,
+        design_speed_kmh: f64,
         smooth_cant_ramp: bool,
         gravity: f64,
     ) -> PyResult<Self> {
@@ -166,7 +167,7 @@ impl PyAlignment {
             vertical_radius,
             allow_sharp,
             cant,
-            design_speed,
+            design_speed: track::design_speed_of_kmh(design_speed_kmh).or_raise()?,
             cant_ramp: if smooth_cant_ramp {
                 track::CantRamp::Smooth
             } else {
@@ -225,5 +226,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPsd>()?;
     m.add_class::<PyAlignment>()?;
     m.add_function(wrap_pyfunction!(irregularity, m)?)?;
+    m.add("MAX_HARMONICS", track::MAX_HARMONICS)?;
     Ok(())
 }

@@ -104,15 +104,6 @@ pub(crate) fn positive(field: &str, value: f64) -> Result<f64, SimError> {
     }
 }
 
-/// `Ok(value)` when finite and >= 0.
-pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, SimError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(SimError::invalid(field, "finite and >= 0", value))
-    }
-}
-
 /// The message of a caught panic (`&str` or `String` payloads; others say so).
 pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     payload

@@ -3,8 +3,9 @@
 
 /// Sections, spans and their enums.
 pub mod beam {
+    pub use monorail_beam::span::LENGTH_M;
     pub use monorail_beam::{
-        BeamError, Direction, Section, SectionOptions, Span, Spectrum, Theory,
+        BeamError, Direction, Range, Section, SectionOptions, Span, Spectrum, Theory,
     };
 }
 
@@ -17,8 +18,8 @@ pub mod integrate {
 /// Irregularity spectra and their synthesis, alignments.
 pub mod track {
     pub use monorail_track::{
-        CantRamp, CompoundSpec, HorizontalAlignment, Psd, Synthesis, TrackError, VerticalProfile,
-        compound, synthesize_cancellable,
+        CantRamp, CompoundSpec, HorizontalAlignment, MAX_HARMONICS, Psd, Synthesis, TrackError,
+        VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed, synthesize_cancellable,
     };
 }
 
@@ -26,8 +27,9 @@ pub mod track {
 pub mod eval {
     pub use monorail_eval::{
         Direction, EvalError, IsoWeighting, SperlingMethod, SperlingSettings, Window,
-        acceleration_indices, amplitude_spectrum, dynamic_amplification, iso2631_gain,
-        iso2631_weighted_rms, lowpass, sperling, sperling_grade, sperling_weighting, tire_indices,
+        acceleration_indices, amplitude_spectrum, band_allowed, check_band, check_cutoff,
+        check_segment, dynamic_amplification, iso2631_gain, iso2631_weighted_rms, lowpass,
+        sperling, sperling_grade, sperling_weighting, tire_indices,
     };
 }
 

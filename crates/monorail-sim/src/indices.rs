@@ -5,8 +5,9 @@
 //! and the Monte Carlo batch both call [`record_indices`]. Definitions: docs/evaluation.md.
 
 use monorail_eval::{
-    Direction, EvalError, IsoWeighting, SperlingSettings, acceleration_indices,
-    dynamic_amplification, iso2631_weighted_rms, sperling, tire_indices,
+    Direction, EvalError, IsoWeighting, SperlingSettings, acceleration_indices, check_band,
+    check_cutoff, check_segment, dynamic_amplification, iso2631_weighted_rms, sperling,
+    tire_indices,
 };
 
 use crate::run::{NamedEvent, Record};
@@ -22,20 +23,16 @@ pub struct IndexSettings {
 
 impl IndexSettings {
     /// Check the settings against a record of `n_samples` at `sample_rate` (Hz) before
-    /// anything runs: the Sperling band and segment as [`monorail_eval::sperling`] checks
-    /// them, the low-pass below the Nyquist frequency.
+    /// anything runs: their physical ranges ([`monorail_eval::settings`]), then the Sperling
+    /// band and segment as [`monorail_eval::sperling`] checks them against the record, and
+    /// the low-pass below the Nyquist frequency.
     pub fn validate(&self, n_samples: usize, sample_rate: f64) -> Result<(), EvalError> {
-        self.sperling.segment_samples(n_samples, sample_rate)?;
-        let nyquist = 0.5 * sample_rate;
-        if let Some(fc) = self.acceleration_lowpass
-            && !(fc.is_finite() && fc > 0.0 && fc < nyquist)
-        {
-            return Err(EvalError::invalid(
-                "lowpass_hz",
-                &format!("in (0, {nyquist}) Hz (below half the sample rate)"),
-                fc,
-            ));
+        check_segment(self.sperling.segment)?;
+        check_band(self.sperling.band, Some(sample_rate))?;
+        if let Some(fc) = self.acceleration_lowpass {
+            check_cutoff("lowpass_hz", fc, Some(sample_rate))?;
         }
+        self.sperling.segment_samples(n_samples, sample_rate)?;
         Ok(())
     }
 }

@@ -10,6 +10,31 @@ use crate::vertical::{SlopeChange, VerticalProfile};
 /// Alignment defaults).
 pub const MAX_SUPERELEVATION: f64 = 0.12;
 
+/// Vertical-curve radius (m) of the compound case: from 10 m, the smallest plan radius too
+/// (a tighter one is a kink, which `allow_sharp` says explicitly; 1e-300 m would be one in
+/// disguise), to 1e6 m, where a 1 % grade change takes 10 km, longer than any element.
+pub const VERTICAL_RADIUS_M: (f64, f64) = (10.0, 1e6);
+
+/// Design speed of the balance cant (km/h): from 0.1 km/h, the slowest train a scenario
+/// runs, to 200 km/h, above every straddle monorail's line speed (past it the 12 % cap
+/// decides the cant whatever the speed, so 1e300 km/h would be the cap in disguise).
+pub const DESIGN_SPEED_KMH: (f64, f64) = (0.1, 200.0);
+
+/// A design speed given in km/h, checked, in m/s: the one conversion for callers that take
+/// the user's km/h (the paper, the scenario and the Python API quote speeds in km/h).
+pub fn design_speed_of_kmh(kmh: f64) -> Result<f64, TrackError> {
+    let (low, high) = DESIGN_SPEED_KMH;
+    if kmh.is_finite() && (low..=high).contains(&kmh) {
+        Ok(kmh / 3.6)
+    } else {
+        Err(TrackError::invalid(
+            "alignment.design_speed_kmh",
+            &format!("finite and > 0, in [{low}, {high}] (km/h)"),
+            kmh,
+        ))
+    }
+}
+
 /// A compound curve-and-grade alignment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CompoundSpec {
@@ -27,7 +52,8 @@ pub struct CompoundSpec {
     pub grade_after: f64,
     /// D: station of ZH minus station of the slope-changing point (m).
     pub offset_d: f64,
-    /// Vertical-curve radius (m); `None`: a sharp slope change (must be allowed).
+    /// Vertical-curve radius (m), in [`VERTICAL_RADIUS_M`]; `None`: a sharp slope change
+    /// (must be allowed).
     pub vertical_radius: Option<f64>,
     pub allow_sharp: bool,
     /// Cant on the arc (rad); `None`: balance at `design_speed`, capped at 12 %.
@@ -88,6 +114,16 @@ pub fn compound(spec: &CompoundSpec) -> Result<(HorizontalAlignment, VerticalPro
             "finite and > 0, <= 100 (m/s^2)",
             spec.gravity,
         ));
+    }
+    if let Some(r) = spec.vertical_radius {
+        let (low, high) = VERTICAL_RADIUS_M;
+        if !(r.is_finite() && (low..=high).contains(&r)) {
+            return Err(TrackError::invalid(
+                "alignment.vertical_radius",
+                &format!("finite and > 0, in [{low}, {high:e}] (m)"),
+                r,
+            ));
+        }
     }
     let cant = match spec.cant {
         Some(c) => c,
@@ -174,6 +210,31 @@ mod tests {
         for hand in [1.0, -1.0] {
             let c = cant_of_superelevation(0.06, hand);
             assert!((superelevation_of_cant(c, hand) - 0.06).abs() < 1e-16);
+        }
+    }
+
+    #[test]
+    fn the_vertical_radius_and_design_speed_are_held_to_their_ranges_by_name() {
+        let with_radius = |r| {
+            compound(&CompoundSpec {
+                vertical_radius: Some(r),
+                ..spec(0.0)
+            })
+        };
+        assert!(with_radius(10.0).is_ok() && with_radius(1e6).is_ok());
+        for bad in [10.0 * (1.0 - 1e-12), 1e6 * (1.0 + 1e-12), 1e-300, f64::NAN] {
+            let e = with_radius(bad).unwrap_err().to_string();
+            let head = "alignment.vertical_radius: must be finite and > 0, in [10, 1e6] (m), got ";
+            assert!(e.starts_with(head), "{e}");
+        }
+        // km/h to m/s: 36 km/h is 10 m/s by hand.
+        // (3.6 is not a binary fraction: within 2 ulp of 10.)
+        assert!((design_speed_of_kmh(36.0).unwrap() - 10.0).abs() < 4e-15);
+        assert!(design_speed_of_kmh(0.1).is_ok() && design_speed_of_kmh(200.0).is_ok());
+        for bad in [0.1 * (1.0 - 1e-12), 200.0 * (1.0 + 1e-12), 1e300, f64::NAN] {
+            let e = design_speed_of_kmh(bad).unwrap_err().to_string();
+            let head = "alignment.design_speed_kmh: must be finite and > 0, in [0.1, 200] (km/h)";
+            assert!(e.starts_with(head), "{e}");
         }
     }
 

@@ -291,6 +291,17 @@ pub fn synthesize(
     Ok(p.expect("never cancelled"))
 }
 
+/// Most harmonics of one synthesis. A million bins over the default 0.5-100 m band are
+/// 1.25e-5 rad/m wide: without jitter the profile repeats only after 2 pi / dOmega = 500 km,
+/// longer than any line, so more harmonics add time, not fidelity. (The product with the
+/// samples is bounded separately, by [`MAX_WORK`].)
+pub const MAX_HARMONICS: usize = 1_000_000;
+
+/// The range of a harmonics count as the messages word it: `in [1, 1000000]`.
+pub fn harmonics_allowed() -> String {
+    format!("in [1, {MAX_HARMONICS}]")
+}
+
 /// Most grid samples a profile may have.
 pub const MAX_SAMPLES: usize = 50_000_000;
 
@@ -334,10 +345,10 @@ pub fn synthesize_cancellable(
             dx,
         ));
     }
-    if settings.harmonics == 0 || settings.harmonics > 1_000_000 {
+    if !(1..=MAX_HARMONICS).contains(&settings.harmonics) {
         return Err(TrackError::invalid(
             "harmonics",
-            "in [1, 1000000]",
+            &harmonics_allowed(),
             settings.harmonics,
         ));
     }
@@ -458,6 +469,24 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("dx: must be large enough"), "{e}");
+    }
+
+    #[test]
+    fn the_harmonics_count_is_held_to_its_range_by_name() {
+        // 1 cm of profile at 1 cm spacing: two samples, so the work bound never binds here.
+        let p = Psd::preset("running").unwrap();
+        let run = |harmonics| {
+            let s = Synthesis {
+                harmonics,
+                ..Synthesis::default()
+            };
+            synthesize(&p, 0.0, 0.01, 0.01, 7, s)
+        };
+        assert!(run(1).is_ok() && run(MAX_HARMONICS).is_ok());
+        for bad in [0, MAX_HARMONICS + 1] {
+            let e = run(bad).unwrap_err().to_string();
+            assert_eq!(e, format!("harmonics: must be in [1, 1000000], got {bad}"));
+        }
     }
 
     #[test]

@@ -19,11 +19,14 @@ pub mod track;
 pub mod vertical;
 
 pub use compound::{
-    CompoundSpec, balance_cant, cant_of_superelevation, compound, superelevation_of_cant,
+    CompoundSpec, DESIGN_SPEED_KMH, VERTICAL_RADIUS_M, balance_cant, cant_of_superelevation,
+    compound, design_speed_of_kmh, superelevation_of_cant,
 };
 pub use error::{MAX_ECHO, MAX_LENGTH, TrackError, echo};
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint, PlanState, Relative};
-pub use irregularity::{Profile, Psd, Synthesis, synthesize, synthesize_cancellable};
+pub use irregularity::{
+    MAX_HARMONICS, Profile, Psd, Synthesis, harmonics_allowed, synthesize, synthesize_cancellable,
+};
 pub use surfaces::{Grid, Surface, SurfaceSpec, TrackIrregularity};
 pub use track::Track;
 pub use vertical::{SlopeChange, VerticalProfile};
