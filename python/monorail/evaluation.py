@@ -4,8 +4,8 @@ The kernels run in the Rust core (``monorail-eval``); this module gives them Num
 and floats out. Definitions, defaults and their sources: ``docs/evaluation.md``.
 
 Every bad argument raises :class:`ValueError` in one line naming it, its allowed range and
-the value given (records: 1-D, real, finite; rates, bands and cut-offs: the physical ranges
-below). The weightings take a frequency or an array of them: a scalar gives a float.
+the value given (records: 1-D, real, finite; rates and static forces: the physical ranges
+below; segments, bands and cut-offs: the core's). The weightings take a frequency or an array of them: a scalar gives a float.
 """
 
 from collections.abc import Sequence
@@ -33,23 +33,15 @@ __all__ = [
 FloatArray = _npt.NDArray[_np.float64]
 Direction = Literal["vertical", "lateral"]
 
-# Physical ranges of the settings (each bound's reason beside it). They keep out what has no
-# meaning (NaN, infinities, negative or zero rates) and what only looks like a number (a
-# subnormal cut-off of 5e-324 Hz, a 1e308 Hz band) but silently changes or breaks a result.
+# Physical ranges of the records' scalars (each bound's reason beside it). They keep out what
+# has no meaning (NaN, infinities, negative or zero rates) and what only looks like a number
+# (a rate of 5e-324 Hz). The settings of the indices (segment, band, cut-offs) are the core's
+# (monorail-eval's settings): it checks them and words their messages.
 
 #: Sample rate of a vibration record (Hz). At least 1 Hz: the lowest band edges of the
 #: indices (ISO 2631's 0.4 Hz high-pass, Sperling's 0.5 Hz) need a Nyquist frequency above
 #: them. At most 1 MHz: a thousand times the highest band edge allowed (1 kHz).
 _SAMPLE_RATE_HZ = (1.0, 1e6)
-#: Band edges and low-pass cut-offs (Hz). From 0.1 Hz (below it lies quasi-static motion --
-#: curving, grades -- not vibration; a cut-off near 0 would remove the signal itself) to
-#: 1 kHz (structure-borne noise, above every comfort weighting: Sperling's F(f) is flat from
-#: 26 Hz, ISO 2631's band ends at 100 Hz).
-_FREQUENCY_HZ = (0.1, 1000.0)
-#: Sperling segment length (s). At least 1 ms (a thousand samples at the highest rate; the
-#: core also requires the segment's line spacing to resolve the band, 0.025 s for the
-#: default one); at most 1e4 s, the longest run, so that one segment can span a record.
-_SEGMENT_S = (1e-3, 1e4)
 #: A tire's static force (N). From 1 mN (far below any tire, and a ratio max / static that
 #: stays finite for every finite record) to 1e8 N (ten thousand tonnes on one tire).
 _STATIC_FORCE_N = (1e-3, 1e8)
@@ -75,53 +67,36 @@ def _sample_rate(value: float) -> float:
 
 
 def _band(band: tuple[float, float], sample_rate: float | None = None) -> tuple[float, float]:
-    """Return a frequency band ``(low, high)`` (Hz), 0.1 <= low < high <= 1000.
+    """Return a frequency band ``(low, high)`` (Hz) checked by the core.
 
-    With ``sample_rate`` (Hz, > 0), the band must also lie below its Nyquist frequency: a
-    record sampled too slowly for the band is the band's fault, as the core reports it.
+    Here its shape (two real numbers); the core checks its range and, with ``sample_rate``
+    (Hz), that it lies below the Nyquist frequency: a record sampled too slowly for the band
+    is the band's fault, as the core reports it.
     """
-    lo_hz, hi_hz = _FREQUENCY_HZ
-    allowed = f"(low, high) with {lo_hz:g} <= low < high <= {hi_hz:g} (Hz)"
     sequence = isinstance(band, Sequence) or (isinstance(band, _np.ndarray) and band.ndim == 1)
     if isinstance(band, str) or not sequence or len(band) != 2:
-        raise ValueError(f"band: must be {allowed}, got {_checks.echo(band)}")
+        raise ValueError(f"band: must be {_native.BAND_ALLOWED}, got {_checks.echo(band)}")
     try:
-        lo = _checks.number(band[0], "band", *_FREQUENCY_HZ, unit="Hz")
-        hi = _checks.number(band[1], "band", *_FREQUENCY_HZ, unit="Hz")
+        lo, hi = (_checks.real(edge, "band") for edge in band)
     except ValueError:
-        raise ValueError(f"band: must be {allowed}, got {_checks.echo(tuple(band))}") from None
-    if not lo < hi:
-        raise ValueError(f"band: must be {allowed}, got ({lo}, {hi})")
-    if sample_rate is not None and 0 < sample_rate < 2 * hi:
         raise ValueError(
-            f"band: must be below the Nyquist frequency {_checks.fmt(0.5 * sample_rate)} Hz "
-            f"(raise the sample rate), got ({lo}, {hi})"
-        )
-    return lo, hi
+            f"band: must be {_native.BAND_ALLOWED}, got {_checks.echo(tuple(band))}"
+        ) from None
+    return _native.check_band(lo, hi, sample_rate)
 
 
 def _segment(value: float) -> float:
-    """Return a Sperling segment length (s), in ``_SEGMENT_S``."""
-    return _checks.number(value, "segment", *_SEGMENT_S, unit="s")
+    """Return a Sperling segment length (s), its range checked by the core."""
+    return _native.check_segment(_checks.real(value, "segment"))
 
 
 def _cutoff(value: float, name: str, sample_rate: float | None) -> float:
-    """Return a low-pass cut-off (Hz): at least 0.1 Hz and below the Nyquist frequency.
+    """Return a low-pass cut-off (Hz) named ``name``, its range checked by the core.
 
-    Without ``sample_rate`` (a study, before its record exists) only the lower bound is
-    checked here; the core checks the Nyquist frequency against the record.
+    At least 0.1 Hz, and with ``sample_rate`` below the Nyquist frequency; without it (a
+    study, before its record exists) the core checks the Nyquist frequency against the record.
     """
-    if sample_rate is None:
-        return _checks.number(value, name, _FREQUENCY_HZ[0], unit="Hz")
-    nyquist = 0.5 * sample_rate
-    return _checks.number(
-        value,
-        name,
-        _FREQUENCY_HZ[0],
-        nyquist,
-        high_open=True,
-        unit="Hz, below half the sample rate",
-    )
+    return _native.check_cutoff(name, _checks.real(value, name), sample_rate)
 
 
 def _sperling_args(

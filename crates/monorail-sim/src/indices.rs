@@ -29,10 +29,18 @@ impl IndexSettings {
     pub fn validate(&self, n_samples: usize, sample_rate: f64) -> Result<(), EvalError> {
         check_segment(self.sperling.segment)?;
         check_band(self.sperling.band, Some(sample_rate))?;
-        if let Some(fc) = self.acceleration_lowpass {
-            check_cutoff("lowpass_hz", fc, Some(sample_rate))?;
-        }
         self.sperling.segment_samples(n_samples, sample_rate)?;
+        if let Some(fc) = self.acceleration_lowpass {
+            check_cutoff("lowpass_hz", fc, None)?;
+            let nyquist = 0.5 * sample_rate;
+            if fc >= nyquist {
+                return Err(EvalError::invalid(
+                    "lowpass_hz",
+                    &format!("in (0, {nyquist}) Hz (below half the sample rate)"),
+                    fc,
+                ));
+            }
+        }
         Ok(())
     }
 }
