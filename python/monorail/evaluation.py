@@ -5,7 +5,8 @@ and floats out. Definitions, defaults and their sources: ``docs/evaluation.md``.
 
 Every bad argument raises :class:`ValueError` in one line naming it, its allowed range and
 the value given (records: 1-D, real, finite; rates and static forces: the physical ranges
-below; segments, bands and cut-offs: the core's). The weightings take a frequency or an array of them: a scalar gives a float.
+below; segments, bands and cut-offs: the core's). The weightings take a frequency or an
+array of them: a scalar gives a float.
 """
 
 from collections.abc import Sequence
