@@ -246,7 +246,7 @@ mod tests {
     fn moving_force_arguments_are_held_to_their_ranges_by_name() {
         // Short runs: t_end bounds the steps (a bound of dt or speed alone would run long).
         let s = span();
-        let m = Method::Newmark;
+        let m = Method::from_name("newmark").unwrap();
         let run = |f, v, dt, t| moving_force(&s, Direction::Vertical, f, v, dt, m, Some(t));
         bounds_hold(FORCE_N, "force", &|x| run(x, 20.0, 1e-3, 1e-2).map(drop));
         bounds_hold(SPEED_M_S, "speed", &|x| run(1e5, x, 1e-3, 1e-2).map(drop));
@@ -262,7 +262,7 @@ mod tests {
             let s = Section::rectangle(0.05, 0.05, 2.1e11, 0.3, 7850.0, 0.02).unwrap();
             Span::new(0.1, s, Theory::EulerBernoulli, 1).unwrap()
         };
-        let m = Method::Newmark;
+        let m = Method::from_name("newmark").unwrap();
         let run = |span: &Span, mass, k, v, dt, c, g| {
             moving_sprung_mass(span, mass, k, v, dt, c, m, g).map(drop)
         };
