@@ -26,19 +26,11 @@ FloatArray = _npt.NDArray[_np.float64]
 _MAX_STATION = 1e7
 
 
-# Physical ranges of the synthesis; ``dx`` and ``scale`` as the scenario's ``[irregularity]``.
-#: Profile length (m): 1 cm to 1000 km, longer than any line.
-_PROFILE_LENGTH_M = (0.01, 1e6)
-#: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), as the
-#: scenario; above, the core bounds it by the band (two samples per shortest wavelength).
-_DX_M = (1e-4, None)
-#: Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
-#: scenario's ``scale``.
-_SCALE = (0.0, 100.0)
+# The physical ranges of the synthesis and the spectra (profile length, grid step, scale,
+# band, harmonics) are the core's (monorail-track's irregularity): it checks them and words
+# the messages. Here only types, and integers that fit.
 #: Seeds of the ChaCha8 generator: every unsigned 64-bit integer.
 _MAX_SEED = 2**64 - 1
-#: Wavelengths of a preset's band (m), the core's range: 1 cm to 10 km.
-_WAVELENGTH_M = (0.01, 1e4)
 #: The PSD presets by name.
 _PRESETS = ("running", "guide", "stabilizing", "fra6-vertical", "fra6-lateral")
 
@@ -102,8 +94,8 @@ def psd(
     return Psd(
         _native.Psd.preset(
             _checks.text(name, "psd", _PRESETS),
-            _checks.number(wavelength_min, "wavelength_min", *_WAVELENGTH_M, unit="m"),
-            _checks.number(wavelength_max, "wavelength_max", *_WAVELENGTH_M, unit="m"),
+            _checks.real(wavelength_min, "wavelength_min"),
+            _checks.real(wavelength_max, "wavelength_max"),
             _checks.text(unit, "unit", ("cm2", "m2")),
             _checks.boolean(two_sided, "two_sided"),
         )
@@ -172,13 +164,13 @@ def irregularity(
         )
     return _native.irregularity(
         p._native,
-        _checks.number(length, "length", *_PROFILE_LENGTH_M, unit="m"),
-        _checks.number(dx, "dx", *_DX_M, unit="m"),
+        _checks.real(length, "length"),
+        _checks.real(dx, "dx"),
         _checks.integer(seed, "seed", 0, _MAX_SEED),
         # An int that fits the core's; its bound read from the core.
         _checks.integer(harmonics, "harmonics", 1, _native.MAX_HARMONICS),
         _checks.boolean(jitter, "jitter"),
-        _checks.number(scale, "scale", *_SCALE),
+        _checks.real(scale, "scale"),
     )
 
 

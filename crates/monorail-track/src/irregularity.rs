@@ -39,6 +39,22 @@ pub enum Psd {
     Table { omega: Vec<f64>, psd: Vec<f64> },
 }
 
+/// Wavelengths of a preset's band (m): from 1 cm (the tire's contact patch filters out
+/// shorter ones) to 10 km (longer ones are the alignment's geometry, not irregularity).
+pub const WAVELENGTH_M: (f64, f64) = (0.01, 1e4);
+
+/// Profile length (m): 1 cm to 1000 km, longer than any line.
+pub const PROFILE_LENGTH_M: (f64, f64) = (0.01, 1e6);
+
+/// Smallest grid step (m): 0.1 mm, far below the shortest wavelength of any band (1 cm); as
+/// the scenario's `irregularity.dx`. Above, the band bounds it (two samples per shortest
+/// wavelength).
+pub const MIN_DX_M: f64 = 1e-4;
+
+/// Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
+/// scenario's `scale`.
+pub const SCALE: (f64, f64) = (0.0, 100.0);
+
 /// Wavelengths 0.5-100 m as a band in rad/m.
 pub const DEFAULT_BAND: (f64, f64) = (
     2.0 * std::f64::consts::PI / 100.0,
@@ -91,12 +107,13 @@ impl Psd {
         two_sided: bool,
     ) -> Result<Self, TrackError> {
         let wavelength = |field: &str, v: f64| {
-            if v.is_finite() && (0.01..=1e4).contains(&v) {
+            let (low, high) = WAVELENGTH_M;
+            if v.is_finite() && (low..=high).contains(&v) {
                 Ok(v)
             } else {
                 Err(TrackError::invalid(
                     field,
-                    "finite and > 0, in [0.01, 1e4] (m)",
+                    &format!("finite and > 0, in [{low}, {high:e}] (m)"),
                     v,
                 ))
             }
@@ -332,8 +349,21 @@ pub fn synthesize_cancellable(
             false
         }
     };
-    let length = positive("length", length)?;
-    let dx = positive("dx", dx)?;
+    let (min_length, max_length) = PROFILE_LENGTH_M;
+    if !(length.is_finite() && (min_length..=max_length).contains(&length)) {
+        return Err(TrackError::invalid(
+            "length",
+            &format!("finite and > 0, in [{min_length}, {max_length:e}] (m)"),
+            length,
+        ));
+    }
+    if !(dx.is_finite() && dx >= MIN_DX_M) {
+        return Err(TrackError::invalid(
+            "dx",
+            &format!("finite and >= {MIN_DX_M:e} (m)"),
+            dx,
+        ));
+    }
     let (lo, hi) = psd.band();
     if dx > std::f64::consts::PI / hi {
         return Err(TrackError::invalid(
@@ -352,10 +382,11 @@ pub fn synthesize_cancellable(
             settings.harmonics,
         ));
     }
-    if !(settings.scale.is_finite() && settings.scale >= 0.0) {
+    let (min_scale, max_scale) = SCALE;
+    if !(settings.scale.is_finite() && (min_scale..=max_scale).contains(&settings.scale)) {
         return Err(TrackError::invalid(
             "scale",
-            "finite and >= 0",
+            &format!("finite and >= 0, in [{min_scale}, {max_scale}]"),
             settings.scale,
         ));
     }
@@ -487,6 +518,53 @@ mod tests {
             let e = run(bad).unwrap_err().to_string();
             assert_eq!(e, format!("harmonics: must be in [1, 1000000], got {bad}"));
         }
+    }
+
+    #[test]
+    fn the_profile_length_grid_step_and_scale_are_held_to_their_ranges_by_name() {
+        let p = Psd::preset("running").unwrap();
+        let run = |length, dx, scale| {
+            let s = Synthesis {
+                harmonics: 10,
+                scale,
+                ..Synthesis::default()
+            };
+            synthesize(&p, 0.0, length, dx, 7, s).map(drop)
+        };
+        let (l0, l1) = PROFILE_LENGTH_M;
+        // 1000 km at 0.25 m (the band's coarsest grid): 4e6 samples of 10 harmonics.
+        assert!(run(l0, 0.01, 1.0).is_ok() && run(l1, 0.25, 1.0).is_ok());
+        for bad in [l0 * (1.0 - 1e-12), l1 * (1.0 + 1e-12), f64::NAN] {
+            let e = run(bad, 0.01, 1.0).unwrap_err().to_string();
+            assert!(
+                e.starts_with("length: must be finite and > 0, in [0.01, 1e6] (m), got"),
+                "{e}"
+            );
+        }
+        assert!(run(1.0, MIN_DX_M, 1.0).is_ok());
+        let e = run(1.0, MIN_DX_M * (1.0 - 1e-12), 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("dx: must be finite and >= 1e-4 (m), got"),
+            "{e}"
+        );
+        let (s0, s1) = SCALE;
+        assert!(run(1.0, 0.01, s0).is_ok() && run(1.0, 0.01, s1).is_ok());
+        for bad in [-1e-300, s1 * (1.0 + 1e-12), f64::INFINITY] {
+            let e = run(1.0, 0.01, bad).unwrap_err().to_string();
+            assert!(
+                e.starts_with("scale: must be finite and >= 0, in [0, 100], got"),
+                "{e}"
+            );
+        }
+        let wl = |lmin| Psd::preset_with("running", lmin, 100.0, "cm2", false);
+        assert!(wl(WAVELENGTH_M.0).is_ok());
+        let e = wl(WAVELENGTH_M.0 * (1.0 - 1e-12)).unwrap_err().to_string();
+        assert!(
+            e.starts_with("wavelength_min: must be finite and > 0, in [0.01, 1e4] (m)"),
+            "{e}"
+        );
     }
 
     #[test]

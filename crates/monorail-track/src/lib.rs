@@ -25,7 +25,8 @@ pub use compound::{
 pub use error::{MAX_ECHO, MAX_LENGTH, TrackError, echo};
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint, PlanState, Relative};
 pub use irregularity::{
-    MAX_HARMONICS, Profile, Psd, Synthesis, harmonics_allowed, synthesize, synthesize_cancellable,
+    MAX_HARMONICS, MIN_DX_M, PROFILE_LENGTH_M, Profile, Psd, SCALE, Synthesis, WAVELENGTH_M,
+    harmonics_allowed, synthesize, synthesize_cancellable,
 };
 pub use surfaces::{Grid, Surface, SurfaceSpec, TrackIrregularity};
 pub use track::Track;
