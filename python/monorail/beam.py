@@ -46,7 +46,8 @@ _DIRECTIONS = ("vertical", "lateral", "torsion", "longitudinal")
 _SPECTRA = ("bending", "shear")
 _INTEGRATORS = ("zhai", "newmark", "generalized_alpha")
 #: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
-#: vanishes to rounding) to 1; 1/2 is the method's recommended value.
+#: vanishes to rounding) to 1; 1/2 is the method's recommended value. The one range still
+#: held here: the core's ``ZhaiParams`` (monorail-integrate) accepts (0, 1].
 _ZHAI_PARAMETER = (0.01, 1.0)
 
 

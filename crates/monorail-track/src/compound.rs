@@ -181,7 +181,7 @@ mod tests {
             vertical_radius: Some(1000.0),
             allow_sharp: false,
             cant: None,
-            design_speed: 40.0 / 3.6,
+            design_speed: design_speed_of_kmh(40.0).unwrap(),
             cant_ramp: CantRamp::Linear,
             gravity: 9.81,
         }
@@ -245,7 +245,7 @@ mod tests {
         let hy = plan.points()["HY"];
         assert!((plan.cant(hy + 1.0) + 0.12f64.atan()).abs() < 1e-15);
         // At 30 km/h the balance value is below the cap: v^2 kappa + g tan(phi) = 0.
-        let v: f64 = 30.0 / 3.6;
+        let v = design_speed_of_kmh(30.0).unwrap();
         let c = balance_cant(v, 0.01, 9.81);
         assert!((v * v * 0.01 + 9.81 * c.tan()).abs() < 1e-12);
     }
