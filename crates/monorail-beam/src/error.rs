@@ -15,7 +15,7 @@ pub enum BeamError {
 }
 
 impl BeamError {
-    pub fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
+    pub(crate) fn invalid(field: &str, allowed: &str, got: impl std::fmt::Display) -> Self {
         Self::InvalidParameter {
             field: field.to_owned(),
             allowed: allowed.to_owned(),
