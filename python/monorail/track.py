@@ -26,21 +26,11 @@ FloatArray = _npt.NDArray[_np.float64]
 _MAX_STATION = 1e7
 
 
-# Physical ranges of the synthesis; ``dx`` and ``scale`` as the scenario's ``[irregularity]``.
-#: Profile length (m): 1 cm to 1000 km, longer than any line.
-_PROFILE_LENGTH_M = (0.01, 1e6)
-#: Grid step (m): from 0.1 mm, far below the shortest wavelength of any band (1 cm), as the
-#: scenario; above, the core bounds it by the band (two samples per shortest wavelength).
-_DX_M = (1e-4, None)
-#: Most harmonics of one synthesis (the core's bound; it also bounds harmonics x samples).
-_MAX_HARMONICS = 1_000_000
-#: Factor on a profile: up to 100 times a preset's amplitude (mm become dm), as the
-#: scenario's ``scale``.
-_SCALE = (0.0, 100.0)
+# The physical ranges of the synthesis and the spectra (profile length, grid step, scale,
+# band, harmonics) are the core's (monorail-track's irregularity): it checks them and words
+# the messages. Here only types, and integers that fit.
 #: Seeds of the ChaCha8 generator: every unsigned 64-bit integer.
 _MAX_SEED = 2**64 - 1
-#: Wavelengths of a preset's band (m), the core's range: 1 cm to 10 km.
-_WAVELENGTH_M = (0.01, 1e4)
 #: The PSD presets by name.
 _PRESETS = ("running", "guide", "stabilizing", "fra6-vertical", "fra6-lateral")
 
@@ -104,8 +94,8 @@ def psd(
     return Psd(
         _native.Psd.preset(
             _checks.text(name, "psd", _PRESETS),
-            _checks.number(wavelength_min, "wavelength_min", *_WAVELENGTH_M, unit="m"),
-            _checks.number(wavelength_max, "wavelength_max", *_WAVELENGTH_M, unit="m"),
+            _checks.real(wavelength_min, "wavelength_min"),
+            _checks.real(wavelength_max, "wavelength_max"),
             _checks.text(unit, "unit", ("cm2", "m2")),
             _checks.boolean(two_sided, "two_sided"),
         )
@@ -174,12 +164,13 @@ def irregularity(
         )
     return _native.irregularity(
         p._native,
-        _checks.number(length, "length", *_PROFILE_LENGTH_M, unit="m"),
-        _checks.number(dx, "dx", *_DX_M, unit="m"),
+        _checks.real(length, "length"),
+        _checks.real(dx, "dx"),
         _checks.integer(seed, "seed", 0, _MAX_SEED),
-        _checks.integer(harmonics, "harmonics", 1, _MAX_HARMONICS),
+        # An int that fits the core's; its bound read from the core.
+        _checks.integer(harmonics, "harmonics", 1, _native.MAX_HARMONICS),
         _checks.boolean(jitter, "jitter"),
-        _checks.number(scale, "scale", *_SCALE),
+        _checks.real(scale, "scale"),
     )
 
 
@@ -229,45 +220,27 @@ class Alignment:
         ``|cant| <= 0.2`` rad; ``design_speed_kmh`` in [0.1, 200]; ``gravity`` in (0, 100]
         m/s^2. Every bad argument raises :class:`ValueError` naming it.
         """
-        num = _checks.number
-        # The core checks the ranges of these (naming them as the scenario does); here their
-        # types, so that a string or None is a ValueError too.
-        geometry = {
-            "alignment.radius": radius,
-            "alignment.transition_length": transition_length,
-            "alignment.arc_length": arc_length,
-            "alignment.lead_tangent": lead_tangent,
-            "alignment.exit_tangent": exit_tangent,
-            "alignment.grade_before": grade_before,
-            "alignment.grade_after": grade_after,
-            "alignment.offset_d": offset_d,
-            "gravity": gravity,
-        }
-        g = {name: num(v, name) for name, v in geometry.items()}
-        # Checked here, the core does not: a vertical curve of 1e-300 m would be accepted
-        # as a kink, a design speed of 1e300 km/h as the 12 % cap.
-        rv = (
-            None
-            if vertical_radius is None
-            else num(vertical_radius, "alignment.vertical_radius", 10.0, 1e6, unit="m")
-        )
-        v_kmh = num(design_speed_kmh, "alignment.design_speed_kmh", 0.1, 200.0, unit="km/h")
+        real = _checks.real
+        # Types only: the core checks every range, naming the argument as the scenario does,
+        # and converts the design speed from km/h.
         return cls(
             _native.Alignment.compound(
-                g["alignment.radius"],
-                g["alignment.transition_length"],
-                g["alignment.arc_length"],
-                g["alignment.lead_tangent"],
-                g["alignment.exit_tangent"],
-                g["alignment.grade_before"],
-                g["alignment.grade_after"],
-                g["alignment.offset_d"],
-                rv,
+                real(radius, "alignment.radius"),
+                real(transition_length, "alignment.transition_length"),
+                real(arc_length, "alignment.arc_length"),
+                real(lead_tangent, "alignment.lead_tangent"),
+                real(exit_tangent, "alignment.exit_tangent"),
+                real(grade_before, "alignment.grade_before"),
+                real(grade_after, "alignment.grade_after"),
+                real(offset_d, "alignment.offset_d"),
+                None
+                if vertical_radius is None
+                else real(vertical_radius, "alignment.vertical_radius"),
                 _checks.boolean(allow_sharp, "alignment.allow_sharp"),
-                None if cant is None else num(cant, "alignment.cant"),
-                v_kmh / 3.6,
+                None if cant is None else real(cant, "alignment.cant"),
+                real(design_speed_kmh, "alignment.design_speed_kmh"),
                 _checks.boolean(smooth_cant_ramp, "alignment.smooth_cant_ramp"),
-                g["gravity"],
+                real(gravity, "gravity"),
             )
         )
 
