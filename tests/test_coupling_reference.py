@@ -32,7 +32,7 @@ both bogies, the span's vertical modes W_n and its longitudinal modes U_n):
 - the beam: modal mass ``rho A L / 2``, stiffness ``E I k_n^4 L / 2`` (vertical) and
   ``E A k_l^2 L / 2`` (longitudinal, ``k_l = (2n - 1) pi / (2 L)``), damping
   ``2 xi omega_n`` times the modal mass (every mode at the section's ratio, the convention of
-  span.rs, ``modal_damping``).
+  span/mod.rs, ``modal_damping``).
 
 What it leaves out, and why that is exact here: the lateral plane (lateral, roll and yaw of
 the bodies, lateral bending and torsion of the span). Left and right tires have mirror
