@@ -101,7 +101,7 @@ impl Scenario {
                         a.cant_percent,
                         a.radius,
                     )?),
-                    design_speed: self.train.speed_kmh / 3.6,
+                    design_speed: super::m_s_of_kmh(self.train.speed_kmh),
                     cant_ramp: ramp,
                     gravity: self.solver.gravity,
                 };
@@ -138,7 +138,7 @@ impl Scenario {
                     .design_speed_kmh
                     .unwrap_or(self.train.speed_kmh);
                 Ok(monorail_track::balance_cant(
-                    v / 3.6,
+                    super::m_s_of_kmh(v),
                     1.0 / radius,
                     self.solver.gravity,
                 ))

@@ -28,6 +28,13 @@ mod tests;
 mod validate;
 
 pub use build::BuiltScenario;
+
+/// A speed the scenario gives in km/h (`train.speed_kmh`, `alignment.design_speed_kmh`) in
+/// m/s: the one conversion, at the scenario's edge; everything built from a scenario is SI.
+#[inline]
+pub(crate) fn m_s_of_kmh(kmh: f64) -> f64 {
+    kmh / 3.6
+}
 pub use fields::{
     Allowed, Bound, Field, MAX_ITEMS, MAX_STEPS, MAX_SYNTHESIS, MAX_T_END, MIN_OUTPUT_RATE,
     MIN_T_END, Range, field_docs,

@@ -317,7 +317,7 @@ impl Scenario {
     /// grid and its synthesis; and the run's end time, grid and recording interval.
     fn check_work(&self, method: Method, m: Model) -> Result<ValidScenario, SimError> {
         let train_length: f64 = m.cars.iter().map(|c| c.length).sum();
-        let speed = self.train.speed_kmh / 3.6;
+        let speed = super::m_s_of_kmh(self.train.speed_kmh);
         let t_end = match self.solver.t_end {
             Some(t_end) => t_end,
             None => {
