@@ -159,6 +159,7 @@ def irregularity(
     jitter: bool = True,
     scale: float = 1.0,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def superelevation_percent(cant: list[float], hand: list[float]) -> npt.NDArray[np.float64]: ...
 
 class Alignment:
     @staticmethod

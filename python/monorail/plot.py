@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from monorail import evaluation
+from monorail import _native, evaluation
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -296,7 +296,9 @@ def superelevation(alignment: Alignment, s: Any) -> np.ndarray:
         before, after = np.atleast_1d(curved[j - 1]), np.atleast_1d(curved[j])
         nearest = np.where(np.abs(i - before) <= np.abs(after - i), before, after)
         hand = hand[nearest]
-    return -hand * 100.0 * np.tan(alignment.cant(stations)) + 0.0  # + 0.0: no -0 on tangents
+    cant = np.asarray(alignment.cant(stations), dtype=float).ravel()
+    # + 0.0: no -0 on tangents.
+    return _native.superelevation_percent(cant.tolist(), hand.tolist()) + 0.0
 
 
 def alignment_profile(alignment: Alignment, s: Any = None, ax: Axes | None = None) -> Axes:

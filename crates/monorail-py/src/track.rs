@@ -222,10 +222,34 @@ impl PyAlignment {
     }
 }
 
+/// The superelevation (%, > 0 raises the outer side) of cants (rad) on curves of hands
+/// `hand` (+1 left-hand, -1 right-hand), element by element: the track's one conversion.
+#[pyfunction]
+fn superelevation_percent<'py>(
+    py: Python<'py>,
+    cant: Vec<f64>,
+    hand: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    if cant.len() != hand.len() {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "hand: must have the length of cant ({}), got {}",
+            cant.len(),
+            hand.len()
+        )));
+    }
+    Ok(cant
+        .iter()
+        .zip(&hand)
+        .map(|(&c, &h)| 100.0 * track::superelevation_of_cant(c, h))
+        .collect::<Vec<_>>()
+        .into_pyarray(py))
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPsd>()?;
     m.add_class::<PyAlignment>()?;
     m.add_function(wrap_pyfunction!(irregularity, m)?)?;
+    m.add_function(wrap_pyfunction!(superelevation_percent, m)?)?;
     m.add("MAX_HARMONICS", track::MAX_HARMONICS)?;
     Ok(())
 }

@@ -19,7 +19,8 @@ pub mod integrate {
 pub mod track {
     pub use monorail_track::{
         CantRamp, CompoundSpec, HorizontalAlignment, MAX_HARMONICS, Psd, Synthesis, TrackError,
-        VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed, synthesize_cancellable,
+        VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed, superelevation_of_cant,
+        synthesize_cancellable,
     };
 }
 
