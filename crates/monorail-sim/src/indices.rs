@@ -9,7 +9,7 @@ use monorail_eval::{
     dynamic_amplification, iso2631_weighted_rms, sperling, tire_indices,
 };
 
-use crate::run::{NamedEvent, Record};
+use crate::record::{NamedEvent, Record};
 
 /// How the indices are computed (the arguments of `Result.indices`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -6,6 +6,7 @@ pub mod beam_benchmarks;
 pub mod error;
 pub mod indices;
 pub mod moving_loads;
+pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod sprung_mass;
@@ -16,7 +17,8 @@ pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, mov
 pub use error::SimError;
 pub use indices::{IndexSettings, RecordIndices, RecordView, record_indices};
 pub use moving_loads::{MovingLoad, MovingLoads};
-pub use run::{NamedEvent, Record, simulate, simulate_with_progress};
+pub use record::{NamedEvent, Record};
+pub use run::{simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario, ValidScenario, Validated};
 pub use sprung_mass::SprungMass;
 pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};

@@ -1,8 +1,7 @@
 //! Running a scenario and recording its channels.
 
-use monorail_beam::{Direction, ModeShapes, PointEntry, Span, Spectrum};
+use monorail_beam::{Direction, Spectrum};
 use monorail_integrate::{Integrator, Method, ZhaiParams};
-use monorail_kinematics::BODY_DOF;
 use monorail_vehicle::BodyKind;
 
 use std::sync::Arc;
@@ -11,60 +10,9 @@ use monorail_track::Track;
 use monorail_vehicle::StaticEquilibrium;
 
 use crate::error::SimError;
-use crate::scenario::{BuiltScenario, OutputSection, ValidScenario, Validated};
+use crate::record::{Catalog, Channel, NamedEvent, Record, SampleState, Sampler, Selection};
+use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
-
-/// A contact event with the tire's name.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NamedEvent {
-    pub t: f64,
-    pub tire: String,
-    /// `true`: contact lost; `false`: regained.
-    pub lost: bool,
-}
-
-/// Recorded time series: `data[c * n_samples + k]` is channel `c` at `t[k]`.
-#[derive(Debug, Clone, Default)]
-pub struct Record {
-    pub t: Vec<f64>,
-    pub channels: Vec<String>,
-    pub units: Vec<&'static str>,
-    pub data: Vec<f64>,
-    pub events: Vec<NamedEvent>,
-    /// Static radial force of every tire by name (N), in the train's tire order.
-    pub static_tire_forces: Vec<(String, f64)>,
-    /// Station of every car body's centre relative to the train's front (m, <= 0), and the
-    /// front's station at t = 0 (m): a car's centre is at `front + offset + speed t`.
-    pub car_offsets: Vec<(String, f64)>,
-    pub front_station: f64,
-    /// Per tire, by name: its bogie's centre ahead of its car body's centre, and the tire's
-    /// contact point ahead of its bogie's centre, both measured along the car (m).
-    pub tire_offsets: Vec<(String, f64, f64)>,
-    /// Speed (m/s).
-    pub speed: f64,
-    /// Recorded samples per second (Hz): `1 / (dt * record_every)`, reported as
-    /// `solver.output_rate` itself when that is what the integer interval gives.
-    pub sample_rate: f64,
-    /// The integration step of the run (s): `solver.dt`, or the automatic step.
-    pub step: f64,
-    /// Upper frequency (Hz) of the band in which a deck's acceleration is judged, per span:
-    /// the greatest of 30 Hz, 1.5 times its first vertical bending frequency and its third
-    /// (EN 1990 Annex A2, A2.4.4.2.1).
-    pub deck_band: Vec<f64>,
-}
-
-impl Record {
-    pub fn n_samples(&self) -> usize {
-        self.t.len()
-    }
-
-    /// The samples of one channel.
-    pub fn channel(&self, name: &str) -> Option<&[f64]> {
-        let c = self.channels.iter().position(|n| n == name)?;
-        let n = self.n_samples();
-        Some(&self.data[c * n..(c + 1) * n])
-    }
-}
 
 /// The explicit step when `solver.dt` is not set: the default step, divided by the smallest
 /// integer that puts it below 90 % of Zhai's stability limit (which the vehicle sets, e.g. the
@@ -87,39 +35,6 @@ fn automatic_explicit_step(
         }
         _ => (dt, record_every),
     }
-}
-
-/// What one channel reads from the state.
-enum Source {
-    /// Acceleration of car body `body` at `x` ahead of its centre (m): vertical, or lateral
-    /// as felt in the floor.
-    CarBody { body: usize, x: f64, lateral: bool },
-    /// Radial force of a tire.
-    TireForce(usize),
-    /// Mid-span motion of a span: its vertical deflection (positive downward) or that
-    /// deflection's acceleration, the shear centre's lateral deflection (positive left), or
-    /// the section's roll (right-handed about x: positive raises the left side).
-    Midspan { span: usize, quantity: Midspan },
-    /// Quasi-static mid-span deflection under the static tire loads, of a span.
-    MidspanStatic(usize),
-    /// Coordinate `dof` of body `body` (lateral, bounce, roll, pitch, yaw), less its rest pose
-    /// on the track when `relative`.
-    Body {
-        body: usize,
-        dof: usize,
-        relative: bool,
-    },
-    /// Component `axis` of the dynamic force of suspension connection `connection`.
-    Suspension { connection: usize, axis: usize },
-}
-
-/// What a mid-span channel reads from the section motion.
-#[derive(Clone, Copy)]
-enum Midspan {
-    Deflection,
-    Acceleration,
-    LateralDeflection,
-    Torsion,
 }
 
 /// Run a scenario: the train starts at rest in static equilibrium on rigid ground with its
@@ -184,7 +99,9 @@ pub(crate) fn check_start(
     let (q0, v0) = system.initial_state();
     Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
     let n_samples = ((b.t_end / dt).ceil() as usize) / record_every.max(1) + 1;
-    Ok((channel_list(&system, &valid.scenario().output).0, n_samples))
+    let (sampler, channels) = sampler(valid, b, &system);
+    debug_assert_eq!(sampler.n_channels(), channels.len());
+    Ok((channels.into_iter().map(|c| c.name).collect(), n_samples))
 }
 
 /// Run a built model over `track` (the model's own, or another realization of its
@@ -196,7 +113,6 @@ pub(crate) fn run_built(
     eq: &StaticEquilibrium,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
-    let b_gravity = b.gravity;
     let scenario = valid.scenario();
     let (mut system, dt, record_every) = start(valid, b, track, eq)?;
     // Sizes in checked arithmetic: a step count that does not fit, or a product that would
@@ -227,10 +143,9 @@ pub(crate) fn run_built(
     }
     let n_steps = steps as usize;
     let n_samples = n_steps / record_every.max(1) + 1;
-    let (channels, units, sources) = channel_list(&system, &scenario.output);
-    let needs_suspension = sources
-        .iter()
-        .any(|s| matches!(s, Source::Suspension { .. }));
+    let (mut sampler, selected) = sampler(valid, b, &system);
+    let channels: Vec<String> = selected.iter().map(|c| c.name.clone()).collect();
+    let units = selected.iter().map(|c| c.unit).collect();
     if channels
         .len()
         .checked_mul(n_samples)
@@ -295,7 +210,7 @@ pub(crate) fn run_built(
         t: Vec::with_capacity(n_samples),
         channels,
         units,
-        data: vec![0.0; sources.len() * n_samples],
+        data: vec![0.0; sampler.n_channels() * n_samples],
         events: Vec::new(),
         static_tire_forces,
         car_offsets,
@@ -304,6 +219,7 @@ pub(crate) fn run_built(
         speed: b.speed,
         sample_rate,
         step: dt,
+        profile: Some(system.track().profile.clone()),
         deck_band: system
             .route()
             .spans()
@@ -319,17 +235,6 @@ pub(crate) fn run_built(
             })
             .collect(),
     };
-    // Each span's mid-span map (the span's point map on the shear-centre axis at L/2),
-    // reduced to its non-zeros once: a sample costs a few dot products per span.
-    let beam0 = system.beam_offset();
-    let probes: Vec<MidspanProbe> = system
-        .route()
-        .spans()
-        .iter()
-        .enumerate()
-        .map(|(k, sp)| MidspanProbe::new(sp, beam0 + system.route().dof_offset(k)))
-        .collect();
-    let mut span_static = vec![0.0; probes.len()];
     let mut sample = 0;
     let report_every = (n_steps / 100).max(1);
     let mut last_report = std::time::Instant::now();
@@ -365,59 +270,17 @@ pub(crate) fn run_built(
         } else {
             s.t
         });
-        // The quasi-static deflection of every span, once per sample.
-        system.static_midspan_deflections(s.t, &mut span_static);
-        let suspension = if needs_suspension {
-            system.connection_forces(s.t, &s.q, &s.v)
-        } else {
-            Vec::new()
+        let state = SampleState {
+            t: s.t,
+            q: &s.q,
+            v: &s.v,
+            a: &s.a,
+            forces_at_state: integ.forces_at_accepted_state(),
         };
-        for (c, src) in sources.iter().enumerate() {
-            let value = match *src {
-                Source::CarBody { body, x, lateral } => {
-                    let o = body * BODY_DOF;
-                    if lateral {
-                        // Along the rolled car-body floor: cos(phi) times the point's lateral
-                        // acceleration in the yawing frame, y'' + x psi'' + v^2 (kappa + x
-                        // kappa') (with the frame's centripetal and yaw accelerations), plus
-                        // sin(phi) times its vertical specific force g + z'' - x theta''.
-                        let (kappa, kappa_rate) = system.body_curvature(body, s.t);
-                        let v2 = system.speed().powi(2);
-                        let (sp, cp) = s.q[o + 2].sin_cos();
-                        cp * (s.a[o] + x * s.a[o + 4] + v2 * (kappa + x * kappa_rate))
-                            + sp * (b_gravity + s.a[o + 1] - x * s.a[o + 3])
-                    } else {
-                        // u_z = z - theta x
-                        s.a[o + 1] - x * s.a[o + 3]
-                    }
-                }
-                Source::TireForce(i) => system.radial_forces()[i],
-                Source::Midspan { span, quantity } => {
-                    let p = &probes[span];
-                    match quantity {
-                        Midspan::Deflection => -dot(&p.w, &s.q),
-                        Midspan::Acceleration => -dot(&p.w, &s.a),
-                        Midspan::LateralDeflection => dot(&p.v, &s.q),
-                        Midspan::Torsion => dot(&p.phi, &s.q),
-                    }
-                }
-                Source::MidspanStatic(span) => span_static[span],
-                Source::Body {
-                    body,
-                    dof,
-                    relative,
-                } => {
-                    let rest = if relative {
-                        system.rest_pose(body, s.t)[dof]
-                    } else {
-                        0.0
-                    };
-                    s.q[body * BODY_DOF + dof] - rest
-                }
-                Source::Suspension { connection, axis } => suspension[connection][axis],
-            };
-            record.data[c * n_samples + sample] = value;
-        }
+        let data = &mut record.data;
+        sampler.sample(&mut system, &state, |c, value| {
+            data[c * n_samples + sample] = value;
+        });
         sample += 1;
     }
     debug_assert_eq!(sample, n_samples);
@@ -434,153 +297,18 @@ pub(crate) fn run_built(
     Ok(record)
 }
 
-/// The mid-span section's vertical and lateral deflection and roll of one span as sparse rows
-/// over the system's coordinates.
-struct MidspanProbe {
-    w: Vec<(usize, f64)>,
-    v: Vec<(usize, f64)>,
-    phi: Vec<(usize, f64)>,
-}
-
-impl MidspanProbe {
-    fn new(span: &Span, offset: usize) -> Self {
-        let mut shapes = ModeShapes::new(span.n_modes());
-        shapes.evaluate(span.length(), 0.5 * span.length());
-        let mut p = Self {
-            w: Vec::new(),
-            v: Vec::new(),
-            phi: Vec::new(),
-        };
-        span.for_each_point_entry(&shapes, 0.0, 0.0, |k, e| {
-            let (row, x) = match e {
-                PointEntry::Displacement(2, x) => (&mut p.w, x),
-                PointEntry::Displacement(1, x) => (&mut p.v, x),
-                PointEntry::Rotation(0, x) => (&mut p.phi, x),
-                _ => return,
-            };
-            if x != 0.0 {
-                row.push((offset + k, x));
-            }
-        });
-        p
-    }
-}
-
-#[inline]
-fn dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
-    row.iter().map(|&(k, c)| c * x[k]).sum()
-}
-
-fn channel_list(
+/// The sampler of the channels the scenario selects on `system`, and those channels. The
+/// patterns were resolved by validation ([`ValidScenario::selection`]); without patterns or
+/// probes the default channels are recorded.
+fn sampler(
+    valid: &ValidScenario,
+    b: &BuiltScenario,
     system: &TrainOnRoute,
-    output: &OutputSection,
-) -> (Vec<String>, Vec<&'static str>, Vec<Source>) {
-    let mut names = Vec::new();
-    let mut units = Vec::new();
-    let mut sources = Vec::new();
-    let train = system.train();
-    // Each car body at its centre and over its bogie centres (docs/evaluation.md, Car body).
-    for (i, body) in train.bodies().iter().enumerate() {
-        if body.kind == BodyKind::CarBody {
-            let car = &train.cars()[body.car].name;
-            let mut points = vec![("car_body".to_owned(), 0.0)];
-            for b in train.bodies() {
-                if let (true, BodyKind::Bogie(k)) = (b.car == body.car, b.kind) {
-                    points.push((
-                        format!("car_body.over_bogie{k}"),
-                        b.station_offset - body.station_offset,
-                    ));
-                }
-            }
-            for (place, x) in points {
-                for (dir, lateral) in [("vertical", false), ("lateral", true)] {
-                    names.push(format!("{car}.{place}.acceleration.{dir}"));
-                    units.push("m/s^2");
-                    sources.push(Source::CarBody {
-                        body: i,
-                        x,
-                        lateral,
-                    });
-                }
-            }
-        }
-    }
-    for t in 0..train.tires().len() {
-        names.push(format!("{}.force", train.tire_name(t)));
-        units.push("N");
-        sources.push(Source::TireForce(t));
-    }
-    for s in 0..system.route().spans().len() {
-        let mut midspan = |what: &str, unit, source| {
-            names.push(format!("span{}.midspan.{what}", s + 1));
-            units.push(unit);
-            sources.push(source);
-        };
-        let motion = |quantity| Source::Midspan { span: s, quantity };
-        midspan("deflection", "m", motion(Midspan::Deflection));
-        midspan("acceleration", "m/s^2", motion(Midspan::Acceleration));
-        midspan("static_deflection", "m", Source::MidspanStatic(s));
-        midspan(
-            "lateral_deflection",
-            "m",
-            motion(Midspan::LateralDeflection),
-        );
-        midspan("torsion", "rad", motion(Midspan::Torsion));
-    }
-    for group in &output.channels {
-        optional_channels(system, group, &mut names, &mut units, &mut sources);
-    }
-    (names, units, sources)
-}
-
-/// The channels of one `[output]` group (docs/scenario.md, `[output]`).
-fn optional_channels(
-    system: &TrainOnRoute,
-    group: &str,
-    names: &mut Vec<String>,
-    units: &mut Vec<&'static str>,
-    sources: &mut Vec<Source>,
-) {
-    let train = system.train();
-    let mut push = |name: String, unit, source| {
-        names.push(name);
-        units.push(unit);
-        sources.push(source);
+) -> (Sampler, Vec<Channel>) {
+    let catalog = Catalog::new(system.train(), system.route(), valid.beam_probes());
+    let selected = match valid.selection() {
+        Some(sel) => sel.channels.clone(),
+        None => Selection::default_of(&catalog).channels,
     };
-    match group {
-        "displacement" | "roll" => {
-            let picks: &[(&str, usize, &str, bool)] = if group == "roll" {
-                &[
-                    ("roll.relative", 2, "rad", true),
-                    ("roll.total", 2, "rad", false),
-                ]
-            } else {
-                &[
-                    ("displacement.lateral", 0, "m", true),
-                    ("displacement.bounce", 1, "m", true),
-                    ("displacement.pitch", 3, "rad", true),
-                    ("displacement.yaw", 4, "rad", true),
-                ]
-            };
-            for body in 0..train.bodies().len() {
-                for &(what, dof, unit, relative) in picks {
-                    let source = Source::Body {
-                        body,
-                        dof,
-                        relative,
-                    };
-                    push(format!("{}.{what}", train.body_name(body)), unit, source);
-                }
-            }
-        }
-        "suspension_force" => {
-            for (connection, c) in train.connections().iter().enumerate() {
-                for (axis, dir) in ["along", "lateral", "vertical"].into_iter().enumerate() {
-                    let source = Source::Suspension { connection, axis };
-                    push(format!("{}.force.{dir}", c.name), "N", source);
-                }
-            }
-        }
-        _ => unreachable!("output.channels is validated"),
-    }
+    Sampler::new(system, &catalog, &selected, b.gravity)
 }

@@ -470,9 +470,25 @@ pub(crate) const T_END: Field = field(
 pub(crate) const CHANNELS: Field = field(
     "output.channels",
     "",
-    Allowed::Rule("any of \"displacement\", \"roll\", \"suspension_force\", each at most once"),
-    "optional channel groups, recorded after the default channels",
+    Allowed::Rule(
+        "glob patterns over the channel names (`*` any run of characters, `?` one), each \
+         matching a channel, or the groups \"displacement\", \"roll\", \"suspension_force\"; \
+         each at most once, at most 1000",
+    ),
+    "channels recorded after the default ones, in catalog order (docs/channels.md)",
 );
+pub(crate) const BEAM_PROBES: Field = field(
+    // A row for each entry: the list is left out of the written scenario when empty, so
+    // the default scenario's `[output]` stays `channels` alone.
+    "output.beam_probes[i]",
+    "",
+    Allowed::Rule(
+        "`[span, x]`: span an integer in [1, route.n_spans], x in [0, L] (m); each at most \
+         once, at most 1000 (none by default)",
+    ),
+    "a beam point recorded as `span{k}.x{x}.{deflection,lateral_deflection,torsion,acceleration}`",
+)
+.default("none");
 
 /// The table, section by section in the schema's order.
 const FIELDS: &[Field] = &[
@@ -534,6 +550,7 @@ const FIELDS: &[Field] = &[
     GRAVITY,
     T_END,
     CHANNELS,
+    BEAM_PROBES,
 ];
 
 /// Every row of the table, section by section in the schema's order.

@@ -181,6 +181,17 @@ impl ValidScenario {
         self.record_every
     }
 
+    /// The beam probes of `output.beam_probes` (spans 0-based).
+    pub fn beam_probes(&self) -> &[crate::record::BeamProbe] {
+        &self.beam_probes
+    }
+
+    /// The channels `output.channels` selects, resolved against the train's catalog; `None`
+    /// when it is empty (the default channels and the probes').
+    pub fn selection(&self) -> Option<&crate::record::Selection> {
+        self.selection.as_ref()
+    }
+
     /// The end time (s): `solver.t_end`, or when the whole train has run `route.exit` past
     /// the last span.
     pub fn t_end(&self) -> f64 {

@@ -109,18 +109,25 @@ impl SolverSection {
     }
 }
 
-/// The optional channel groups of `[output]`, beyond the default channels.
+/// The channel groups of `[output]` (names kept from earlier versions), beyond the default
+/// channels.
 pub const OUTPUT_GROUPS: [&str; 3] = ["displacement", "roll", "suspension_force"];
 
-/// `[output]`: which optional channel groups to record (none by default).
+/// `[output]`: which channels to record beyond the default ones (none by default;
+/// docs/channels.md lists them all).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSection {
-    /// Any of [`OUTPUT_GROUPS`], each at most once: `"displacement"` (every body's lateral,
-    /// bounce, pitch and yaw from its rest pose on the track), `"roll"` (every body's roll,
-    /// from the cant and in total), `"suspension_force"` (every suspension connection's
-    /// dynamic force).
+    /// Glob patterns over the channel names (`*` any run of characters, `?` one), each
+    /// matching at least one channel, or group names ([`OUTPUT_GROUPS`]: `"displacement"`,
+    /// every body's lateral, bounce, pitch and yaw from its rest pose on the track; `"roll"`,
+    /// every body's roll from the cant and in total; `"suspension_force"`, every suspension
+    /// connection's dynamic force); each entry at most once.
     pub channels: Vec<String>,
+    /// Points of the beam to record, `[span, x]`: the span numbered from 1 and `x` (m) from
+    /// its start, in `[0, L]`; each adds the channels `span{k}.x{x}.*`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub beam_probes: Vec<[f64; 2]>,
 }
 
 /// An element of a custom horizontal alignment.

@@ -46,7 +46,9 @@ fn output_groups_are_named_with_their_index() {
     assert_eq!(
         err("[output]\nchannels = [\"roll\", \"forces\"]\n"),
         "output.channels[1]: must be one of [\"displacement\", \"roll\", \"suspension_force\"], \
-         each at most once, got \"forces\""
+         each at most once, or a glob pattern (`*` any run of characters, `?` one) matching a \
+         channel name (nearest: [\"M1.bogie1.roll.total\", \"M1.bogie2.roll.total\", \
+         \"M2.bogie1.roll.total\"]), got \"forces\""
     );
     assert!(err("[output]\nchannels = [\"roll\", \"roll\"]\n").starts_with("output.channels[1]:"));
     assert!(err("[output]\nextra = 1\n").contains("unknown field `extra`"));

@@ -8,12 +8,13 @@ use std::cell::Cell;
 use monorail_beam::{Route, Span, Theory};
 use monorail_integrate::Method;
 use monorail_track::{Grid, HorizontalAlignment, Psd, SurfaceSpec, VerticalProfile};
-use monorail_vehicle::{CarParams, LoadCase, TrainPreset};
+use monorail_vehicle::{CarParams, LoadCase, Train, TrainPreset};
 
 use super::fields::*;
 use super::parse::{no_subnormals, train_preset_file};
-use super::{BeamPreset, IrregularitySection, OUTPUT_GROUPS, Scenario, SurfaceSection};
+use super::{BeamPreset, IrregularitySection, Scenario, SurfaceSection};
 use crate::error::SimError;
+use crate::record::{BeamProbe, Catalog, Selection};
 
 /// The form of `[alignment]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,6 +61,8 @@ pub struct ValidScenario {
     pub(super) record_every: usize,
     pub(super) t_end: f64,
     pub(super) grid: Grid,
+    pub(super) beam_probes: Vec<BeamProbe>,
+    pub(super) selection: Option<Selection>,
 }
 
 thread_local! {
@@ -279,15 +282,7 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
-        let groups = &self.output.channels;
-        for (i, g) in groups.iter().enumerate() {
-            check(
-                OUTPUT_GROUPS.contains(&g.as_str()) && !groups[..i].contains(g),
-                &format!("{}[{i}]", CHANNELS.path),
-                &format!("one of {OUTPUT_GROUPS:?}, each at most once"),
-                format!("{g:?}"),
-            )?;
-        }
+        let (beam_probes, selection) = self.check_output(&cars, &route)?;
         Ok(Model {
             load_case,
             preset,
@@ -299,7 +294,63 @@ impl Scenario {
             plan,
             profile,
             surfaces: specs,
+            beam_probes,
+            selection,
         })
+    }
+
+    /// `[output]`: the beam probes on the route, and the channels the patterns select from
+    /// the catalog of the train the cars make (resolved here, once; `None`: the default
+    /// channels and the probes').
+    fn check_output(
+        &self,
+        cars: &[CarParams],
+        route: &Route,
+    ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
+        let out = &self.output;
+        check(
+            out.channels.len() <= MAX_ITEMS,
+            CHANNELS.path,
+            "at most 1000 entries",
+            out.channels.len(),
+        )?;
+        check(
+            out.beam_probes.len() <= MAX_ITEMS,
+            BEAM_PROBES.path,
+            "at most 1000 probes",
+            out.beam_probes.len(),
+        )?;
+        let n_spans = route.spans().len();
+        let mut probes: Vec<BeamProbe> = Vec::with_capacity(out.beam_probes.len());
+        for (i, &[span, x]) in out.beam_probes.iter().enumerate() {
+            let length = route.spans().first().map_or(0.0, |s| s.length());
+            let k = span as usize;
+            let ok = span.fract() == 0.0
+                && span >= 1.0
+                && k <= n_spans
+                && (0.0..=route.spans()[k - 1].length()).contains(&x);
+            let probe = BeamProbe {
+                span: k.saturating_sub(1),
+                x,
+            };
+            check(
+                ok && !probes.iter().any(|p| p.name() == probe.name()),
+                &format!("{}[{i}]", BEAM_PROBES.path),
+                &format!(
+                    "[span, x] with span an integer in [1, {n_spans}] and x in [0, {length}] \
+                     (m from the span's start), each at most once"
+                ),
+                format!("[{span}, {x}]"),
+            )?;
+            probes.push(probe);
+        }
+        if out.channels.is_empty() {
+            return Ok((probes, None));
+        }
+        let train = Train::new(cars.to_vec())?;
+        let catalog = Catalog::new(&train, route, &probes);
+        let selection = Selection::new(&catalog, &out.channels)?;
+        Ok((probes, Some(selection)))
     }
 
     /// The size of the run, bounded before anything starts: time steps, the irregularity
@@ -402,6 +453,8 @@ impl Scenario {
             record_every,
             t_end,
             grid,
+            beam_probes: m.beam_probes,
+            selection: m.selection,
         })
     }
 }
@@ -418,6 +471,8 @@ struct Model {
     plan: HorizontalAlignment,
     profile: VerticalProfile,
     surfaces: [Option<SurfaceSpec>; 3],
+    beam_probes: Vec<BeamProbe>,
+    selection: Option<Selection>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.

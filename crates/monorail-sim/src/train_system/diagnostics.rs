@@ -18,6 +18,12 @@ impl TrainOnRoute {
         &self.radial_forces
     }
 
+    /// Side and longitudinal force and slip of every tire at the last force evaluation or
+    /// [`TrainOnRoute::evaluate_tires`].
+    pub fn tire_creep(&self) -> &[super::TireCreep] {
+        &self.tire_creep
+    }
+
     /// Static radial force of every tire (N), in [`Train::tires`] order.
     pub fn static_tire_forces(&self) -> Vec<f64> {
         self.model.tires.iter().map(|t| t.law.preload).collect()

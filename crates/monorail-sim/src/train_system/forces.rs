@@ -5,7 +5,7 @@
 
 use monorail_beam::PointLoad;
 use monorail_contact::{
-    friction_limited, longitudinal_force, radial_force_unclipped, side_force_and_moment,
+    friction_limited, longitudinal_force, radial_force_unclipped, side_force_and_moment, slip_angle,
 };
 use monorail_integrate::{LinearBlock, SecondOrderSystem, StiffMode};
 use monorail_kinematics::{BODY_DOF, add_point_force};
@@ -18,6 +18,17 @@ use super::{TrainOnRoute, dot3};
 /// of [`side_force_and_moment`]) and the relative velocity `R q'`.
 pub(super) type TireResponse = (f64, f64, f64, [f64; 3]);
 
+/// A tire's creep at its last evaluation: the side force along the surface's lateral `s` and
+/// the longitudinal force along its tangent `t` (N, friction-limited; 0 out of contact), the
+/// slip angle `alpha` (rad) and the longitudinal slip ratio `t . (R q' + delta') / v`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TireCreep {
+    pub side: f64,
+    pub longitudinal: f64,
+    pub slip_angle: f64,
+    pub slip_ratio: f64,
+}
+
 impl TrainOnRoute {
     /// Force of every suspension connection on its bogie (N, in the bogie's frame rolled by
     /// the cant: x along, y lateral in the canted plane, z normal to it), without the static
@@ -29,6 +40,37 @@ impl TrainOnRoute {
                 fc
             })
             .collect()
+    }
+
+    /// Per suspension connection: its force as [`TrainOnRoute::connection_forces`] gives it
+    /// and its deflection in the same spring axes (m), `A' D`, from the state the force is
+    /// computed from (the force is `K A' D + C A' D'`).
+    pub fn connection_forces_and_deflections(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Vec<([f64; 3], [f64; 3])> {
+        (0..self.model.connections.len())
+            .map(|c| {
+                let (d, dr, frame) = self.connection_state(c, t, q, v);
+                let cn = &self.model.connections[c];
+                let (fc, _) = cn.law.force(&frame, d, dr, cn.static_force);
+                (fc, frame.axes.apply_transpose(d))
+            })
+            .collect()
+    }
+
+    /// Evaluate every tire's forces at the state `(t, q, v)` through the contact path of
+    /// [`TrainOnRoute::observe_contacts`], keeping their radial forces and creep
+    /// ([`TrainOnRoute::tire_creep`]); the contact monitor is left alone.
+    pub fn evaluate_tires(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        self.update_geometry(t);
+        self.station_motion = None;
+        for i in 0..self.model.tires.len() {
+            let (response, _) = self.contact(i, q, v);
+            self.tire_force_and_creep_scale(i, response);
+        }
     }
 
     /// Deflection and rate of connection `c` at `(t, q, v)` in the bogie's frame, and its frame.
@@ -97,15 +139,22 @@ impl TrainOnRoute {
         // track's, not a slip).
         // The creep forces are friction-limited, so they vanish continuously as the tire
         // unloads.
+        let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
+        let slip_along = dot3(g.t, slip);
         let (side_force, moment, fx, scale) = if radial > 0.0 {
-            let slip = [0, 1, 2].map(|d| rv[d] + g.delta_rate[d]);
             let (side, moment) = side_force_and_moment(&tire.law, vel, side_slip, heading);
-            let creep = longitudinal_force(&tire.law, vel, dot3(g.t, slip));
+            let creep = longitudinal_force(&tire.law, vel, slip_along);
             let (side, moment, creep, scale) =
                 friction_limited(&tire.law, radial, side, moment, creep);
             (side, moment, creep + g.traction, scale)
         } else {
             (0.0, 0.0, 0.0, 0.0)
+        };
+        self.tire_creep[i] = TireCreep {
+            side: side_force,
+            longitudinal: fx,
+            slip_angle: slip_angle(vel, side_slip, heading),
+            slip_ratio: slip_along / vel,
         };
         let fvec = [0, 1, 2].map(|d| radial * g.n[d] + side_force * g.s[d] + fx * g.t[d]);
         (fvec, moment, scale)

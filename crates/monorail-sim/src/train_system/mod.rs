@@ -38,7 +38,7 @@ mod forces;
 mod rest;
 mod tangent;
 #[cfg(test)]
-mod test_support;
+pub(crate) mod test_support;
 
 use std::sync::Arc;
 
@@ -50,6 +50,7 @@ use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
 use crate::error::SimError;
 use contact_map::TireMap;
+pub use forces::TireCreep;
 use rest::{BodyRest, TireGeometry};
 
 /// One tire with everything the hot loop needs, precomputed.
@@ -138,6 +139,8 @@ pub struct TrainOnRoute {
     /// last evaluated within the current force evaluation.
     station_motion: Option<((usize, f64), SectionMotion, SectionMotion)>,
     radial_forces: Vec<f64>,
+    /// Every tire's creep at the last force evaluation (for the record).
+    tire_creep: Vec<TireCreep>,
     local_q: Vec<f64>,
     local_v: Vec<f64>,
     dense: Vec<f64>,
@@ -323,6 +326,7 @@ impl TrainOnRoute {
             monitor: ContactMonitor::new(n_tires),
             station_motion: None,
             radial_forces: vec![0.0; n_tires],
+            tire_creep: vec![TireCreep::default(); n_tires],
             local_q: vec![0.0; len],
             local_v: vec![0.0; len],
             dense: vec![0.0; len.max(2 * BODY_DOF).pow(2)],

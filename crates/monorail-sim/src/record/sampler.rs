@@ -1,0 +1,268 @@
+//! Reading the selected channels' values from the state at a recorded sample. The sampler
+//! pays only for what is selected: the suspension and the tires' creep are evaluated at a
+//! sample only when one of their channels is recorded.
+
+use monorail_beam::{ModeShapes, PointEntry, Span};
+use monorail_kinematics::BODY_DOF;
+
+use super::catalog::{Catalog, Channel};
+use crate::train_system::TrainOnRoute;
+
+/// What one channel reads from the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Source {
+    /// Acceleration of car body `body` at `x` ahead of its centre (m): vertical, or lateral
+    /// as felt in the floor.
+    CarBody { body: usize, x: f64, lateral: bool },
+    /// A quantity of a tire.
+    Tire(usize, TireQuantity),
+    /// The motion of a section: the mid-span one of span `probe` for `probe < n_spans`, else
+    /// the user's probe `probe - n_spans`.
+    Section { probe: usize, quantity: Section },
+    /// Quasi-static mid-span deflection under the static tire loads, of a span.
+    MidspanStatic(usize),
+    /// Coordinate `dof` of body `body` (lateral, bounce, roll, pitch, yaw), less its rest pose
+    /// on the track when `relative`.
+    Body {
+        body: usize,
+        dof: usize,
+        relative: bool,
+    },
+    /// The first or second time derivative of coordinate `dof` of body `body`.
+    BodyRate {
+        body: usize,
+        dof: usize,
+        derivative: u8,
+    },
+    /// Component `axis` of the dynamic force, or of the deflection, of suspension
+    /// connection `connection` in its spring axes.
+    Suspension {
+        connection: usize,
+        axis: usize,
+        deflection: bool,
+    },
+}
+
+/// What a tire channel reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum TireQuantity {
+    Radial,
+    Side,
+    Longitudinal,
+    SlipAngle,
+    SlipRatio,
+}
+
+/// What a section channel reads from the section motion: its vertical deflection (positive
+/// downward) or that deflection's acceleration, the shear centre's lateral deflection
+/// (positive left), or the section's roll (right-handed about x: positive raises the left
+/// side).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Section {
+    Deflection,
+    Acceleration,
+    LateralDeflection,
+    Torsion,
+}
+
+/// A section's vertical and lateral deflection and roll as sparse rows over the system's
+/// coordinates: the span's point map on the shear-centre axis at `x`, reduced to its
+/// non-zeros once, so a sample costs a few dot products.
+#[derive(Debug, Clone)]
+pub(crate) struct SectionProbe {
+    w: Vec<(usize, f64)>,
+    v: Vec<(usize, f64)>,
+    phi: Vec<(usize, f64)>,
+}
+
+impl SectionProbe {
+    /// The probe at `x` (m from the span's start) of `span`, whose first coordinate is
+    /// `offset` in the system.
+    pub(crate) fn new(span: &Span, x: f64, offset: usize) -> Self {
+        let mut shapes = ModeShapes::new(span.n_modes());
+        shapes.evaluate(span.length(), x);
+        let mut p = Self {
+            w: Vec::new(),
+            v: Vec::new(),
+            phi: Vec::new(),
+        };
+        span.for_each_point_entry(&shapes, 0.0, 0.0, |k, e| {
+            let (row, x) = match e {
+                PointEntry::Displacement(2, x) => (&mut p.w, x),
+                PointEntry::Displacement(1, x) => (&mut p.v, x),
+                PointEntry::Rotation(0, x) => (&mut p.phi, x),
+                _ => return,
+            };
+            if x != 0.0 {
+                row.push((offset + k, x));
+            }
+        });
+        p
+    }
+
+    fn read(&self, quantity: Section, q: &[f64], a: &[f64]) -> f64 {
+        match quantity {
+            Section::Deflection => -dot(&self.w, q),
+            Section::Acceleration => -dot(&self.w, a),
+            Section::LateralDeflection => dot(&self.v, q),
+            Section::Torsion => dot(&self.phi, q),
+        }
+    }
+}
+
+#[inline]
+fn dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
+    row.iter().map(|&(k, c)| c * x[k]).sum()
+}
+
+/// The state at a recorded sample.
+pub(crate) struct SampleState<'a> {
+    pub t: f64,
+    pub q: &'a [f64],
+    pub v: &'a [f64],
+    pub a: &'a [f64],
+    /// The last force evaluation was at this state (its tire components are the state's).
+    pub forces_at_state: bool,
+}
+
+/// The selected channels' sources with what reading them needs.
+pub(crate) struct Sampler {
+    sources: Vec<Source>,
+    /// Every span's mid-span section, then the user's probes.
+    probes: Vec<SectionProbe>,
+    span_static: Vec<f64>,
+    needs_suspension: bool,
+    needs_creep: bool,
+    gravity: f64,
+}
+
+impl Sampler {
+    /// The sampler of the channels `selected` (indices into `catalog`) on `system`.
+    pub(crate) fn new(
+        system: &TrainOnRoute,
+        catalog: &Catalog,
+        selected: &[usize],
+        gravity: f64,
+    ) -> (Self, Vec<Channel>) {
+        let channels: Vec<Channel> = selected
+            .iter()
+            .map(|&c| catalog.channels[c].clone())
+            .collect();
+        let sources: Vec<Source> = channels.iter().map(|c| c.source).collect();
+        let route = system.route();
+        let beam0 = system.beam_offset();
+        let mut probes: Vec<SectionProbe> = route
+            .spans()
+            .iter()
+            .enumerate()
+            .map(|(k, sp)| SectionProbe::new(sp, 0.5 * sp.length(), beam0 + route.dof_offset(k)))
+            .collect();
+        for p in &catalog.probes {
+            let sp = &route.spans()[p.span];
+            probes.push(SectionProbe::new(sp, p.x, beam0 + route.dof_offset(p.span)));
+        }
+        let needs_suspension = sources
+            .iter()
+            .any(|s| matches!(s, Source::Suspension { .. }));
+        let needs_creep = sources
+            .iter()
+            .any(|s| matches!(s, Source::Tire(_, q) if *q != TireQuantity::Radial));
+        let sampler = Self {
+            sources,
+            span_static: vec![0.0; route.spans().len()],
+            probes,
+            needs_suspension,
+            needs_creep,
+            gravity,
+        };
+        (sampler, channels)
+    }
+
+    pub(crate) fn n_channels(&self) -> usize {
+        self.sources.len()
+    }
+
+    /// Read every selected channel at the state `s`: `write(c, value)` for channel `c`.
+    pub(crate) fn sample(
+        &mut self,
+        system: &mut TrainOnRoute,
+        s: &SampleState<'_>,
+        mut write: impl FnMut(usize, f64),
+    ) {
+        let (t, q, v, a) = (s.t, s.q, s.v, s.a);
+        // The quasi-static deflection of every span, once per sample.
+        system.static_midspan_deflections(t, &mut self.span_static);
+        if self.needs_creep && !s.forces_at_state {
+            // From the same contact evaluation as `observe_contacts`, which gave this
+            // state's radial forces: they stay the same numbers.
+            system.evaluate_tires(t, q, v);
+        }
+        let system: &TrainOnRoute = system;
+        let radial = system.radial_forces();
+        let creep = system.tire_creep();
+        let suspension = if self.needs_suspension {
+            system.connection_forces_and_deflections(t, q, v)
+        } else {
+            Vec::new()
+        };
+        for (c, src) in self.sources.iter().enumerate() {
+            let value = match *src {
+                Source::CarBody { body, x, lateral } => {
+                    let o = body * BODY_DOF;
+                    if lateral {
+                        // Along the rolled car-body floor: cos(phi) times the point's lateral
+                        // acceleration in the yawing frame, y'' + x psi'' + v^2 (kappa + x
+                        // kappa') (with the frame's centripetal and yaw accelerations), plus
+                        // sin(phi) times its vertical specific force g + z'' - x theta''.
+                        let (kappa, kappa_rate) = system.body_curvature(body, t);
+                        let v2 = system.speed().powi(2);
+                        let (sp, cp) = q[o + 2].sin_cos();
+                        cp * (a[o] + x * a[o + 4] + v2 * (kappa + x * kappa_rate))
+                            + sp * (self.gravity + a[o + 1] - x * a[o + 3])
+                    } else {
+                        // u_z = z - theta x
+                        a[o + 1] - x * a[o + 3]
+                    }
+                }
+                Source::Tire(i, quantity) => match quantity {
+                    TireQuantity::Radial => radial[i],
+                    TireQuantity::Side => creep[i].side,
+                    TireQuantity::Longitudinal => creep[i].longitudinal,
+                    TireQuantity::SlipAngle => creep[i].slip_angle,
+                    TireQuantity::SlipRatio => creep[i].slip_ratio,
+                },
+                Source::Section { probe, quantity } => self.probes[probe].read(quantity, q, a),
+                Source::MidspanStatic(span) => self.span_static[span],
+                Source::Body {
+                    body,
+                    dof,
+                    relative,
+                } => {
+                    let rest = if relative {
+                        system.rest_pose(body, t)[dof]
+                    } else {
+                        0.0
+                    };
+                    q[body * BODY_DOF + dof] - rest
+                }
+                Source::BodyRate {
+                    body,
+                    dof,
+                    derivative,
+                } => {
+                    let x = if derivative == 1 { v } else { a };
+                    x[body * BODY_DOF + dof]
+                }
+                Source::Suspension {
+                    connection,
+                    axis,
+                    deflection,
+                } => {
+                    let (force, d) = suspension[connection];
+                    if deflection { d[axis] } else { force[axis] }
+                }
+            };
+            write(c, value);
+        }
+    }
+}
