@@ -141,25 +141,27 @@ class Result:
         When the result was made (UTC, ISO 8601), for its provenance.
     """
 
-    def __init__(self, raw: dict[str, Any], scenario: Scenario | None = None) -> None:
-        self.t: FloatArray = raw["t"]
-        self.channels: list[str] = list(raw["channels"])
-        self.units: dict[str, str] = dict(zip(self.channels, raw["units"], strict=True))
-        self.data: FloatArray = raw["data"]
-        self.events: list[ContactEvent] = [ContactEvent(*e) for e in raw["events"]]
-        self.static_tire_forces: dict[str, float] = dict(raw.get("static_tire_forces", {}))
-        self.car_offsets: dict[str, float] = dict(raw.get("car_offsets", {}))
-        self.front_station: float = float(raw.get("front_station", 0.0))  # m, at t = 0
+    def __init__(self, record: _native.Record, scenario: Scenario | None = None) -> None:
+        #: The core's record, which computes the indices and tire stations in place.
+        self._record = record
+        self.t: FloatArray = record.t
+        self.channels: list[str] = list(record.channels)
+        self.units: dict[str, str] = dict(zip(self.channels, record.units, strict=True))
+        self.data: FloatArray = record.data
+        self.events: list[ContactEvent] = [ContactEvent(*e) for e in record.events]
+        self.static_tire_forces: dict[str, float] = dict(record.static_tire_forces)
+        self.car_offsets: dict[str, float] = dict(record.car_offsets)
+        self.front_station: float = float(record.front_station)  # m, at t = 0
         self.tire_offsets: dict[str, tuple[float, float]] = {
-            name: (float(bogie), float(tire)) for name, bogie, tire in raw.get("tire_offsets", [])
+            name: (float(bogie), float(tire)) for name, bogie, tire in record.tire_offsets
         }
-        self.speed: float = float(raw.get("speed", 0.0))
-        self._sample_rate: float | None = raw.get("sample_rate")
+        self.speed: float = float(record.speed)
+        self._sample_rate: float | None = record.sample_rate
         #: The integration step of the run (s): ``solver.dt``, or the automatic step.
-        self.step: float = float(raw.get("step", scenario.step if scenario else 0.0))
+        self.step: float = float(record.step)
         #: Per span, the upper frequency (Hz) of the band a deck's acceleration is judged in:
         #: max(30 Hz, 1.5 f1, f3) of its vertical bending (EN 1990 Annex A2).
-        self.deck_band: list[float] = [float(f) for f in raw.get("deck_band", [])]
+        self.deck_band: list[float] = [float(f) for f in record.deck_band]
         self.scenario = scenario
         self.created: str = datetime.now(UTC).isoformat(timespec="seconds")
         self._index = {name: i for i, name in enumerate(self.channels)}
@@ -218,21 +220,11 @@ class Result:
 
         As the core places it: the bogie's offset from its car body's centre and the tire's
         from its bogie are measured along the car, so on a grade ``G`` each is shortened by
-        ``cos(atan G)`` (stations are horizontal arc lengths); level when the result has no
-        scenario.
+        ``cos(atan G)`` (stations are horizontal arc lengths).
         """
-        car = tire.split(".")[0]
-        bogie, along = self.tire_offsets[tire]
-        s_car = self.car_station(car)
-        s_bogie = s_car + bogie * self._cos_grade(s_car)
-        return s_bogie + along * self._cos_grade(s_bogie)
-
-    def _cos_grade(self, s: FloatArray) -> FloatArray:
-        if self.scenario is None:
-            return np.ones_like(s)
-        if not hasattr(self, "_alignment"):
-            self._alignment = self.scenario.alignment()
-        return np.cos(np.arctan(self._alignment.grade(s)))
+        if tire not in self.tire_offsets:
+            raise KeyError(tire)
+        return self._record.tire_station(tire)
 
     # ------------------------------------------------------------- provenance
     def provenance(self) -> dict[str, Any]:
@@ -310,19 +302,7 @@ class Result:
         method = _checks.text(method, "method", evaluation._METHODS)
         if lowpass_hz is not None:
             lowpass_hz = evaluation._cutoff(lowpass_hz, "lowpass_hz", fs)
-        computed = _native.record_indices_of(
-            self.channels,
-            np.ascontiguousarray(self.data, dtype=float),
-            fs,
-            self.cars,
-            list(self.static_tire_forces.items()),
-            self.deck_band,
-            [(e.t, e.tire, e.lost) for e in self.events],
-            segment,
-            tuple(band),
-            method,
-            lowpass_hz,
-        )
+        computed = self._record.indices(segment, tuple(band), method, lowpass_hz)
         cars, beam = computed["cars"], computed["beam"]
         return {
             "provenance": self.provenance(),

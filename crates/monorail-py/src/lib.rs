@@ -3,12 +3,14 @@
 //!
 //! One module per domain of the Python package: `beam` (section, span, moving loads),
 //! `track` (irregularity spectra, alignments), `scenario` (scenario text, the run, presets,
-//! vehicle modes), `evaluation` (the evaluation kernels), `study` (indices of a record, the
-//! Monte Carlo batch); `errors` is the one way a core error becomes a Python exception.
+//! vehicle modes), `record` (a run's native record, its indices and tire stations, the
+//! channel catalog), `evaluation` (the evaluation kernels), `study` (the Monte Carlo
+//! batch); `errors` is the one way a core error becomes a Python exception.
 
 mod beam;
 mod errors;
 mod evaluation;
+mod record;
 mod scenario;
 mod study;
 mod track;
@@ -23,6 +25,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     beam::register(m)?;
     scenario::register(m)?;
+    record::register(m)?;
     track::register(m)?;
     evaluation::register(m)?;
     study::register(m)?;

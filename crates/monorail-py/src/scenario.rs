@@ -1,11 +1,12 @@
 //! Bindings of the scenario: parsing and validation, its alignment, the run, the presets and
 //! the train's rigid-track modes.
 
-use numpy::{IntoPyArray, PyArrayMethods};
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{OrRaise, invalid, no_panic};
+use crate::record::PyRecord;
 use crate::track::PyAlignment;
 
 pub(crate) fn scenario_from_json(text: &str) -> PyResult<monorail_sim::Scenario> {
@@ -48,14 +49,10 @@ fn scenario_to_toml(text: &str) -> PyResult<String> {
     Ok(scenario_from_json(text)?.to_toml())
 }
 
-/// Run a JSON scenario with the GIL released; returns the record as a dict.
+/// Run a JSON scenario with the GIL released; returns its native record.
 #[pyfunction]
 #[pyo3(signature = (text, progress=None))]
-fn simulate<'py>(
-    py: Python<'py>,
-    text: &str,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+fn simulate<'py>(py: Python<'py>, text: &str, progress: Option<Py<PyAny>>) -> PyResult<PyRecord> {
     no_panic(|| simulate_inner(py, text, progress))
 }
 
@@ -63,7 +60,7 @@ fn simulate_inner<'py>(
     py: Python<'py>,
     text: &str,
     progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyRecord> {
     let scenario = scenario_from_json(text)?;
     // The hook re-attaches to call `progress(fraction)` and to check for Ctrl-C; an
     // exception from either stops the run and is raised here (and every later call stops).
@@ -92,38 +89,7 @@ fn simulate_inner<'py>(
     if let Some(e) = pending {
         return Err(e);
     }
-    let rec = rec.or_raise()?;
-    let n = rec.n_samples();
-    let d = PyDict::new(py);
-    let n_ch = rec.channels.len();
-    let data = numpy::PyArray1::from_vec(py, rec.data);
-    d.set_item("data", data.reshape([n_ch, n])?)?;
-    d.set_item("t", rec.t.into_pyarray(py))?;
-    d.set_item("channels", rec.channels)?;
-    d.set_item("units", rec.units)?;
-    let events: Vec<(f64, String, bool)> = rec
-        .events
-        .into_iter()
-        .map(|e| (e.t, e.tire, e.lost))
-        .collect();
-    d.set_item("events", events)?;
-    let statics = PyDict::new(py);
-    for (name, f) in rec.static_tire_forces {
-        statics.set_item(name, f)?;
-    }
-    d.set_item("static_tire_forces", statics)?;
-    let cars = PyDict::new(py);
-    for (name, x) in rec.car_offsets {
-        cars.set_item(name, x)?;
-    }
-    d.set_item("car_offsets", cars)?;
-    d.set_item("front_station", rec.front_station)?;
-    d.set_item("tire_offsets", rec.tire_offsets)?;
-    d.set_item("speed", rec.speed)?;
-    d.set_item("sample_rate", rec.sample_rate)?;
-    d.set_item("step", rec.step)?;
-    d.set_item("deck_band", rec.deck_band.clone())?;
-    Ok(d)
+    PyRecord::new(py, rec.or_raise()?)
 }
 
 /// Names of the embedded presets by kind.

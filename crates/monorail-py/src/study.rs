@@ -1,23 +1,21 @@
-//! Bindings of the indices and the Monte Carlo batch of `monorail-sim`.
+//! Bindings of the Monte Carlo batch of `monorail-sim` and the indices' conversion (a
+//! record's own indices are `record.rs`'s).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
 use monorail_eval::SperlingSettings;
-use monorail_sim::{
-    Batch, IndexSettings, KeptChannels, NamedEvent, RecordIndices, RecordView, SampleOutcome,
-    record_indices,
-};
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use monorail_sim::{Batch, IndexSettings, KeptChannels, RecordIndices, SampleOutcome};
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::errors::{OrRaise, malformed, no_panic};
+use crate::errors::{OrRaise, no_panic};
 use crate::scenario::scenario_from_json;
 
 /// Index settings from the arguments of `Result.indices`.
-fn settings(
+pub(crate) fn settings(
     segment: f64,
     band: (f64, f64),
     method: &str,
@@ -37,7 +35,10 @@ fn settings(
 /// The indices as the nested dicts of `Result.indices` (`cars`, `beam`): the core's key
 /// lists, with the Sperling segments and grades, the contact-loss flag and count as a bool
 /// and an int, and the tires that lost contact added where `Result.indices` has them.
-fn indices_dict<'py>(py: Python<'py>, r: &RecordIndices) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn indices_dict<'py>(
+    py: Python<'py>,
+    r: &RecordIndices,
+) -> PyResult<Bound<'py, PyDict>> {
     let cars = PyDict::new(py);
     for car in &r.cars {
         let d = PyDict::new(py);
@@ -86,60 +87,6 @@ fn indices_dict<'py>(py: Python<'py>, r: &RecordIndices) -> PyResult<Bound<'py, 
     out.set_item("cars", cars)?;
     out.set_item("beam", beam)?;
     Ok(out)
-}
-
-/// The indices of a recorded run (`Result.indices`): `data` holds one channel per row.
-#[pyfunction]
-#[pyo3(signature = (channels, data, sample_rate, cars, static_tire_forces, deck_band, events, segment, band, method, lowpass))]
-#[allow(clippy::too_many_arguments)]
-fn record_indices_of<'py>(
-    py: Python<'py>,
-    channels: Vec<String>,
-    data: PyReadonlyArray2<'py, f64>,
-    sample_rate: f64,
-    cars: Vec<String>,
-    static_tire_forces: Vec<(String, f64)>,
-    deck_band: Vec<f64>,
-    events: Vec<(f64, String, bool)>,
-    segment: f64,
-    band: (f64, f64),
-    method: &str,
-    lowpass: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    no_panic(|| {
-        let settings = settings(segment, band, method, lowpass)?;
-        let shape = data.shape();
-        if shape[0] != channels.len() {
-            return Err(malformed(
-                "data",
-                format!(
-                    "must have one row per channel ({}), got {} rows",
-                    channels.len(),
-                    shape[0]
-                ),
-            ));
-        }
-        let n_samples = shape[1];
-        let data = data
-            .as_slice()
-            .map_err(|_| malformed("data", "must be a C-contiguous float array"))?;
-        let events: Vec<NamedEvent> = events
-            .into_iter()
-            .map(|(t, tire, lost)| NamedEvent { t, tire, lost })
-            .collect();
-        let view = RecordView {
-            channels: &channels,
-            data,
-            n_samples,
-            sample_rate,
-            cars: &cars,
-            static_tire_forces: &static_tire_forces,
-            deck_band: &deck_band,
-            events: &events,
-        };
-        let r = py.detach(|| record_indices(&view, &settings)).or_raise()?;
-        indices_dict(py, &r)
-    })
 }
 
 /// A Monte Carlo model: one scenario built once, its samples run on a thread pool.
@@ -288,7 +235,6 @@ fn sample_seed(seed: u64, index: u64) -> u64 {
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyBatch>()?;
-    m.add_function(wrap_pyfunction!(record_indices_of, m)?)?;
     m.add_function(wrap_pyfunction!(sample_seed, m)?)?;
     Ok(())
 }

@@ -444,3 +444,25 @@ fn docs_channels_md_is_the_catalog() {
 fn write_docs_channels_md() {
     std::fs::write(CHANNELS_DOC, channels_markdown()).unwrap();
 }
+
+#[test]
+fn probes_are_read_from_toml_and_refused_out_of_range() {
+    let ok = crate::Scenario::from_toml("[output]\nbeam_probes = [[1, 5.5], [2, 11]]\n").unwrap();
+    let v = ok.validate().unwrap();
+    assert_eq!(
+        v.beam_probes(),
+        [
+            BeamProbe { span: 0, x: 5.5 },
+            BeamProbe { span: 1, x: 11.0 }
+        ]
+    );
+    let n = ok.route.n_spans;
+    let bad = crate::Scenario::from_toml(&format!("[output]\nbeam_probes = [[{}, 1.0]]\n", n + 1))
+        .and_then(|s| s.validate().map(|_| ()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        bad.starts_with("output.beam_probes[0]: must be [span, x] with span an integer in [1, "),
+        "{bad}"
+    );
+}

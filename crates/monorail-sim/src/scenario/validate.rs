@@ -314,9 +314,11 @@ impl Scenario {
             "at most 1000 entries",
             out.channels.len(),
         )?;
+        // The row documents each entry, `output.beam_probes[i]`.
+        let probes_path = BEAM_PROBES.path.trim_end_matches("[i]");
         check(
             out.beam_probes.len() <= MAX_ITEMS,
-            BEAM_PROBES.path,
+            probes_path,
             "at most 1000 probes",
             out.beam_probes.len(),
         )?;
@@ -335,7 +337,7 @@ impl Scenario {
             };
             check(
                 ok && !probes.iter().any(|p| p.name() == probe.name()),
-                &format!("{}[{i}]", BEAM_PROBES.path),
+                &format!("{probes_path}[{i}]"),
                 &format!(
                     "[span, x] with span an integer in [1, {n_spans}] and x in [0, {length}] \
                      (m from the span's start), each at most once"

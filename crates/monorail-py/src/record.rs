@@ -1,0 +1,179 @@
+//! The record of a run, kept native: its samples handed to NumPy once without a copy, its
+//! indices and tire stations computed from it in place.
+
+use monorail_sim::{Record, RecordView, record_indices};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{OrRaise, invalid, malformed, no_panic};
+use crate::study::{indices_dict, settings};
+
+/// A run's record: the core's [`Record`] with its samples owned by a NumPy array.
+#[pyclass(frozen, name = "Record", module = "monorail._native")]
+pub(crate) struct PyRecord {
+    /// The record without its samples (`data` is empty: they live in `data`).
+    record: Record,
+    /// Every channel, shape `(channels, samples)`: the record's `Vec` handed to NumPy once.
+    data: Py<PyArray2<f64>>,
+    t: Py<PyArray1<f64>>,
+    /// Car names, front to back.
+    cars: Vec<String>,
+}
+
+impl PyRecord {
+    pub(crate) fn new(py: Python<'_>, mut record: Record) -> PyResult<Self> {
+        let (n_ch, n) = (record.channels.len(), record.n_samples());
+        // `from_vec` takes the Vec's buffer without copying; `reshape` views it.
+        let data = numpy::PyArray1::from_vec(py, std::mem::take(&mut record.data))
+            .reshape([n_ch, n])?
+            .unbind();
+        let t = record.t.clone().into_pyarray(py).unbind();
+        let cars = record.car_offsets.iter().map(|(c, _)| c.clone()).collect();
+        Ok(Self {
+            record,
+            data,
+            t,
+            cars,
+        })
+    }
+}
+
+#[pymethods]
+impl PyRecord {
+    #[getter]
+    fn data(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.data.clone_ref(py)
+    }
+    #[getter]
+    fn t(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.t.clone_ref(py)
+    }
+    #[getter]
+    fn channels(&self) -> Vec<String> {
+        self.record.channels.clone()
+    }
+    #[getter]
+    fn units(&self) -> Vec<&'static str> {
+        self.record.units.clone()
+    }
+    /// `(t, tire, lost)` of every contact event.
+    #[getter]
+    fn events(&self) -> Vec<(f64, String, bool)> {
+        self.record
+            .events
+            .iter()
+            .map(|e| (e.t, e.tire.clone(), e.lost))
+            .collect()
+    }
+    #[getter]
+    fn static_tire_forces(&self) -> Vec<(String, f64)> {
+        self.record.static_tire_forces.clone()
+    }
+    #[getter]
+    fn car_offsets(&self) -> Vec<(String, f64)> {
+        self.record.car_offsets.clone()
+    }
+    #[getter]
+    fn front_station(&self) -> f64 {
+        self.record.front_station
+    }
+    #[getter]
+    fn tire_offsets(&self) -> Vec<(String, f64, f64)> {
+        self.record.tire_offsets.clone()
+    }
+    #[getter]
+    fn speed(&self) -> f64 {
+        self.record.speed
+    }
+    #[getter]
+    fn sample_rate(&self) -> f64 {
+        self.record.sample_rate
+    }
+    #[getter]
+    fn step(&self) -> f64 {
+        self.record.step
+    }
+    #[getter]
+    fn deck_band(&self) -> Vec<f64> {
+        self.record.deck_band.clone()
+    }
+
+    /// Station (m) of a tire's contact point at every sample, as the core places it.
+    fn tire_station<'py>(
+        &self,
+        py: Python<'py>,
+        tire: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let i = self
+            .record
+            .tire_offsets
+            .iter()
+            .position(|(name, ..)| name == tire)
+            .ok_or_else(|| {
+                invalid(
+                    "tire",
+                    "the name of one of the record's tires",
+                    format!("{tire:?}"),
+                )
+            })?;
+        let s = self.record.tire_station(i).unwrap_or_default();
+        Ok(s.into_pyarray(py))
+    }
+
+    /// The paper's indices of this record (`Result.indices`), computed in place with the GIL
+    /// released.
+    #[pyo3(signature = (segment, band, method, lowpass))]
+    fn indices<'py>(
+        &self,
+        py: Python<'py>,
+        segment: f64,
+        band: (f64, f64),
+        method: &str,
+        lowpass: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        no_panic(|| {
+            let settings = settings(segment, band, method, lowpass)?;
+            let data = self.data.bind(py).readonly();
+            let data = data
+                .as_slice()
+                .map_err(|_| malformed("data", "must be a C-contiguous float array"))?;
+            let r = &self.record;
+            let view = RecordView {
+                channels: &r.channels,
+                data,
+                n_samples: r.n_samples(),
+                sample_rate: r.sample_rate,
+                cars: &self.cars,
+                static_tire_forces: &r.static_tire_forces,
+                deck_band: &r.deck_band,
+                events: &r.events,
+            };
+            let out = py.detach(|| record_indices(&view, &settings)).or_raise()?;
+            indices_dict(py, &out)
+        })
+    }
+}
+
+/// Every channel family of the catalog: `(pattern, unit, default, definition)`
+/// (docs/channels.md).
+#[pyfunction]
+fn channel_families() -> Vec<(&'static str, &'static str, bool, &'static str)> {
+    monorail_sim::record::FAMILIES
+        .iter()
+        .map(|f| (f.pattern, f.unit, f.default, f.definition))
+        .collect()
+}
+
+/// The text of docs/channels.md, generated from the catalog.
+#[pyfunction]
+fn channels_markdown() -> String {
+    monorail_sim::record::channels_markdown()
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRecord>()?;
+    m.add_function(wrap_pyfunction!(channel_families, m)?)?;
+    m.add_function(wrap_pyfunction!(channels_markdown, m)?)?;
+    Ok(())
+}
