@@ -2,13 +2,14 @@
 //! Python `Scenario` holds one, so a run validates nothing again), its alignment, the run,
 //! the presets, the train's rigid-track modes and the table of fields.
 
-use numpy::{IntoPyArray, PyArrayMethods};
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use monorail_sim::ValidScenario;
 
 use crate::errors::{OrRaise, invalid, no_panic};
+use crate::record::PyRecord;
 use crate::track::PyAlignment;
 
 pub(crate) fn scenario_from_json(text: &str) -> PyResult<ValidScenario> {
@@ -108,22 +109,22 @@ fn field_table(section: &str) -> PyResult<String> {
     Ok(monorail_sim::scenario::fields::markdown_table(section))
 }
 
-/// Run a validated scenario with the GIL released; returns the record as a dict.
+/// Run a validated scenario with the GIL released; returns its native record.
 #[pyfunction]
 #[pyo3(signature = (scenario, progress=None))]
-fn simulate<'py>(
-    py: Python<'py>,
+fn simulate(
+    py: Python<'_>,
     scenario: &PyValidScenario,
     progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyRecord> {
     no_panic(|| simulate_inner(py, &scenario.0, progress))
 }
 
-fn simulate_inner<'py>(
-    py: Python<'py>,
+fn simulate_inner(
+    py: Python<'_>,
     scenario: &ValidScenario,
     progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyRecord> {
     // The hook re-attaches to call `progress(fraction)` and to check for Ctrl-C; an
     // exception from either stops the run and is raised here (and every later call stops).
     let mut pending: Option<PyErr> = None;
@@ -151,38 +152,7 @@ fn simulate_inner<'py>(
     if let Some(e) = pending {
         return Err(e);
     }
-    let rec = rec.or_raise()?;
-    let n = rec.n_samples();
-    let d = PyDict::new(py);
-    let n_ch = rec.channels.len();
-    let data = numpy::PyArray1::from_vec(py, rec.data);
-    d.set_item("data", data.reshape([n_ch, n])?)?;
-    d.set_item("t", rec.t.into_pyarray(py))?;
-    d.set_item("channels", rec.channels)?;
-    d.set_item("units", rec.units)?;
-    let events: Vec<(f64, String, bool)> = rec
-        .events
-        .into_iter()
-        .map(|e| (e.t, e.tire, e.lost))
-        .collect();
-    d.set_item("events", events)?;
-    let statics = PyDict::new(py);
-    for (name, f) in rec.static_tire_forces {
-        statics.set_item(name, f)?;
-    }
-    d.set_item("static_tire_forces", statics)?;
-    let cars = PyDict::new(py);
-    for (name, x) in rec.car_offsets {
-        cars.set_item(name, x)?;
-    }
-    d.set_item("car_offsets", cars)?;
-    d.set_item("front_station", rec.front_station)?;
-    d.set_item("tire_offsets", rec.tire_offsets)?;
-    d.set_item("speed", rec.speed)?;
-    d.set_item("sample_rate", rec.sample_rate)?;
-    d.set_item("step", rec.step)?;
-    d.set_item("deck_band", rec.deck_band.clone())?;
-    Ok(d)
+    PyRecord::new(py, rec.or_raise()?)
 }
 
 /// Names of the embedded presets by kind.

@@ -10,7 +10,7 @@ use monorail_eval::{
     tire_indices,
 };
 
-use crate::run::{NamedEvent, Record};
+use crate::record::{NamedEvent, Record};
 
 /// How the indices are computed (the arguments of `Result.indices`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

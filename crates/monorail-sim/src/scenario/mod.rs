@@ -173,11 +173,6 @@ impl ValidScenario {
         &self.surfaces
     }
 
-    /// The optional channel groups of `[output]`, in the order given.
-    pub fn output_groups(&self) -> &[OutputGroup] {
-        &self.groups
-    }
-
     /// Speed (m/s).
     pub fn speed(&self) -> f64 {
         self.speed
@@ -191,6 +186,17 @@ impl ValidScenario {
     /// Steps per recorded sample at [`ValidScenario::dt`].
     pub fn record_every(&self) -> usize {
         self.record_every
+    }
+
+    /// The beam probes of `output.beam_probes` (spans 0-based).
+    pub fn beam_probes(&self) -> &[crate::record::BeamProbe] {
+        &self.beam_probes
+    }
+
+    /// The channels `output.channels` selects, resolved against the train's catalog; `None`
+    /// when it is empty (the default channels and the probes').
+    pub fn selection(&self) -> Option<&crate::record::Selection> {
+        self.selection.as_ref()
     }
 
     /// The end time (s): `solver.t_end`, or when the whole train has run `route.exit` past

@@ -46,7 +46,9 @@ fn output_groups_are_named_with_their_index() {
     assert_eq!(
         err("[output]\nchannels = [\"roll\", \"forces\"]\n"),
         "output.channels[1]: must be one of [\"displacement\", \"roll\", \"suspension_force\"], \
-         each at most once, got \"forces\""
+         each at most once, or a glob pattern (`*` any run of characters, `?` one) matching a \
+         channel name (nearest: [\"M1.bogie1.roll.total\", \"M1.bogie2.roll.total\", \
+         \"M2.bogie1.roll.total\"]), got \"forces\""
     );
     assert!(err("[output]\nchannels = [\"roll\", \"roll\"]\n").starts_with("output.channels[1]:"));
     assert!(err("[output]\nextra = 1\n").contains("unknown field `extra`"));
@@ -453,25 +455,4 @@ fn write_the_docs_tables() {
         text = text.replacen(table.as_str(), &fields::markdown_table(section), 1);
     }
     std::fs::write(DOCS, text).unwrap();
-}
-
-#[test]
-fn output_groups_parse_to_the_group_of_their_name() {
-    let by_hand = [
-        ("displacement", OutputGroup::Displacement),
-        ("roll", OutputGroup::Roll),
-        ("suspension_force", OutputGroup::SuspensionForce),
-    ];
-    for (name, group) in by_hand {
-        assert_eq!(OutputGroup::from_name(name), Some(group));
-    }
-    assert_eq!(OutputGroup::from_name("forces"), None);
-    let v = Scenario::from_toml("[output]\nchannels = [\"suspension_force\", \"roll\"]\n")
-        .unwrap()
-        .validate()
-        .unwrap();
-    assert_eq!(
-        v.output_groups(),
-        [OutputGroup::SuspensionForce, OutputGroup::Roll]
-    );
 }
