@@ -173,3 +173,27 @@ def test_docs_channels_md_is_the_catalog() -> None:
     assert [f[0] for f in families if f[2]][0].startswith("{car}.car_body.acceleration")
     for pattern, unit, _, definition in families:
         assert f"| {unit} |" in DOCS.read_text() and definition, pattern
+
+
+def test_channels_outside_the_grouped_variables_are_in_the_dataset_and_the_file(
+    plain, tmp_path
+) -> None:
+    # A pattern's channels have no variable of their own: they must still reach the dataset
+    # and the NetCDF file, by name, with their values and units, none lost.
+    patterns = ["MCF.bogie1.*.slip_angle", "MCF.car_body.velocity.*"]
+    r = monorail.simulate(one_car(output={"channels": patterns}))
+    extra = r.channels[len(plain.channels) :]
+    ds = r.to_xarray()
+    assert list(ds["channel"].values) == extra
+    assert list(ds["channel_unit"].values) == [r.units[c] for c in extra]
+    for c in extra:
+        np.testing.assert_array_equal(ds["channel_data"].sel(channel=c).values, r.channel(c))
+    import xarray as xr
+
+    path = tmp_path / "r.nc"
+    r.to_netcdf(path, float32=False)
+    with xr.open_dataset(path) as f:
+        assert list(f["channel"].values) == extra
+        np.testing.assert_array_equal(f["channel_data"].values, ds["channel_data"].values)
+    # Without patterns there is nothing extra, and no such variable.
+    assert "channel_data" not in plain.to_xarray()

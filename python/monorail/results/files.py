@@ -157,22 +157,30 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
             row[:] = result.car_station(c)[time]
         return out
 
+    covered: set[str] = set()
+
+    def stack(names: list[Any]) -> FloatArray:
+        """Return :func:`_stack` of ``names``, noting them as placed in a variable."""
+        for n in names:
+            covered.update(n if isinstance(n, list) else [n])
+        return _stack(result, names)
+
     data_vars = {
         "car_body_acceleration_vertical": var(
             ("car", "position", "time"),
-            _stack(result, [[f"{c}.{p}.acceleration.vertical" for p in _PLACES] for c in cars]),
+            stack([[f"{c}.{p}.acceleration.vertical" for p in _PLACES] for c in cars]),
             "m/s^2",
             "car-body vertical acceleration",
         ),
         "car_body_acceleration_lateral": var(
             ("car", "position", "time"),
-            _stack(result, [[f"{c}.{p}.acceleration.lateral" for p in _PLACES] for c in cars]),
+            stack([[f"{c}.{p}.acceleration.lateral" for p in _PLACES] for c in cars]),
             "m/s^2",
             "car-body lateral acceleration felt in the floor",
         ),
         "tire_force": var(
             ("tire", "time"),
-            _stack(result, [f"{n}.force" for n in tires]),
+            stack([f"{n}.force" for n in tires]),
             "N",
             "tire radial force",
         ),
@@ -180,7 +188,7 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
     for what, unit, long_name in _MIDSPAN:
         data_vars[f"midspan_{what}"] = var(
             ("span", "time"),
-            _stack(result, [f"span{s}.midspan.{what}" for s in spans]),
+            stack([f"span{s}.midspan.{what}" for s in spans]),
             unit,
             long_name,
         )
@@ -218,7 +226,7 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
         for name, suffix, unit, long_name in group:
             data_vars[name] = var(
                 ("body", "time"),
-                _stack(result, [f"{b}.{suffix}" for b in body_names]),
+                stack([f"{b}.{suffix}" for b in body_names]),
                 unit,
                 long_name,
             )
@@ -228,10 +236,21 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
         coords["direction"] = var(("direction",), strings(_DIRECTIONS))
         data_vars["suspension_force"] = var(
             ("connection", "direction", "time"),
-            _stack(result, [[f"{c}.force.{d}" for d in _DIRECTIONS] for c in connections]),
+            stack([[f"{c}.force.{d}" for d in _DIRECTIONS] for c in connections]),
             "N",
             "dynamic suspension force on the bogie (static part removed), "
             "in the bogie's frame rolled by the cant",
+        )
+    # Every other recorded channel (a pattern's or a probe's, docs/channels.md), by name.
+    extra = [c for c in result.channels if c not in covered]
+    if extra:
+        coords["channel"] = var(("channel",), strings(extra))
+        coords["channel_unit"] = var(("channel",), strings([result.units[c] for c in extra]))
+        data_vars["channel_data"] = var(
+            ("channel", "time"),
+            _stack(result, extra),
+            None,
+            "the recorded channels not in another variable, in the units of channel_unit",
         )
     prov = result.provenance()
     attrs = {
