@@ -234,8 +234,8 @@ class Result:
             see :meth:`provenance`.
         """
         fs = self.sample_rate
-        # Checked here, naming the argument: the core refuses NaN, zero and the band above
-        # the Nyquist frequency, but not a cut-off of 5e-324 Hz or a band of 1e-300 Hz.
+        # Types and shapes here; the ranges (segment, band, cut-off against the Nyquist
+        # frequency) are the core's, through evaluation's helpers, naming the argument.
         segment = evaluation._segment(segment)
         band = evaluation._band(band, fs)
         method = _checks.text(method, "method", evaluation._METHODS)
