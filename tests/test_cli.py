@@ -214,3 +214,26 @@ def test_cli_sweep_parses_values_and_writes_the_table(tmp_path) -> None:
     assert bad.returncode == 2 and "train has no field 'speedkmh'" in bad.stderr
     bad = cli("mc", str(toml), "--samples", "0", "--quiet")
     assert bad.returncode == 2 and "--samples: must be an integer in [1, 1000000]" in bad.stderr
+
+
+def test_the_figures_of_run_out_are_those_of_the_whole_record(tmp_path) -> None:
+    # `run --out` draws its figures from a result of the plotted channels only, so the whole
+    # record can be freed first: every PNG must be byte for byte the one the whole result
+    # draws (Agg is deterministic; the PNG holds no time stamp).
+    from monorail import cli as command
+
+    s = monorail.Scenario.from_dict(
+        {"solver": {"t_end": 0.6}, "train": {"cars": 2}, "route": {"n_spans": 2}}
+    )
+    whole = monorail.simulate(s)
+    part = whole._subset(command._plotted_channels(whole))
+    assert len(part.channels) < len(whole.channels)
+    for name in part.channels:
+        assert np.array_equal(part.channel(name), whole.channel(name)), name
+    (tmp_path / "whole").mkdir()
+    (tmp_path / "part").mkdir()
+    drawn = command._write_figures(whole, tmp_path / "whole")
+    command._write_figures(part, tmp_path / "part")
+    assert len(drawn) == 9
+    for path in drawn:
+        assert path.read_bytes() == (tmp_path / "part" / path.name).read_bytes(), path.name

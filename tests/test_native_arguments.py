@@ -74,7 +74,7 @@ def test_a_negative_mode_count_is_refused() -> None:
         ),
         (
             lambda: _native.zhai_critical_omega_h(1.0),
-            "damping_ratio: must be in [0, 1), got 1",
+            "damping_ratio: must be finite and >= 0, in [0, 1), got 1.0",
         ),
     ],
 )

@@ -45,10 +45,6 @@ _THEORIES = ("timoshenko", "euler")
 _DIRECTIONS = ("vertical", "lateral", "torsion", "longitudinal")
 _SPECTRA = ("bending", "shear")
 _INTEGRATORS = ("zhai", "newmark", "generalized_alpha")
-#: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
-#: vanishes to rounding) to 1; 1/2 is the method's recommended value. The one range still
-#: held here: the core's ``ZhaiParams`` (monorail-integrate) accepts (0, 1].
-_ZHAI_PARAMETER = (0.01, 1.0)
 
 
 class Section:
@@ -519,8 +515,8 @@ def zhai_critical_omega_h(damping_ratio: float, psi: float = 0.5, phi: float = 0
     """
     return _native.zhai_critical_omega_h(
         _checks.real(damping_ratio, "damping_ratio"),
-        _checks.number(psi, "psi", *_ZHAI_PARAMETER),
-        _checks.number(phi, "phi", *_ZHAI_PARAMETER),
+        _checks.real(psi, "psi"),
+        _checks.real(phi, "phi"),
     )
 
 

@@ -196,17 +196,56 @@ _OUTPUTS = (
 _MARGINS = {"left": 0.08, "right": 0.92, "bottom": 0.11, "top": 0.93}
 
 
-def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path]:
-    written = []
+def _return_freed_memory() -> None:
+    """Give the memory freed by a finished step back to the system (glibc only).
+
+    The NetCDF writer's compression threads each free their buffers into their own malloc
+    arena, and a figure's temporaries (its series, spectrum, pixel rows) leave freed pages
+    between live ones; glibc keeps both for reuse, while the next step allocates elsewhere,
+    so the kept memory would only add to the peak. Elsewhere (macOS, musl) nothing is done.
+    """
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("c")
+    try:
+        trim = ctypes.CDLL(name).malloc_trim if name else None
+    except (OSError, AttributeError):
+        trim = None
+    if trim is not None:
+        trim(0)
+
+
+def _write_record_files(result: Any, indices: dict[str, Any], out: Path) -> list[Path]:
+    """Write ``indices.json`` and ``result.nc`` of ``run --out``."""
     text = json.dumps(indices, indent=2)
-    written.append(
-        atomic_write(out / "indices.json", lambda t: t.write_text(text, encoding="utf-8"))
-    )
+    written = [atomic_write(out / "indices.json", lambda t: t.write_text(text, encoding="utf-8"))]
     p = out / "result.nc"
-    result.to_netcdf(p)  # atomic
+    # Deflate level 1: a file 3 % larger than at the default 4, written in a fifth less time.
+    result.to_netcdf(p, complevel=1)  # atomic
     written.append(p)
+    _return_freed_memory()
+    return written
+
+
+def _plotted_channels(result: Any) -> list[str]:
+    """Return the channels (glob patterns) that the figures of ``run --out`` draw.
+
+    The front car's body accelerations and tire forces, the spans' mid-span deflections.
+    """
+    car = result.cars[0]
+    return [f"{car}.car_body.acceleration.*", f"{car}.*.force", "span*.midspan.*deflection"]
+
+
+def _write_figures(result: Any, out: Path) -> list[Path]:
+    """Write the PNG figures of ``run --out``.
+
+    ``result`` holds at least the channels of :func:`_plotted_channels`.
+    """
+    written = []
     # Imported after the NetCDF file is written: its buffers are freed before matplotlib's
     # memory adds to the peak. Figures without pyplot: no GUI backend, no global state.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     from monorail import plot
@@ -227,16 +266,27 @@ def _write_outputs(result: Any, indices: dict[str, Any], out: Path) -> list[Path
         alignment = result.scenario.alignment()
         figures["alignment_plan.png"] = lambda ax: plot.alignment_plan(alignment, ax=ax)
         figures["alignment_profile.png"] = lambda ax: plot.alignment_profile(alignment, ax=ax)
+    # One figure and one Agg canvas for all: each plot clears it, and its renderer (the
+    # pixel buffer) is made once instead of once per file, neither piling up until the
+    # garbage collector finds the figures' reference cycles.
+    fig = Figure(figsize=(9, 4.5), dpi=100)
+    FigureCanvasAgg(fig)
     for name, draw in figures.items():
-        fig = Figure(figsize=(9, 4.5))
+        fig.clear()
         # Fixed margins, room for tick labels and a label on either side (the spectrum and
         # the profile have a second axis on the right): a layout engine would measure every
         # text once more and double the time of a figure.
         fig.subplots_adjust(**_MARGINS)
         draw(fig.add_subplot())
+        # PNG deflate level 1 (PIL's default is 6): larger files, encoded in a third of the
+        # time, for figures a user looks at once.
         written.append(
-            atomic_write(out / name, lambda t, f=fig: f.savefig(t, dpi=100, format="png"))
+            atomic_write(
+                out / name,
+                lambda t: fig.savefig(t, dpi=100, format="png", pil_kwargs={"compress_level": 1}),
+            )
         )
+        _return_freed_memory()
     return written
 
 
@@ -259,7 +309,12 @@ def _run(args: argparse.Namespace) -> int:
             print(f"monorail {__version__}: {name}")
             print(result.summary())
         if staging is not None:
-            written = _write_outputs(result, indices, staging)
+            written = _write_record_files(result, indices, staging)
+            # The figures need a few channels: kept, the whole record let go before
+            # matplotlib's memory adds to the peak.
+            plotted = result._subset(_plotted_channels(result))
+            del result
+            written += _write_figures(plotted, staging)
     if args.out is not None and not args.json:
         print(f"wrote {len(written)} files to {args.out}")
     return 0

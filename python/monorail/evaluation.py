@@ -34,18 +34,9 @@ __all__ = [
 FloatArray = _npt.NDArray[_np.float64]
 Direction = Literal["vertical", "lateral"]
 
-# Physical ranges of the records' scalars (each bound's reason beside it). They keep out what
-# has no meaning (NaN, infinities, negative or zero rates) and what only looks like a number
-# (a rate of 5e-324 Hz). The settings of the indices (segment, band, cut-offs) are the core's
-# (monorail-eval's settings): it checks them and words their messages.
-
-#: Sample rate of a vibration record (Hz). At least 1 Hz: the lowest band edges of the
-#: indices (ISO 2631's 0.4 Hz high-pass, Sperling's 0.5 Hz) need a Nyquist frequency above
-#: them. At most 1 MHz: a thousand times the highest band edge allowed (1 kHz).
-_SAMPLE_RATE_HZ = (1.0, 1e6)
-#: A tire's static force (N). From 1 mN (far below any tire, and a ratio max / static that
-#: stays finite for every finite record) to 1e8 N (ten thousand tonnes on one tire).
-_STATIC_FORCE_N = (1e-3, 1e8)
+# The physical ranges of the records' scalars (sample rate, static force) and of the indices'
+# settings (segment, band, cut-offs) are the core's (monorail-eval's settings): it checks
+# them and words their messages. Here only types and shapes.
 
 _DIRECTIONS = ("vertical", "lateral")
 _METHODS = ("fft", "filter")
@@ -63,8 +54,8 @@ def _array(x: _npt.ArrayLike, name: str, min_size: int = 1) -> FloatArray:
 
 
 def _sample_rate(value: float) -> float:
-    """Return a record's sample rate (Hz), in ``_SAMPLE_RATE_HZ``."""
-    return _checks.number(value, "sample_rate", *_SAMPLE_RATE_HZ, unit="Hz")
+    """Return a record's sample rate (Hz), a number checked by the core (in [1, 1e6])."""
+    return _native.check_sample_rate(_checks.real(value, "sample_rate"))
 
 
 def _band(band: tuple[float, float], sample_rate: float | None = None) -> tuple[float, float]:
@@ -304,7 +295,7 @@ def tire_indices(force: _npt.ArrayLike, static_force: float) -> dict[str, float]
     ``static_force`` (N) in [1e-3, 1e8].
     """
     f = _array(force, "force")
-    static = _checks.number(static_force, "static_force", *_STATIC_FORCE_N, unit="N")
+    static = _native.check_static_force(_checks.real(static_force, "static_force"))
     mx, mn, dlf, unl = _native.tire_indices(f, static)
     return {"max": mx, "min": mn, "dynamic_load_factor": dlf, "unloading": unl}
 

@@ -22,9 +22,6 @@ __all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
 
 FloatArray = _npt.NDArray[_np.float64]
 
-#: Farthest station an alignment is evaluated at (m).
-_MAX_STATION = 1e7
-
 
 # The physical ranges of the synthesis and the spectra (profile length, grid step, scale,
 # band, harmonics) are the core's (monorail-track's irregularity): it checks them and words
@@ -246,12 +243,11 @@ class Alignment:
 
     @staticmethod
     def _stations(s: _npt.ArrayLike) -> tuple[list[float], tuple[int, ...]]:
-        """Return stations as a list and their shape; refuse NaN, infinities and far stations.
+        """Return stations as a list and their shape (real numbers, any shape).
 
-        A station has a meaning only on the line: NaN has none, and beyond 1e7 m from its
-        start (a hundred times the longest alignment) none either.
+        The core refuses NaN, infinities and stations beyond 1e7 m of the line's start.
         """
-        a = _checks.array(s, "s", ndim=None, low=-_MAX_STATION, high=_MAX_STATION, unit="m")
+        a = _checks.array(s, "s", ndim=None)
         return _np.atleast_1d(a).ravel().tolist(), a.shape
 
     @staticmethod

@@ -18,7 +18,8 @@ pub use safety::{
     AccelerationIndices, TireIndices, acceleration_indices, dynamic_amplification, tire_indices,
 };
 pub use settings::{
-    FREQUENCY_HZ, SEGMENT_S, band_allowed, check_band, check_cutoff, check_segment,
+    FREQUENCY_HZ, SAMPLE_RATE_HZ, SEGMENT_S, STATIC_FORCE_N, band_allowed, check_band,
+    check_cutoff, check_sample_rate, check_segment, check_static_force,
 };
 pub use signal::{Stats, amplitude_spectrum, lowpass, stats};
 pub use sperling::{

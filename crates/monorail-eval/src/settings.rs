@@ -6,6 +6,7 @@
 //! frequency); whoever takes settings from a user checks them here first.
 
 use crate::error::EvalError;
+use monorail_format::{bound, repr};
 
 /// Band edges and low-pass cut-offs (Hz). From 0.1 Hz (below it lies quasi-static motion --
 /// curving, grades -- not vibration; a cut-off near 0 would remove the signal itself) to
@@ -18,6 +19,16 @@ pub const FREQUENCY_HZ: (f64, f64) = (0.1, 1000.0);
 /// [`crate::SperlingSettings::segment_samples`] checks against the record); at most 1e4 s,
 /// the longest run, so that one segment can span a record.
 pub const SEGMENT_S: (f64, f64) = (1e-3, 1e4);
+
+/// Sample rate of a vibration record (Hz). At least 1 Hz: the lowest band edges of the
+/// indices (ISO 2631's 0.4 Hz high-pass, Sperling's 0.5 Hz) need a Nyquist frequency above
+/// them. At most 1 MHz: a thousand times the highest band edge allowed ([`FREQUENCY_HZ`]).
+pub const SAMPLE_RATE_HZ: (f64, f64) = (1.0, 1e6);
+
+/// A tire's static force (N), the reference of its dynamic load factor and unloading. From
+/// 1 mN (far below any tire, and a ratio max / static that stays finite for every finite
+/// record) to 1e8 N (ten thousand tonnes on one tire).
+pub const STATIC_FORCE_N: (f64, f64) = (1e-3, 1e8);
 
 /// A value as the messages echo it: `5e-324`, `1e300`, `100.0` (never 324 digits).
 fn echo(x: f64) -> String {
@@ -36,16 +47,7 @@ pub fn band_allowed() -> String {
 
 /// `Ok(segment)` for a Sperling segment length (s) in [`SEGMENT_S`].
 pub fn check_segment(segment: f64) -> Result<f64, EvalError> {
-    let (lo, hi) = SEGMENT_S;
-    if segment.is_finite() && (lo..=hi).contains(&segment) {
-        Ok(segment)
-    } else {
-        Err(EvalError::invalid(
-            "segment",
-            &format!("finite and > 0, in [{lo}, {hi:e}] (s)"),
-            echo(segment),
-        ))
-    }
+    check_positive("segment", segment, SEGMENT_S, "s")
 }
 
 /// `Ok(band)` for a band (Hz) with both edges in [`FREQUENCY_HZ`] and `low < high`; with the
@@ -73,6 +75,39 @@ pub fn check_band(band: (f64, f64), sample_rate: Option<f64>) -> Result<(f64, f6
         ));
     }
     Ok(band)
+}
+
+/// `Ok(x)` for `x` finite in `[low, high]`, else an error naming `field` with the range
+/// worded as every positive range is (`finite and > 0, in [1, 1e6] (Hz)`).
+fn check_positive(
+    field: &str,
+    x: f64,
+    (low, high): (f64, f64),
+    unit: &str,
+) -> Result<f64, EvalError> {
+    if x.is_finite() && (low..=high).contains(&x) {
+        Ok(x)
+    } else {
+        Err(EvalError::invalid(
+            field,
+            &format!(
+                "finite and > 0, in [{}, {}] ({unit})",
+                bound(low),
+                bound(high)
+            ),
+            repr(x),
+        ))
+    }
+}
+
+/// `Ok(fs)` for a record's sample rate (Hz) in [`SAMPLE_RATE_HZ`].
+pub fn check_sample_rate(fs: f64) -> Result<f64, EvalError> {
+    check_positive("sample_rate", fs, SAMPLE_RATE_HZ, "Hz")
+}
+
+/// `Ok(force)` for a tire's static force (N) in [`STATIC_FORCE_N`].
+pub fn check_static_force(force: f64) -> Result<f64, EvalError> {
+    check_positive("static_force", force, STATIC_FORCE_N, "N")
 }
 
 /// `Ok(cutoff)` for a low-pass cut-off (Hz) named `field`: at least 0.1 Hz, and with the
@@ -131,6 +166,36 @@ mod tests {
                 .to_string()
                 .ends_with("got 5e-324")
         );
+    }
+
+    #[test]
+    fn the_sample_rate_and_static_force_are_held_to_their_ranges_by_name() {
+        for (check, (lo, hi), head) in [
+            (
+                check_sample_rate as fn(f64) -> Result<f64, EvalError>,
+                SAMPLE_RATE_HZ,
+                "sample_rate: must be finite and > 0, in [1, 1e6] (Hz), got ",
+            ),
+            (
+                check_static_force,
+                STATIC_FORCE_N,
+                "static_force: must be finite and > 0, in [0.001, 1e8] (N), got ",
+            ),
+        ] {
+            assert_eq!(check(lo), Ok(lo));
+            assert_eq!(check(hi), Ok(hi));
+            for bad in [
+                around(lo).0,
+                around(hi).1,
+                0.0,
+                -1.0,
+                f64::NAN,
+                f64::INFINITY,
+            ] {
+                let e = check(bad).unwrap_err().to_string();
+                assert!(e.starts_with(head), "{e}");
+            }
+        }
     }
 
     #[test]

@@ -49,12 +49,25 @@ impl Default for ZhaiParams {
     }
 }
 
+/// Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
+/// vanishes to rounding) to 1; 1/2 is the method's recommended value.
+pub const PARAMETER: (f64, f64) = (0.01, 1.0);
+
+/// A mode's damping ratio (-) for the stability limit: in [0, 1), underdamped (an
+/// overdamped mode does not oscillate, and the limit's bisection assumes it does).
+pub const DAMPING_RATIO: (f64, f64) = (0.0, 1.0);
+
 impl ZhaiParams {
-    /// Validated parameters, each in (0, 1], with the linear blocks advanced exactly.
+    /// Validated parameters, each in [`PARAMETER`], with the linear blocks advanced exactly.
     pub fn new(psi: f64, phi: f64) -> Result<Self, IntegrateError> {
+        let (lo, hi) = PARAMETER;
         for (name, v) in [("psi", psi), ("phi", phi)] {
-            if !(v.is_finite() && v > 0.0 && v <= 1.0) {
-                return Err(IntegrateError::invalid(name, "in (0, 1]", v));
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(IntegrateError::invalid(
+                    name,
+                    &format!("finite and > 0, in [{lo}, {hi}]"),
+                    monorail_format::repr(v),
+                ));
             }
         }
         Ok(Self {
@@ -96,6 +109,8 @@ pub fn spectral_radius(params: ZhaiParams, big_omega: f64, xi: f64) -> f64 {
 /// The largest `w h` for which Zhai's method is stable on a mode with damping ratio `xi`,
 /// found by bisection on the spectral radius of the amplification matrix (undamped with
 /// `psi = phi = 1/2`: exactly 2, the central-difference limit).
+///
+/// For a damping ratio from a user, [`checked_critical_omega_h`].
 pub fn critical_omega_h(params: ZhaiParams, xi: f64) -> f64 {
     // Marginal stability of the undamped oscillator has |z| = 1 up to rounding.
     let stable = |o: f64| spectral_radius(params, o, xi) <= 1.0 + 1e-9;
@@ -112,6 +127,20 @@ pub fn critical_omega_h(params: ZhaiParams, xi: f64) -> f64 {
         }
     }
     lo
+}
+
+/// [`critical_omega_h`] for a damping ratio `xi` checked against [`DAMPING_RATIO`].
+pub fn checked_critical_omega_h(params: ZhaiParams, xi: f64) -> Result<f64, IntegrateError> {
+    let (lo, hi) = DAMPING_RATIO;
+    if xi.is_finite() && xi >= lo && xi < hi {
+        Ok(critical_omega_h(params, xi))
+    } else {
+        Err(IntegrateError::invalid(
+            "damping_ratio",
+            &format!("finite and >= 0, in [{lo}, {hi})"),
+            monorail_format::repr(xi),
+        ))
+    }
 }
 
 /// The explicit stability limit of `system`: `min over its stiffest modes of

@@ -2,7 +2,7 @@
 
 use monorail_sim::beam::{Direction, LENGTH_M, Section, SectionOptions, Span, Spectrum, Theory};
 use monorail_sim::beam_benchmarks::{FORCE_N, SPEED_M_S};
-use monorail_sim::integrate::{Method, ZhaiParams, critical_omega_h};
+use monorail_sim::integrate::{Method, ZhaiParams, checked_critical_omega_h};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -319,10 +319,7 @@ fn moving_sprung_mass<'py>(
 #[pyo3(signature = (damping_ratio, psi=0.5, phi=0.5))]
 fn zhai_critical_omega_h(damping_ratio: f64, psi: f64, phi: f64) -> PyResult<f64> {
     let p = ZhaiParams::new(psi, phi).or_raise()?;
-    if !(damping_ratio.is_finite() && (0.0..1.0).contains(&damping_ratio)) {
-        return Err(invalid("damping_ratio", "in [0, 1)", damping_ratio));
-    }
-    Ok(critical_omega_h(p, damping_ratio))
+    checked_critical_omega_h(p, damping_ratio).or_raise()
 }
 
 /// `value` checked against the core's range of the beam argument `name` (`"length"` of a

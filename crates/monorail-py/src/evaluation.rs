@@ -155,6 +155,18 @@ fn dynamic_amplification(
     .or_raise()
 }
 
+/// A record's sample rate (Hz), checked against its physical range.
+#[pyfunction]
+fn check_sample_rate(sample_rate: f64) -> PyResult<f64> {
+    eval::check_sample_rate(sample_rate).or_raise()
+}
+
+/// A tire's static force (N), checked against its physical range.
+#[pyfunction]
+fn check_static_force(static_force: f64) -> PyResult<f64> {
+    eval::check_static_force(static_force).or_raise()
+}
+
 /// A Sperling segment length (s), checked against its physical range.
 #[pyfunction]
 fn check_segment(segment: f64) -> PyResult<f64> {
@@ -188,6 +200,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(iso2631_gain, m)?)?;
     m.add_function(wrap_pyfunction!(lowpass, m)?)?;
     m.add_function(wrap_pyfunction!(amplitude_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(check_sample_rate, m)?)?;
+    m.add_function(wrap_pyfunction!(check_static_force, m)?)?;
     m.add_function(wrap_pyfunction!(check_segment, m)?)?;
     m.add_function(wrap_pyfunction!(check_band, m)?)?;
     m.add_function(wrap_pyfunction!(check_cutoff, m)?)?;

@@ -1,6 +1,7 @@
 //! The record of a run, kept native: its samples handed to NumPy once without a copy, its
 //! indices and tire stations computed from it in place.
 
+use monorail_sim::record::glob_match;
 use monorail_sim::{Record, RecordView, record_indices};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -57,6 +58,33 @@ impl PyRecord {
     fn units(&self) -> Vec<&'static str> {
         self.record.units.clone()
     }
+    /// A record of the channels matching any of `patterns` (`output.channels` globs) only,
+    /// copied, with everything else (times, events, offsets, stations) as here: what a step
+    /// that needs a few channels keeps, so that the whole record can be let go.
+    fn subset(&self, py: Python<'_>, patterns: Vec<String>) -> PyResult<Self> {
+        let keep: Vec<usize> = (0..self.record.channels.len())
+            .filter(|&c| {
+                let name = &self.record.channels[c];
+                patterns.iter().any(|p| glob_match(p, name))
+            })
+            .collect();
+        let all = self.data.bind(py).readonly();
+        let all = all.as_array();
+        let mut record = Record {
+            channels: keep
+                .iter()
+                .map(|&c| self.record.channels[c].clone())
+                .collect(),
+            units: keep.iter().map(|&c| self.record.units[c]).collect(),
+            data: Vec::with_capacity(keep.len() * all.ncols()),
+            ..self.record.clone()
+        };
+        for &c in &keep {
+            record.data.extend(all.row(c).iter());
+        }
+        Self::new(py, record)
+    }
+
     /// `(t, tire, lost)` of every contact event.
     #[getter]
     fn events(&self) -> Vec<(f64, String, bool)> {
@@ -99,11 +127,15 @@ impl PyRecord {
         self.record.deck_band.clone()
     }
 
-    /// Station (m) of a tire's contact point at every sample, as the core places it.
+    /// Station (m) of a tire's contact point at every sample from `start` to `stop` (the
+    /// whole record by default), as the core places it.
+    #[pyo3(signature = (tire, start=0, stop=None))]
     fn tire_station<'py>(
         &self,
         py: Python<'py>,
         tire: &str,
+        start: usize,
+        stop: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let i = self
             .record
@@ -117,7 +149,11 @@ impl PyRecord {
                     format!("{tire:?}"),
                 )
             })?;
-        let s = self.record.tire_station(i).unwrap_or_default();
+        let stop = stop.unwrap_or(self.record.t.len());
+        let s = self
+            .record
+            .tire_station_over(i, start..stop)
+            .unwrap_or_default();
         Ok(s.into_pyarray(py))
     }
 

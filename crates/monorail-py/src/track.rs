@@ -179,32 +179,37 @@ impl PyAlignment {
         Ok(Self { plan, profile })
     }
 
-    fn curvature<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
-        s.iter()
+    fn curvature<'py>(&self, py: Python<'py>, s: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        track::check_stations("s", &s).or_raise()?;
+        Ok(s.iter()
             .map(|&x| self.plan.curvature(x))
             .collect::<Vec<_>>()
-            .into_pyarray(py)
+            .into_pyarray(py))
     }
-    fn cant<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
-        s.iter()
+    fn cant<'py>(&self, py: Python<'py>, s: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        track::check_stations("s", &s).or_raise()?;
+        Ok(s.iter()
             .map(|&x| self.plan.cant(x))
             .collect::<Vec<_>>()
-            .into_pyarray(py)
+            .into_pyarray(py))
     }
-    fn elevation<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
-        s.iter()
+    fn elevation<'py>(&self, py: Python<'py>, s: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        track::check_stations("s", &s).or_raise()?;
+        Ok(s.iter()
             .map(|&x| self.profile.elevation(x))
             .collect::<Vec<_>>()
-            .into_pyarray(py)
+            .into_pyarray(py))
     }
-    fn grade<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
-        s.iter()
+    fn grade<'py>(&self, py: Python<'py>, s: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        track::check_stations("s", &s).or_raise()?;
+        Ok(s.iter()
             .map(|&x| self.profile.grade(x))
             .collect::<Vec<_>>()
-            .into_pyarray(py)
+            .into_pyarray(py))
     }
     /// Plan coordinates (x, y, heading) at stations s.
-    fn plan<'py>(&self, py: Python<'py>, s: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+    fn plan<'py>(&self, py: Python<'py>, s: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        track::check_stations("s", &s).or_raise()?;
         let v: Vec<f64> = s
             .iter()
             .flat_map(|&x| {
@@ -212,7 +217,7 @@ impl PyAlignment {
                 [p.x, p.y, p.heading]
             })
             .collect();
-        v.into_pyarray(py)
+        Ok(v.into_pyarray(py))
     }
     /// Named stations: ZH, HY, YH, HZ, SCP (m).
     fn points(&self) -> std::collections::BTreeMap<String, f64> {

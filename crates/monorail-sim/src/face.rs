@@ -11,7 +11,7 @@ pub mod beam {
 
 /// Integration methods and Zhai's stability limit.
 pub mod integrate {
-    pub use monorail_integrate::zhai::critical_omega_h;
+    pub use monorail_integrate::zhai::checked_critical_omega_h;
     pub use monorail_integrate::{IntegrateError, Method, ZhaiParams};
 }
 
@@ -19,8 +19,8 @@ pub mod integrate {
 pub mod track {
     pub use monorail_track::{
         CantRamp, CompoundSpec, HorizontalAlignment, MAX_HARMONICS, Psd, Synthesis, TrackError,
-        VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed, superelevation_of_cant,
-        synthesize_cancellable,
+        VerticalProfile, check_stations, compound, design_speed_of_kmh, harmonics_allowed,
+        superelevation_of_cant, synthesize_cancellable,
     };
 }
 
@@ -29,8 +29,8 @@ pub mod eval {
     pub use monorail_eval::{
         Direction, EvalError, IsoWeighting, SperlingMethod, SperlingSettings, Window,
         acceleration_indices, amplitude_spectrum, band_allowed, check_band, check_cutoff,
-        check_segment, dynamic_amplification, iso2631_gain, iso2631_weighted_rms, lowpass,
-        sperling, sperling_grade, sperling_weighting, tire_indices,
+        check_sample_rate, check_segment, check_static_force, dynamic_amplification, iso2631_gain,
+        iso2631_weighted_rms, lowpass, sperling, sperling_grade, sperling_weighting, tire_indices,
     };
 }
 

@@ -50,6 +50,31 @@ pub(crate) fn length_m(field: &str, v: f64) -> Result<f64, TrackError> {
     }
 }
 
+/// Farthest station an alignment is evaluated at (m): a hundred times the longest element
+/// ([`MAX_LENGTH`]). A station has a meaning only on the line; NaN has none.
+pub const MAX_STATION: f64 = 1e7;
+
+/// `Ok(())` when every station of `s` (m) is finite and within [`MAX_STATION`] of the
+/// line's start; else an error naming `field`, the first offending value and its index.
+pub fn check_stations(field: &str, s: &[f64]) -> Result<(), TrackError> {
+    let inside = |x: f64| x.is_finite() && x.abs() <= MAX_STATION;
+    match s.iter().position(|&x| !inside(x)) {
+        None => Ok(()),
+        Some(i) => {
+            let got = monorail_format::repr(s[i]);
+            let (allowed, got) = if s.len() == 1 {
+                ("finite, in [-1e7, 1e7] (m)", got)
+            } else {
+                (
+                    "finite, in [-1e7, 1e7] (m) everywhere",
+                    format!("{got} at index {i}"),
+                )
+            };
+            Err(TrackError::invalid(field, allowed, got))
+        }
+    }
+}
+
 pub(crate) fn positive(field: &str, v: f64) -> Result<f64, TrackError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)

@@ -22,7 +22,7 @@ pub use compound::{
     CompoundSpec, DESIGN_SPEED_KMH, VERTICAL_RADIUS_M, balance_cant, cant_of_superelevation,
     compound, design_speed_of_kmh, superelevation_of_cant,
 };
-pub use error::{MAX_ECHO, MAX_LENGTH, TrackError, echo};
+pub use error::{MAX_ECHO, MAX_LENGTH, MAX_STATION, TrackError, check_stations, echo};
 pub use horizontal::{CantRamp, Element, HorizontalAlignment, PlanPoint, PlanState, Relative};
 pub use irregularity::{
     MAX_HARMONICS, MIN_DX_M, PROFILE_LENGTH_M, Profile, Psd, SCALE, Synthesis, WAVELENGTH_M,

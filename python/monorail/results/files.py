@@ -8,7 +8,6 @@ so a group is one strided view. A group laid out otherwise is gathered in one ta
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import zlib
@@ -341,43 +340,45 @@ def to_netcdf(result: Result, path: Path, float32: bool = True, complevel: int =
     leftover = sorted(set(extra) - named)
     # complevel 0 asks xarray for zlib at h5py's default level, 4: kept so.
     level = complevel or 4
-    buffer = io.BytesIO()
-    # In memory, then written atomically (a temporary file in the same directory, renamed
-    # into place when complete): ``path`` never holds a partial file, and a full disk is an
-    # OSError naming it, not an HDF5 failure on a half-written file.
-    with h5netcdf.File(buffer, "w") as f:
-        f.dimensions = sizes
-        blocks = []
-        for name, v in variables.items():
-            enc = encoding(name, v)
-            sample = v.array(slice(0, 1)) if "time" in v.dims else v.array()
-            if sample.dtype.kind == "U":
-                dtype: Any = h5py.string_dtype()
-            else:
-                dtype = np.dtype(enc.get("dtype", sample.dtype))
-            options: dict[str, Any] = {}
-            if enc:
-                options = {
-                    "compression": "gzip",
-                    "compression_opts": level,
-                    "shuffle": True,
-                    "chunks": enc["chunksizes"],
-                }
-            fill = np.nan if dtype.kind == "f" else None
-            out = f.create_variable(name, v.dims, dtype=dtype, fillvalue=fill, **options)
-            out.attrs.update(v.attrs)
-            if name in coordinates:
-                out.attrs["coordinates"] = coordinates[name]
-            if enc:
-                blocks.append((out, v, dtype, enc["chunksizes"]))
-            else:
-                values = v.array()
-                out[...] = values.astype(object if dtype.kind == "O" else dtype, copy=False)
-        _write_chunks(blocks, n, level)
-        f.attrs.update(attrs)
-        if leftover:
-            f.attrs["coordinates"] = " ".join(leftover)
-    atomic_write(path, lambda tmp: tmp.write_bytes(buffer.getbuffer()))
+
+    # Written to a temporary file in the same directory and renamed into place when complete
+    # (``atomic_write``): ``path`` never holds a partial file, and the file is never held in
+    # memory whole. HDF5's own failures (a full disk) are OSErrors, named by their file.
+    def write(tmp: Path) -> None:
+        with h5netcdf.File(tmp, "w") as f:
+            f.dimensions = sizes
+            blocks = []
+            for name, v in variables.items():
+                enc = encoding(name, v)
+                sample = v.array(slice(0, 1)) if "time" in v.dims else v.array()
+                if sample.dtype.kind == "U":
+                    dtype: Any = h5py.string_dtype()
+                else:
+                    dtype = np.dtype(enc.get("dtype", sample.dtype))
+                options: dict[str, Any] = {}
+                if enc:
+                    options = {
+                        "compression": "gzip",
+                        "compression_opts": level,
+                        "shuffle": True,
+                        "chunks": enc["chunksizes"],
+                    }
+                fill = np.nan if dtype.kind == "f" else None
+                out = f.create_variable(name, v.dims, dtype=dtype, fillvalue=fill, **options)
+                out.attrs.update(v.attrs)
+                if name in coordinates:
+                    out.attrs["coordinates"] = coordinates[name]
+                if enc:
+                    blocks.append((out, v, dtype, enc["chunksizes"]))
+                else:
+                    values = v.array()
+                    out[...] = values.astype(object if dtype.kind == "O" else dtype, copy=False)
+            _write_chunks(blocks, n, level)
+            f.attrs.update(attrs)
+            if leftover:
+                f.attrs["coordinates"] = " ".join(leftover)
+
+    atomic_write(path, write)
 
 
 def _filtered_chunk(block: np.ndarray, shape: tuple[int, ...], level: int) -> bytes:

@@ -160,10 +160,28 @@ class Result:
 
     def _tire_stations(self, tires: list[str], time: slice = slice(None)) -> FloatArray:
         """Return :meth:`tire_station` of each of ``tires`` over ``time``, one row per tire."""
-        out = np.empty((len(tires), len(self.t[time])))
+        start, stop, step = time.indices(len(self.t))
+        out = np.empty((len(tires), len(range(start, stop, step))))
         for row, tire in zip(out, tires, strict=True):
-            row[:] = self.tire_station(tire)[time]
+            if tire not in self.tire_offsets:
+                raise KeyError(tire)
+            # A block (as a file's writer asks for): only its samples are computed.
+            if step == 1:
+                row[:] = self._record.tire_station(tire, start, stop)
+            else:
+                row[:] = self._record.tire_station(tire)[time]
         return out
+
+    def _subset(self, patterns: list[str]) -> Result:
+        """Return a result of the channels matching any of ``patterns`` (globs), copied.
+
+        Everything but the channels (times, events, offsets, scenario, creation time) is
+        this result's: plots of a few channels drawn from it are those of the whole record,
+        which can then be let go.
+        """
+        part = Result(self._record.subset(list(patterns)), self.scenario)
+        part.created = self.created
+        return part
 
     # ------------------------------------------------------------- provenance
     def provenance(self) -> dict[str, Any]:

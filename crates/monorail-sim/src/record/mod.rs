@@ -74,12 +74,24 @@ impl Record {
     /// `front + offset + speed t`, the bogie and the tire each along the car from there
     /// ([`station_along_car`]).
     pub fn tire_station(&self, tire: usize) -> Option<Vec<f64>> {
+        self.tire_station_over(tire, 0..self.t.len())
+    }
+
+    /// [`Record::tire_station`] over the samples `samples` only (clamped to the record): a
+    /// writer going through the record block by block computes each block once.
+    pub fn tire_station_over(
+        &self,
+        tire: usize,
+        samples: std::ops::Range<usize>,
+    ) -> Option<Vec<f64>> {
         let (name, bogie, along) = self.tire_offsets.get(tire)?;
         let car = name.split('.').next().unwrap_or_default();
         let offset = self.car_offsets.iter().find(|(c, _)| c == car)?.1;
         let profile = self.profile.as_ref();
+        let end = samples.end.min(self.t.len());
+        let start = samples.start.min(end);
         Some(
-            self.t
+            self.t[start..end]
                 .iter()
                 .map(|&t| {
                     let s_car = self.front_station + offset + self.speed * t;
