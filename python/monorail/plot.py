@@ -236,12 +236,17 @@ def spectrum(
     ``W_i = 3.57 (a_i^3 F(f_i) / f_i)^0.1`` with ``F`` the Sperling weighting. The legend names
     both curves and their axes.
     """
+    from matplotlib.ticker import NullLocator
+
     ax = _axes(ax)
     a = result.channel(f"{car}.car_body.acceleration.{direction}")
     f, amp = evaluation.amplitude_spectrum(a, result.sample_rate)
     keep = (f >= band[0]) & (f <= band[1])
     f, amp = f[keep], amp[keep]
     (amp_line,) = ax.semilogy(f, amp, lw=0.7, color="C0", label="amplitude (left axis, m/s^2)")
+    # Decades only: the minor ticks of a log axis over several decades are some 50 tick
+    # objects, each built and drawn, for marks nobody reads off a spectrum (half its time).
+    ax.yaxis.set_minor_locator(NullLocator())
     w_line = 3.57 * (amp**3 * evaluation.sperling_weighting(direction, f) / f) ** 0.1
     ax2 = ax.twinx()
     (w_i_line,) = ax2.plot(
