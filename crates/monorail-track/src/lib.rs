@@ -13,6 +13,7 @@ pub mod compound;
 pub mod error;
 pub mod horizontal;
 pub mod irregularity;
+pub mod measured;
 pub mod seeds;
 pub mod surfaces;
 pub mod track;
@@ -28,6 +29,7 @@ pub use irregularity::{
     MAX_HARMONICS, MIN_DX_M, PROFILE_LENGTH_M, Profile, Psd, SCALE, Synthesis, WAVELENGTH_M,
     harmonics_allowed, synthesize, synthesize_cancellable,
 };
-pub use surfaces::{Grid, Surface, SurfaceSpec, TrackIrregularity};
+pub use measured::{Column, MeasuredProfile, ProfileError};
+pub use surfaces::{Grid, Surface, SurfaceSamples, SurfaceSpec, TrackIrregularity};
 pub use track::Track;
 pub use vertical::{SlopeChange, VerticalProfile};

@@ -8,9 +8,13 @@
 //! the left face outward and the right face inward: `r_left = +r_c`, `r_right = -r_c`.
 //! With an independent share `f` of the variance, each side reads
 //! `sqrt(1 - f) r_c (+-) + sqrt(f) r_side`, so every side keeps the surface's PSD.
+//!
+//! A measured surface ([`TrackIrregularity::with_measured`]) gives each side's outward
+//! displacement directly, in the same sign, resampled onto the grid and not tapered.
 
 use crate::error::{TrackError, positive};
 use crate::irregularity::{Profile, Psd, Synthesis, synthesize_cancellable};
+use crate::measured::MeasuredProfile;
 
 /// A beam surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,12 +62,40 @@ pub struct Grid {
     pub taper_length: f64,
 }
 
+impl Grid {
+    /// Number of samples: from `start` to at least `start + length`.
+    pub fn samples(&self) -> usize {
+        (self.length / self.dx).ceil() as usize + 1
+    }
+
+    /// Station of sample `j` (m).
+    #[inline]
+    pub fn station(&self, j: usize) -> f64 {
+        self.start + j as f64 * self.dx
+    }
+}
+
 #[derive(Debug, Clone)]
-struct SurfaceProfiles {
-    common: Profile,
-    sides: Option<[Profile; 2]>,
-    w_common: f64,
-    w_side: f64,
+enum SurfaceProfiles {
+    /// Synthesized: a common part signed per side, and optionally an independent part per
+    /// side, weighted.
+    Synthetic {
+        common: Profile,
+        sides: Option<[Profile; 2]>,
+        w_common: f64,
+        w_side: f64,
+    },
+    /// Each side's outward displacement as given (left, right).
+    Sides([Profile; 2]),
+}
+
+/// The samples of one surface on its grid: stations and each side's outward displacement
+/// (m), what [`TrackIrregularity::at`] interpolates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceSamples {
+    pub station: Vec<f64>,
+    pub left: Vec<f64>,
+    pub right: Vec<f64>,
 }
 
 /// Irregularity profiles of all surfaces (a surface without a spec is smooth).
@@ -156,7 +188,7 @@ impl TrackIrregularity {
             let Some(common) = make(0)? else {
                 return Ok(None);
             };
-            out.surfaces[k] = Some(SurfaceProfiles {
+            out.surfaces[k] = Some(SurfaceProfiles::Synthetic {
                 common,
                 sides,
                 w_common: (1.0 - spec.independent).sqrt(),
@@ -164,6 +196,30 @@ impl TrackIrregularity {
             });
         }
         Ok(Some(out))
+    }
+
+    /// The same irregularity with `surface` given by a measured profile, resampled onto
+    /// `grid` (linear interpolation) and multiplied by `scale`; not tapered (a profile is
+    /// used as measured, or as exported with its taper already in it). The profile should
+    /// cover the grid ([`MeasuredProfile::covers`]); beyond its ends it holds its end values.
+    pub fn with_measured(
+        mut self,
+        surface: Surface,
+        profile: &MeasuredProfile,
+        scale: f64,
+        grid: Grid,
+    ) -> Self {
+        let sides = profile
+            .resample(grid.start, grid.dx, grid.samples(), scale)
+            .map(|values| Profile {
+                start: grid.start,
+                dx: grid.dx,
+                values,
+                omega: Vec::new(),
+                amplitude: Vec::new(),
+            });
+        self.surfaces[surface as usize] = Some(SurfaceProfiles::Sides(sides));
+        self
     }
 
     /// Whether `surface` has a profile.
@@ -175,26 +231,88 @@ impl TrackIrregularity {
     /// slope d/ds (m, -): linear interpolation of the grid, 0 outside it.
     #[inline]
     pub fn at(&self, surface: Surface, left: bool, s: f64) -> (f64, f64) {
-        let Some(p) = &self.surfaces[surface as usize] else {
-            return (0.0, 0.0);
-        };
-        let sign = if surface == Surface::Running || left {
-            1.0
-        } else {
-            -1.0
-        };
-        let mut r = sign * p.w_common * p.common.at(s);
-        let mut slope = sign * p.w_common * p.common.slope_at(s);
-        if let Some(sides) = &p.sides {
-            let q = &sides[usize::from(!left)];
-            r += p.w_side * q.at(s);
-            slope += p.w_side * q.slope_at(s);
+        match &self.surfaces[surface as usize] {
+            None => (0.0, 0.0),
+            Some(SurfaceProfiles::Synthetic {
+                common,
+                sides,
+                w_common,
+                w_side,
+            }) => {
+                let sign = side_sign(surface, left);
+                let mut r = sign * w_common * common.at(s);
+                let mut slope = sign * w_common * common.slope_at(s);
+                if let Some(sides) = sides {
+                    let q = &sides[usize::from(!left)];
+                    r += w_side * q.at(s);
+                    slope += w_side * q.slope_at(s);
+                }
+                (r, slope)
+            }
+            Some(SurfaceProfiles::Sides(sides)) => {
+                let q = &sides[usize::from(!left)];
+                (q.at(s), q.slope_at(s))
+            }
         }
-        (r, slope)
     }
 
-    /// The common profile of a surface (before side signs), if any.
+    /// The common profile of a synthesized surface (before side signs), if any.
     pub fn common(&self, surface: Surface) -> Option<&Profile> {
-        self.surfaces[surface as usize].as_ref().map(|p| &p.common)
+        match &self.surfaces[surface as usize] {
+            Some(SurfaceProfiles::Synthetic { common, .. }) => Some(common),
+            _ => None,
+        }
+    }
+
+    /// The samples of `surface` on its grid, each side's value at a grid station as
+    /// [`TrackIrregularity::at`] forms it there (for export: a profile read back from them
+    /// is the same); `None` for a smooth surface.
+    pub fn samples(&self, surface: Surface) -> Option<SurfaceSamples> {
+        let (grid_of, [left, right]): (&Profile, [Vec<f64>; 2]) =
+            match self.surfaces[surface as usize].as_ref()? {
+                SurfaceProfiles::Synthetic {
+                    common,
+                    sides,
+                    w_common,
+                    w_side,
+                } => (
+                    common,
+                    [true, false].map(|left| {
+                        let sign = side_sign(surface, left);
+                        (0..common.values.len())
+                            .map(|j| {
+                                let mut r = sign * w_common * common.values[j];
+                                if let Some(sides) = sides {
+                                    r += w_side * sides[usize::from(!left)].values[j];
+                                }
+                                r
+                            })
+                            .collect()
+                    }),
+                ),
+                SurfaceProfiles::Sides(sides) => (
+                    &sides[0],
+                    [sides[0].values.clone(), sides[1].values.clone()],
+                ),
+            };
+        let station = (0..left.len())
+            .map(|j| grid_of.start + j as f64 * grid_of.dx)
+            .collect();
+        Some(SurfaceSamples {
+            station,
+            left,
+            right,
+        })
+    }
+}
+
+/// The sign of a surface's common part on one side: the running surface's is its vertical
+/// profile on both; a side face's is the beam's lateral alignment, outward on the left.
+#[inline]
+fn side_sign(surface: Surface, left: bool) -> f64 {
+    if surface == Surface::Running || left {
+        1.0
+    } else {
+        -1.0
     }
 }
