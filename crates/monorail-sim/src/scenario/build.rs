@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use monorail_beam::Route;
 use monorail_integrate::Method;
-use monorail_track::{Grid, Track, TrackIrregularity};
+use monorail_track::{Grid, Surface, SurfaceSamples, Track, TrackIrregularity};
 use monorail_vehicle::Train;
 
 use super::ValidScenario;
@@ -77,14 +77,34 @@ impl ValidScenario {
         }))
     }
 
-    /// The surfaces' irregularities realized from `seed` on the scenario's grid.
+    /// The samples on the run's grid of every surface with a profile (synthesized from the
+    /// scenario's seed, or measured and resampled), in the order of [`Surface::ALL`]: what a
+    /// run reads, to export (docs/profiles.md). `cancel` as in
+    /// [`ValidScenario::build_cancellable`].
+    pub fn irregularity_samples(
+        &self,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<[Option<SurfaceSamples>; 3], SimError> {
+        let ir = self.irregularity(self.scenario.irregularity.seed, cancel)?;
+        Ok(Surface::ALL.map(|s| ir.samples(s)))
+    }
+
+    /// The surfaces' irregularities on the scenario's grid: the synthesized ones realized
+    /// from `seed`, the measured ones resampled (the same for every seed).
     fn irregularity(
         &self,
         seed: u64,
         cancel: &mut dyn FnMut() -> bool,
     ) -> Result<TrackIrregularity, SimError> {
-        TrackIrregularity::generate_cancellable(&self.surfaces, self.grid, seed, cancel)
-            .map_err(SimError::invalid_from)?
-            .ok_or(SimError::Cancelled { t: 0.0 })
+        let mut ir =
+            TrackIrregularity::generate_cancellable(&self.surfaces, self.grid, seed, cancel)
+                .map_err(SimError::invalid_from)?
+                .ok_or(SimError::Cancelled { t: 0.0 })?;
+        for (surface, m) in Surface::ALL.into_iter().zip(&self.measured) {
+            if let Some(m) = m {
+                ir = ir.with_measured(surface, &m.profile, m.scale, self.grid);
+            }
+        }
+        Ok(ir)
     }
 }

@@ -401,6 +401,17 @@ pub(crate) const TWO_SIDED: Field = field(
     Allowed::Any,
     "the preset's numbers are two-sided (the one-sided PSD is twice as large)",
 );
+pub(crate) const FILE: Field = field(
+    "irregularity.<surface>.file",
+    "",
+    Allowed::Rule(
+        "a CSV profile (station, left, right in m; from Python also NetCDF, `.nc`) covering \
+         the run's stations; psd and its settings and independent then at their defaults",
+    ),
+    "a measured profile replacing the synthesis, times scale, not tapered; a relative path \
+     is from the scenario file's directory (docs/profiles.md)",
+)
+.default("none");
 
 pub(crate) const INTEGRATOR: Field = field(
     "solver.integrator",
@@ -544,6 +555,7 @@ const FIELDS: &[Field] = &[
     WAVELENGTH_MAX,
     UNIT,
     TWO_SIDED,
+    FILE,
     INTEGRATOR,
     DT,
     OUTPUT_RATE,

@@ -20,6 +20,7 @@ mod alignment;
 mod build;
 mod field;
 pub mod fields;
+mod measured;
 mod parse;
 mod presets;
 mod schema;
@@ -28,6 +29,7 @@ mod tests;
 mod validate;
 
 pub use build::BuiltScenario;
+pub use measured::{MeasuredSurface, ProfileReader, no_netcdf};
 
 /// A speed the scenario gives in km/h (`train.speed_kmh`, `alignment.design_speed_kmh`) in
 /// m/s: the one conversion, at the scenario's edge; everything built from a scenario is SI.
@@ -114,7 +116,7 @@ impl Scenario {
         Ok((v.plan, v.profile))
     }
 
-    /// The surface specs of `[irregularity]` (none when disabled).
+    /// The surface specs of `[irregularity]` (none when disabled or measured).
     pub fn surface_specs(&self) -> Result<[Option<SurfaceSpec>; 3], SimError> {
         Ok(self.validate()?.surfaces)
     }
@@ -168,9 +170,14 @@ impl ValidScenario {
         (&self.plan, &self.profile)
     }
 
-    /// The surface specs of `[irregularity]` (none when disabled).
+    /// The surface specs of `[irregularity]` (none when disabled or measured).
     pub fn surface_specs(&self) -> &[Option<SurfaceSpec>; 3] {
         &self.surfaces
+    }
+
+    /// The measured surfaces of `[irregularity]` (`file`), in the order of the specs.
+    pub fn measured_surfaces(&self) -> &[Option<MeasuredSurface>; 3] {
+        &self.measured
     }
 
     /// Speed (m/s).

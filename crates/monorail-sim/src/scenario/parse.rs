@@ -286,7 +286,8 @@ impl Scenario {
 }
 
 impl ValidScenario {
-    /// [`Scenario::from_toml`], keeping what validation built.
+    /// [`Scenario::from_toml`], keeping what validation built. Relative profile files
+    /// (`irregularity.<surface>.file`) are read from the working directory.
     pub fn from_toml(text: &str) -> Result<Self, SimError> {
         parse_toml(text)?.validate()
     }
@@ -294,6 +295,39 @@ impl ValidScenario {
     /// [`Scenario::from_json`], keeping what validation built.
     pub fn from_json(text: &str) -> Result<Self, SimError> {
         parse_json(text)?.validate()
+    }
+
+    /// A TOML scenario file of at most [`MAX_FILE_BYTES`], its relative profile files read
+    /// from its directory ([`Scenario::resolve_files`]).
+    pub fn from_toml_file(path: &std::path::Path) -> Result<Self, SimError> {
+        let shown = path.display().to_string();
+        let text = read_regular_file(&shown).map_err(|why| {
+            SimError::invalid("scenario", "a readable TOML file of at most 1 MB", why)
+        })?;
+        let base = path.parent().unwrap_or(std::path::Path::new(""));
+        Self::from_toml_reading(&text, Some(base), &mut super::no_netcdf)
+    }
+
+    /// [`ValidScenario::from_toml`], relative profile files joined to `base` when given
+    /// (the scenario file's directory), NetCDF ones read by `read_netcdf`.
+    pub fn from_toml_reading(
+        text: &str,
+        base: Option<&std::path::Path>,
+        read_netcdf: super::ProfileReader,
+    ) -> Result<Self, SimError> {
+        let mut scenario = parse_toml(text)?;
+        if let Some(base) = base {
+            scenario.resolve_files(base);
+        }
+        scenario.validate_reading(read_netcdf)
+    }
+
+    /// [`ValidScenario::from_json`], NetCDF profile files read by `read_netcdf`.
+    pub fn from_json_reading(
+        text: &str,
+        read_netcdf: super::ProfileReader,
+    ) -> Result<Self, SimError> {
+        parse_json(text)?.validate_reading(read_netcdf)
     }
 }
 

@@ -250,10 +250,13 @@ pub struct SurfaceSection {
     pub unit: String,
     /// The preset's numbers are a two-sided PSD (the one-sided one is twice as large).
     pub two_sided: bool,
+    /// A measured profile (CSV, or NetCDF through the Python package) instead of the
+    /// synthesis: docs/profiles.md.
+    pub file: Option<String>,
 }
 
 impl SurfaceSection {
-    fn preset(psd: &str) -> Self {
+    pub(super) fn preset(psd: &str) -> Self {
         Self {
             enabled: true,
             psd: psd.into(),
@@ -264,6 +267,7 @@ impl SurfaceSection {
             wavelength_max: 100.0,
             unit: "cm2".into(),
             two_sided: false,
+            file: None,
         }
     }
 }
@@ -288,6 +292,7 @@ struct RawSurfaceSection {
     wavelength_max: f64,
     unit: String,
     two_sided: bool,
+    file: Option<String>,
 }
 
 impl Default for RawSurfaceSection {
@@ -303,6 +308,7 @@ impl Default for RawSurfaceSection {
             wavelength_max: d.wavelength_max,
             unit: d.unit,
             two_sided: d.two_sided,
+            file: d.file,
         }
     }
 }
@@ -319,6 +325,7 @@ impl RawSurfaceSection {
             wavelength_max: self.wavelength_max,
             unit: self.unit,
             two_sided: self.two_sided,
+            file: self.file,
         }
     }
 }

@@ -11,6 +11,7 @@ use monorail_track::{Grid, HorizontalAlignment, Psd, SurfaceSpec, VerticalProfil
 use monorail_vehicle::{CarParams, LoadCase, Train, TrainPreset};
 
 use super::fields::*;
+use super::measured::{MeasuredSurface, ProfileReader, measured_surface, no_netcdf, profile_error};
 use super::parse::{no_subnormals, train_preset_file};
 use super::{BeamPreset, IrregularitySection, Scenario, SurfaceSection};
 use crate::error::SimError;
@@ -40,8 +41,8 @@ impl std::str::FromStr for AlignmentKind {
 }
 
 /// A validated scenario with what validation parsed and built: the integrator, the train's
-/// cars, the route, the plan and profile, the surfaces' spectra, and the run's step, end
-/// time and recording interval. Only [`Scenario::validate`] makes one.
+/// cars, the route, the plan and profile, the surfaces' spectra or measured profiles, and the
+/// run's step, end time and recording interval. Only [`Scenario::validate`] makes one.
 #[derive(Debug, Clone)]
 pub struct ValidScenario {
     pub(super) scenario: Scenario,
@@ -56,6 +57,7 @@ pub struct ValidScenario {
     pub(super) plan: HorizontalAlignment,
     pub(super) profile: VerticalProfile,
     pub(super) surfaces: [Option<SurfaceSpec>; 3],
+    pub(super) measured: [Option<MeasuredSurface>; 3],
     pub(super) speed: f64,
     pub(super) dt: f64,
     pub(super) record_every: usize,
@@ -101,12 +103,18 @@ pub(super) fn surfaces(ir: &IrregularitySection) -> [(&'static str, &SurfaceSect
 impl Scenario {
     /// Check every field once; errors name the field path and the allowed range. Returns
     /// the scenario with what the checks built.
+    /// A NetCDF profile file is refused: [`Scenario::validate_reading`] takes its reader.
     pub fn validate(&self) -> Result<ValidScenario, SimError> {
+        self.validate_reading(&mut no_netcdf)
+    }
+
+    /// [`Scenario::validate`], reading NetCDF profile files (`.nc`) with `read_netcdf`.
+    pub fn validate_reading(&self, read_netcdf: ProfileReader) -> Result<ValidScenario, SimError> {
         VALIDATIONS.with(|n| n.set(n.get() + 1));
         // Read once; an unknown kind is reported where the alignment is built.
         let kind = self.alignment.kind.parse::<AlignmentKind>();
         let method = self.check_ranges(kind)?;
-        let model = self.check_model(kind)?;
+        let model = self.check_model(kind, read_netcdf)?;
         self.check_work(method, model)
     }
 
@@ -214,8 +222,13 @@ impl Scenario {
         Ok(method)
     }
 
-    /// What the fields build: presets, vehicle, route, alignment and irregularity specs.
-    fn check_model(&self, kind: Result<AlignmentKind, ()>) -> Result<Model, SimError> {
+    /// What the fields build: presets, vehicle, route, alignment, irregularity specs and
+    /// measured profiles.
+    fn check_model(
+        &self,
+        kind: Result<AlignmentKind, ()>,
+        read_netcdf: ProfileReader,
+    ) -> Result<Model, SimError> {
         let t = &self.train;
         let load_case = LOAD_CASE.choose(&t.load_case, str::parse::<LoadCase>)?;
         let preset = match &t.preset_file {
@@ -266,9 +279,16 @@ impl Scenario {
         let (kind, plan, profile) = self.alignment_checked(kind)?;
         let ir = &self.irregularity;
         let mut specs = [None, None, None];
-        for (spec, (name, sf)) in specs.iter_mut().zip(surfaces(ir)) {
-            if ir.enabled && sf.enabled {
-                *spec = Some(surface_spec(name, sf, ir.dx)?);
+        let mut measured = [None, None, None];
+        for (k, (name, sf)) in surfaces(ir).into_iter().enumerate() {
+            if !(ir.enabled && sf.enabled) {
+                continue;
+            }
+            match &sf.file {
+                Some(file) => {
+                    measured[k] = Some(measured_surface(name, sf, file, &mut *read_netcdf)?);
+                }
+                None => specs[k] = Some(surface_spec(name, sf, ir.dx)?),
             }
         }
         SEED.check(ir.seed)?;
@@ -296,6 +316,7 @@ impl Scenario {
             plan,
             profile,
             surfaces: specs,
+            measured,
             beam_probes,
             selection,
         })
@@ -404,12 +425,14 @@ impl Scenario {
             taper_start: 0.0,
             taper_length: ir.taper_length,
         };
-        let profiles: f64 = surfaces(ir)
+        // The profiles to synthesize; a measured surface is only resampled.
+        let profiles: f64 = m
+            .surfaces
             .iter()
-            .filter(|(_, sf)| ir.enabled && sf.enabled)
-            .map(|(_, sf)| if sf.independent > 0.0 { 3.0 } else { 1.0 })
+            .flatten()
+            .map(|spec| if spec.independent > 0.0 { 3.0 } else { 1.0 })
             .sum();
-        if profiles > 0.0 {
+        if profiles > 0.0 || m.measured.iter().any(Option::is_some) {
             let max_samples = monorail_track::irregularity::MAX_SAMPLES as f64;
             let samples = (grid.length / ir.dx).ceil() + 1.0;
             check(
@@ -424,7 +447,7 @@ impl Scenario {
             )?;
             let work = profiles * ir.harmonics as f64 * samples;
             check(
-                work <= MAX_SYNTHESIS,
+                profiles == 0.0 || work <= MAX_SYNTHESIS,
                 HARMONICS.path,
                 &format!(
                     "<= {} here (harmonics times {samples} samples times {profiles} profiles \
@@ -433,6 +456,14 @@ impl Scenario {
                 ),
                 ir.harmonics,
             )?;
+        }
+        for ((name, _), measured) in surfaces(ir).iter().zip(&m.measured) {
+            if let Some(measured) = measured {
+                measured
+                    .profile
+                    .covers(grid.start, grid.start + grid.length)
+                    .map_err(|e| profile_error(name, e))?;
+            }
         }
         // Every k-th step is recorded with k rounded down, so the recorded rate is at least
         // `output_rate` (the indices' band up to 40 Hz needs 80 Hz): 80 Hz at 1 ms records
@@ -452,6 +483,7 @@ impl Scenario {
             plan: m.plan,
             profile: m.profile,
             surfaces: m.surfaces,
+            measured: m.measured,
             speed,
             dt,
             record_every,
@@ -475,6 +507,7 @@ struct Model {
     plan: HorizontalAlignment,
     profile: VerticalProfile,
     surfaces: [Option<SurfaceSpec>; 3],
+    measured: [Option<MeasuredSurface>; 3],
     beam_probes: Vec<BeamProbe>,
     selection: Option<Selection>,
 }
