@@ -8,6 +8,9 @@
 - ``monorail presets``: the embedded presets, each with a description and its key numbers;
 - ``monorail modes [SCENARIO.toml]``: the vehicle's natural frequencies and damping ratios on
   rigid track, identical cars listed once;
+- ``monorail profiles [SCENARIO.toml] --out DIR [--force]``: the scenario's irregularity
+  profiles (its seed's realization, as its run reads them) as CSV files that its
+  ``irregularity.<surface>.file`` reads back (docs/profiles.md);
 - ``monorail verify [--json]``: the beam, vehicle and coupled-model checks against
   independent references;
 - ``monorail mc [SCENARIO.toml] --samples N [--seed S] [--workers K] [--checkpoint DIR]
@@ -470,6 +473,26 @@ def _mc(args: argparse.Namespace) -> int:
     return 0
 
 
+_PROFILE_OUTPUTS = ("running.csv", "guide.csv", "stabilizing.csv")
+
+
+def _profiles(args: argparse.Namespace) -> int:
+    from monorail.track import export_profiles
+
+    scenario = _scenario(args.scenario)
+    with _output_dir(args.out, _PROFILE_OUTPUTS, args.force) as staging:
+        assert staging is not None  # --out is required
+        written = export_profiles(scenario, staging)
+    name = args.scenario or "the default scenario"
+    if not written:
+        print(f"monorail {__version__}: {name} has no irregularity profile; nothing written")
+        return 0
+    files = ", ".join(path.name for path in written.values())
+    seed = scenario["irregularity"]["seed"]
+    print(f"wrote {files} of {name} (irregularity.seed = {seed}) to {args.out}")
+    return 0
+
+
 def _write_text(path: Path, text: str) -> None:
     atomic_write(path, lambda t: t.write_text(text, encoding="utf-8"))
 
@@ -579,6 +602,11 @@ def _parser() -> argparse.ArgumentParser:
     modes = sub.add_parser("modes", help="natural frequencies of the vehicle on rigid track")
     modes.add_argument("scenario", nargs="?", help="scenario TOML (default: the default)")
     modes.set_defaults(handler=_modes)
+    prof = sub.add_parser("profiles", help="write a scenario's irregularity profiles as CSV")
+    prof.add_argument("scenario", nargs="?", help="scenario TOML (default: the embedded default)")
+    prof.add_argument("--out", metavar="DIR", required=True, help="write <surface>.csv here")
+    prof.add_argument("--force", action="store_true", help="replace existing profiles in --out")
+    prof.set_defaults(handler=_profiles)
     verify = sub.add_parser("verify", help="verification against independent references")
     verify.add_argument("--json", action="store_true", help="print the report as JSON")
     verify.set_defaults(handler=_verify)

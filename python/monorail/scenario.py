@@ -148,11 +148,16 @@ class Scenario:
     def from_toml(cls, path: str | Path) -> Scenario:
         """Read a TOML scenario file; missing fields take their defaults.
 
-        Only a regular UTF-8 file of at most 1 MB is read.
+        Only a regular UTF-8 file of at most 1 MB is read. A relative
+        ``irregularity.<surface>.file`` is read from the file's directory, and the scenario
+        holds it joined to that directory (:meth:`to_dict` shows the full path); in a dict or
+        string scenario it is read from the working directory.
         """
         text = _read_text_file(path)
         scenario = cls.__new__(cls)
-        scenario._hold(_native.ValidScenario.from_toml(text))
+        # Relative profile files (irregularity.<surface>.file) are the file's neighbours.
+        base = Path(path).absolute().parent
+        scenario._hold(_native.ValidScenario.from_toml(text, str(base)))
         return scenario
 
     @classmethod

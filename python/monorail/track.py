@@ -6,19 +6,37 @@
   returning G in m^2/(rad/m); ``.band`` gives its band.
 - :func:`irregularity` -- a seeded random profile ``(s, r)`` in metres by harmonic
   superposition; the same seed gives bitwise the same profile.
+- :func:`export_profiles` -- a scenario's irregularity profiles, as its run reads them, in
+  the CSV format its ``irregularity.<surface>.file`` reads (docs/profiles.md).
+- :func:`psd_estimate` -- the one-sided PSD of a profile (Welch), in the convention of
+  :class:`Psd`.
 - :class:`Alignment` -- plan and profile of a line: ``curvature(s)``, ``cant(s)``,
   ``elevation(s)``, ``grade(s)``, ``plan(s)``, ``points()``; :meth:`Alignment.compound` builds
   the paper's curve-plus-grade case.
 """
 
-from typing import overload
+import os as _os
+import stat as _stat
+from pathlib import Path
+from typing import TYPE_CHECKING, overload
 
 import numpy as _np
 import numpy.typing as _npt
 
 from monorail import _checks, _native
 
-__all__ = ["Alignment", "Psd", "irregularity", "psd", "psd_table"]
+if TYPE_CHECKING:
+    from monorail.scenario import Scenario
+
+__all__ = [
+    "Alignment",
+    "Psd",
+    "export_profiles",
+    "irregularity",
+    "psd",
+    "psd_estimate",
+    "psd_table",
+]
 
 FloatArray = _npt.NDArray[_np.float64]
 
@@ -172,6 +190,164 @@ def irregularity(
         _checks.boolean(jitter, "jitter"),
         _checks.real(scale, "scale"),
     )
+
+
+#: The variables of a profile file, as the core names its columns.
+_PROFILE_COLUMNS = ("station", "left", "right")
+
+
+def _netcdf_columns(path: str) -> list[tuple[str, str | None, list[float]]]:
+    """Return the profile variables of a NetCDF file as ``(name, units, values)`` columns.
+
+    The core checks them (units, lengths, finite values, increasing stations) as it checks a
+    CSV file's columns; here only what reading needs: a regular file, HDF5-based NetCDF (as
+    :mod:`h5netcdf` reads it) and 1-D variables. A ``ValueError`` says why without the path,
+    which the core's message names.
+    """
+    try:
+        info = _os.stat(path)
+    except OSError as err:
+        raise ValueError(f"cannot be read ({err.strerror})") from None
+    if not _stat.S_ISREG(info.st_mode):
+        raise ValueError("not a regular file")
+    try:
+        import h5netcdf
+    except ImportError:  # pragma: no cover - a dependency of the package
+        raise ValueError("reading NetCDF needs h5netcdf (pip install h5netcdf)") from None
+    columns = []
+    try:
+        with h5netcdf.File(path, "r") as f:
+            for name in _PROFILE_COLUMNS:
+                if name not in f.variables:
+                    continue
+                v = f.variables[name]
+                if v.ndim != 1:
+                    raise ValueError(f"variable {name} must be 1-D, got shape {v.shape}")
+                units = v.attrs.get("units")
+                if isinstance(units, bytes):
+                    units = units.decode("utf-8", "replace")
+                values = _np.asarray(v[...], dtype=float).tolist()
+                columns.append((name, None if units is None else str(units), values))
+    except OSError as err:
+        raise ValueError(f"cannot be read as NetCDF ({' '.join(str(err).split())[:80]})") from None
+    return columns
+
+
+def export_profiles(scenario: "Scenario", directory: str | _os.PathLike[str]) -> dict[str, Path]:
+    """Write a scenario's irregularity profiles as CSV files its ``file`` entries read.
+
+    Every surface with a profile (synthesized from ``irregularity.seed``, or read from a
+    file) is written on the run's own grid, as the run reads it: ``running.csv``,
+    ``guide.csv``, ``stabilizing.csv`` with columns ``station_m,left_m,right_m``, each side's
+    outward displacement in metres at full precision (the taper and ``scale`` already in the
+    values). A scenario whose surfaces name these files (``scale`` 1, docs/profiles.md) runs
+    the same track.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario whose realization is written.
+    directory : str or os.PathLike
+        Where the files go (created if missing); files of the same names are replaced, each
+        atomically.
+
+    Returns
+    -------
+    dict of str to Path
+        The file written for each surface, by surface name.
+    """
+    from monorail._files import atomic_write
+    from monorail.scenario import Scenario
+
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario: must be a monorail.Scenario, got {_checks.echo(scenario)}")
+    samples = _native.irregularity_samples(scenario._valid)
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    written = {}
+    for name, (station, left, right) in samples.items():
+        path = out / f"{name}.csv"
+
+        def write(tmp: Path, s=station, lv=left, rv=right) -> None:
+            _native.write_profile_csv(str(tmp), s, lv, rv)
+
+        atomic_write(path, write)
+        written[name] = path
+    return written
+
+
+def psd_estimate(
+    station: _npt.ArrayLike,
+    profile: _npt.ArrayLike,
+    segment_length: float | None = None,
+    window: str = "hann",
+) -> tuple[FloatArray, FloatArray]:
+    """Estimate a profile's one-sided PSD by Welch's method.
+
+    The convention of :class:`Psd` and :func:`psd`: ``Omega`` in rad/m (``2 pi`` over the
+    wavelength) and ``G(Omega)`` in m^2/(rad/m), so that the profile's variance is the
+    integral of ``G`` over ``Omega``. Segments of ``segment_length`` overlap by half, each
+    tapered by ``window`` and its mean removed (:func:`scipy.signal.welch`).
+
+    Parameters
+    ----------
+    station : array_like
+        Stations (m): 1-D, uniformly spaced and increasing (resample an irregular survey
+        first, e.g. with :func:`numpy.interp`), at least 16 samples.
+    profile : array_like
+        The profile (m) at each station.
+    segment_length : float, optional
+        Length of one Welch segment (m), from 8 samples to the profile's length. The
+        resolution in Omega is ``2 pi / segment_length``; the relative standard deviation of
+        each estimate is about ``1 / sqrt(K)`` for ``K`` segments. Default: an eighth of the
+        profile (some 15 half-overlapping segments).
+    window : str
+        The window of each segment, a name :func:`scipy.signal.get_window` takes.
+
+    Returns
+    -------
+    (omega, G) : tuple of ndarray
+        Spatial angular frequency (rad/m) from 0 to the Nyquist ``pi / dx``, and the
+        one-sided PSD (m^2/(rad/m)).
+    """
+    from scipy import signal
+
+    s = _checks.array(station, "station", unit="m", min_size=16)
+    r = _checks.array(profile, "profile", unit="m")
+    if r.size != s.size:
+        raise ValueError(f"profile: must have as many samples as station ({s.size}), got {r.size}")
+    dx = (s[-1] - s[0]) / (s.size - 1)
+    steps = _np.diff(s)
+    # Uniform to the rounding of stations written as start + j dx.
+    if not (dx > 0 and _np.all(_np.abs(steps - dx) <= 1e-6 * dx)):
+        worst = int(_np.argmax(_np.abs(steps - dx)))
+        raise ValueError(
+            f"station: must be uniformly spaced and increasing, got a step of {steps[worst]} m "
+            f"at index {worst + 1} against the mean {dx} m (resample first, e.g. numpy.interp)"
+        )
+    length = dx * (s.size - 1)
+    if segment_length is None:
+        nperseg = s.size // 8
+    else:
+        seg = _checks.real(segment_length, "segment_length")
+        if not (8 * dx <= seg <= length + 0.5 * dx):
+            raise ValueError(
+                f"segment_length: must be in [{8 * dx}, {length}] (m: 8 samples to the "
+                f"profile's length), got {seg}"
+            )
+        nperseg = int(round(seg / dx))
+    f, g = signal.welch(
+        r,
+        fs=1.0 / dx,
+        window=_checks.text(window, "window", ("hann",)),
+        nperseg=nperseg,
+        noverlap=nperseg // 2,
+        detrend="constant",
+        scaling="density",
+        return_onesided=True,
+    )
+    # Per cycle/m to per rad/m: Omega = 2 pi f and G dOmega = S df.
+    return 2.0 * _np.pi * f, g / (2.0 * _np.pi)
 
 
 class Alignment:

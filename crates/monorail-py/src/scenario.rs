@@ -12,8 +12,13 @@ use crate::errors::{OrRaise, invalid, no_panic};
 use crate::record::PyRecord;
 use crate::track::PyAlignment;
 
+/// Parse and validate a JSON scenario, its NetCDF profile files read by the Python package.
 pub(crate) fn scenario_from_json(text: &str) -> PyResult<ValidScenario> {
-    no_panic(|| ValidScenario::from_json(text).or_raise())
+    no_panic(|| {
+        Python::attach(|py| {
+            ValidScenario::from_json_reading(text, &mut crate::track::netcdf_reader(py)).or_raise()
+        })
+    })
 }
 
 /// A validated scenario: the scenario as written and what validation built from it.
@@ -28,10 +33,24 @@ impl PyValidScenario {
         scenario_from_json(text).map(Self)
     }
 
-    /// Parse and validate a TOML scenario.
+    /// Parse and validate a TOML scenario; relative profile files are joined to
+    /// `base_dir` (the scenario file's directory) when given.
     #[staticmethod]
-    fn from_toml(text: &str) -> PyResult<Self> {
-        no_panic(|| ValidScenario::from_toml(text).or_raise()).map(Self)
+    #[pyo3(signature = (text, base_dir=None))]
+    fn from_toml(
+        py: Python<'_>,
+        text: &str,
+        base_dir: Option<std::path::PathBuf>,
+    ) -> PyResult<Self> {
+        no_panic(|| {
+            ValidScenario::from_toml_reading(
+                text,
+                base_dir.as_deref(),
+                &mut crate::track::netcdf_reader(py),
+            )
+            .or_raise()
+        })
+        .map(Self)
     }
 
     /// The scenario as JSON, every default filled in.

@@ -1,11 +1,16 @@
 //! Bindings of `monorail-track`: irregularity spectra and their synthesis, alignments.
 
-use numpy::{IntoPyArray, PyArray1};
+use std::path::{Path, PathBuf};
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use monorail_sim::track;
+use monorail_sim::track::measured::{Column, MeasuredProfile, ProfileError};
 
 use crate::errors::{OrRaise, count, no_panic, signal_hook};
+use crate::scenario::PyValidScenario;
 
 /// A one-sided PSD of a beam-surface irregularity, SI: m^2/(rad/m) over Omega in rad/m.
 #[pyclass(frozen, skip_from_py_object, name = "Psd", module = "monorail._native")]
@@ -245,10 +250,89 @@ fn superelevation_percent<'py>(
         .into_pyarray(py))
 }
 
+/// The reader of NetCDF profile files for a scenario's validation: the package's
+/// `monorail.track._netcdf_columns(path)` reads the columns, the core checks them (rows
+/// named by their index).
+pub(crate) fn netcdf_reader(
+    py: Python<'_>,
+) -> impl FnMut(&Path) -> Result<MeasuredProfile, ProfileError> + '_ {
+    move |path| {
+        let file = path.display().to_string();
+        type Columns = Vec<(String, Option<String>, Vec<f64>)>;
+        let columns: Columns = py
+            .import("monorail.track")
+            .and_then(|m| m.getattr("_netcdf_columns"))
+            .and_then(|read| read.call1((file.as_str(),)))
+            .and_then(|c| c.extract())
+            .map_err(|e| ProfileError::new(&file, None, e.value(py).to_string()))?;
+        let columns = columns
+            .into_iter()
+            .map(|(name, unit, values)| Column { name, unit, values })
+            .collect();
+        MeasuredProfile::from_columns(&file, columns, &|i| format!("index {i}"))
+    }
+}
+
+/// The samples on the run's grid of every surface of the scenario with a profile, by
+/// surface name: (station, left, right) in metres, what the run reads.
+#[pyfunction]
+fn irregularity_samples<'py>(
+    py: Python<'py>,
+    scenario: &PyValidScenario,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut pending: Option<PyErr> = None;
+    let samples = no_panic(|| {
+        py.detach(|| {
+            scenario
+                .0
+                .irregularity_samples(&mut signal_hook(&mut pending))
+        })
+        .or_raise()
+    });
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    let d = PyDict::new(py);
+    for (surface, s) in track::Surface::ALL.iter().zip(samples?) {
+        if let Some(s) = s {
+            d.set_item(
+                surface.name(),
+                (
+                    s.station.into_pyarray(py),
+                    s.left.into_pyarray(py),
+                    s.right.into_pyarray(py),
+                ),
+            )?;
+        }
+    }
+    Ok(d)
+}
+
+/// Write a profile in the CSV format the scenario's `file` reads, at full precision.
+#[pyfunction]
+fn write_profile_csv(
+    path: PathBuf,
+    station: PyReadonlyArray1<'_, f64>,
+    left: PyReadonlyArray1<'_, f64>,
+    right: PyReadonlyArray1<'_, f64>,
+) -> PyResult<()> {
+    let slice = |a: &PyReadonlyArray1<'_, f64>| a.as_slice().map(<[f64]>::to_vec);
+    let (station, left, right) = (slice(&station)?, slice(&left)?, slice(&right)?);
+    track::measured::write_csv(&path, &station, [&left, &right]).map_err(|e| {
+        pyo3::exceptions::PyOSError::new_err((
+            e.raw_os_error().unwrap_or(0),
+            e.to_string(),
+            path.display().to_string(),
+        ))
+    })
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPsd>()?;
     m.add_class::<PyAlignment>()?;
     m.add_function(wrap_pyfunction!(irregularity, m)?)?;
+    m.add_function(wrap_pyfunction!(irregularity_samples, m)?)?;
+    m.add_function(wrap_pyfunction!(write_profile_csv, m)?)?;
     m.add_function(wrap_pyfunction!(superelevation_percent, m)?)?;
     m.add("MAX_HARMONICS", track::MAX_HARMONICS)?;
     Ok(())

@@ -17,10 +17,12 @@ pub mod integrate {
 
 /// Irregularity spectra and their synthesis, alignments.
 pub mod track {
+    /// Measured profiles: their CSV format, checks and writing.
+    pub use monorail_track::measured;
     pub use monorail_track::{
-        CantRamp, CompoundSpec, HorizontalAlignment, MAX_HARMONICS, Psd, Synthesis, TrackError,
-        VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed, superelevation_of_cant,
-        synthesize_cancellable,
+        CantRamp, CompoundSpec, HorizontalAlignment, MAX_HARMONICS, Psd, Surface, Synthesis,
+        TrackError, VerticalProfile, compound, design_speed_of_kmh, harmonics_allowed,
+        superelevation_of_cant, synthesize_cancellable,
     };
 }
 

@@ -187,7 +187,8 @@ impl MeasuredProfile {
             ProfileError::new(file, Some(format!("line {line}")), reason)
         };
         let mut units: Option<String> = None;
-        let mut header: Option<(usize, Vec<(String, Option<String>)>)> = None;
+        // The header's columns as (name, unit).
+        let mut header: Option<Vec<(String, Option<String>)>> = None;
         let mut values: Vec<Vec<f64>> = Vec::new();
         let mut lines: Vec<usize> = Vec::new();
         for (index, raw) in text.lines().enumerate() {
@@ -205,10 +206,10 @@ impl MeasuredProfile {
                 }
                 continue;
             }
-            let Some((_, names)) = &header else {
+            let Some(names) = &header else {
                 let names: Vec<_> = line.split(',').map(column_name).collect();
                 values = vec![Vec::new(); names.len()];
-                header = Some((number, names));
+                header = Some(names);
                 continue;
             };
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
@@ -232,7 +233,7 @@ impl MeasuredProfile {
             }
             lines.push(number);
         }
-        let Some((_, names)) = header else {
+        let Some(names) = header else {
             return Err(ProfileError::new(
                 file,
                 None,
