@@ -42,7 +42,10 @@ def _leaves(value: Any, path: str = "") -> dict[str, Any]:
 
 
 def _assert_same_indices(a: dict[str, Any], b: dict[str, Any], rtol: float) -> None:
-    la, lb = _leaves(a), _leaves(b)
+    # The provenance (creation time, the scenario) differs by design.
+    la = _leaves({k: v for k, v in a.items() if k != "provenance"})
+    lb = _leaves({k: v for k, v in b.items() if k != "provenance"})
+    assert len(la) > 50
     assert la.keys() == lb.keys()
     for key, x in la.items():
         y = lb[key]
@@ -82,10 +85,13 @@ def test_exported_profiles_rerun_as_files_reproduce_every_index(
     # The same track wherever a tire reads it: the indices agree to rounding (1e-9 relative
     # is far above the 1e-16 of interpolating the exported sums instead of the parts).
     _assert_same_indices(monorail.simulate(measured).indices(), synthetic_indices, 1e-9)
-    # The measured scenario exports the same files.
+    # The measured scenario exports the same values (a zero may lose its sign).
     again = export_profiles(measured, tmp_path / "again")
     for name in SURFACES:
-        assert again[name].read_text() == written[name].read_text()
+        read = [
+            np.loadtxt(f[name], delimiter=",", comments="#", skiprows=2) for f in (again, written)
+        ]
+        assert np.array_equal(*read)
 
 
 def test_cli_profiles_and_relative_files_of_a_toml_scenario(tmp_path, synthetic_indices) -> None:
@@ -226,9 +232,7 @@ def test_a_file_surface_takes_scale_but_not_the_synthesis_settings(tmp_path, mon
 
 def test_the_shipped_example_profile_covers_the_default_scenario() -> None:
     example = Path(__file__).parent.parent / "docs" / "data" / "running-profile.csv"
-    scenario = monorail.Scenario.default().replace(
-        irregularity={"running": {"file": str(example)}}
-    )
+    scenario = monorail.Scenario.default().replace(irregularity={"running": {"file": str(example)}})
     station, left, right = monorail._native.irregularity_samples(scenario._valid)["running"]
     # Zero where the train stands at t = 0, as docs/profiles.md says.
     assert np.all(left[station <= 0] == 0) and np.all(right[station <= 0] == 0)
@@ -301,5 +305,5 @@ def test_psd_estimate_refuses_bad_arguments() -> None:
         psd_estimate(s, np.zeros(99))
     with pytest.raises(ValueError, match=r"^segment_length: must be in \[0.8"):
         psd_estimate(s, np.zeros(100), segment_length=100.0)
-    with pytest.raises(ValueError, match="^station: must be at least 16 samples"):
-        psd_estimate(s[:10], np.zeros(10))
+    with pytest.raises(ValueError, match="^station: must be at least 64 samples"):
+        psd_estimate(s[:60], np.zeros(60))

@@ -17,6 +17,7 @@
 
 import os as _os
 import stat as _stat
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, overload
 
@@ -267,13 +268,14 @@ def export_profiles(scenario: "Scenario", directory: str | _os.PathLike[str]) ->
     written = {}
     for name, (station, left, right) in samples.items():
         path = out / f"{name}.csv"
-
-        def write(tmp: Path, s=station, lv=left, rv=right) -> None:
-            _native.write_profile_csv(str(tmp), s, lv, rv)
-
-        atomic_write(path, write)
+        atomic_write(path, partial(_write_profile, station, left, right))
         written[name] = path
     return written
+
+
+def _write_profile(station: FloatArray, left: FloatArray, right: FloatArray, tmp: Path) -> None:
+    """Write one profile to ``tmp`` in the CSV format the core reads (at full precision)."""
+    _native.write_profile_csv(str(tmp), station, left, right)
 
 
 def psd_estimate(
@@ -293,7 +295,7 @@ def psd_estimate(
     ----------
     station : array_like
         Stations (m): 1-D, uniformly spaced and increasing (resample an irregular survey
-        first, e.g. with :func:`numpy.interp`), at least 16 samples.
+        first, e.g. with :func:`numpy.interp`), at least 64 samples.
     profile : array_like
         The profile (m) at each station.
     segment_length : float, optional
@@ -312,7 +314,8 @@ def psd_estimate(
     """
     from scipy import signal
 
-    s = _checks.array(station, "station", unit="m", min_size=16)
+    # 64 samples: the default eighth is a segment of at least 8.
+    s = _checks.array(station, "station", unit="m", min_size=64)
     r = _checks.array(profile, "profile", unit="m")
     if r.size != s.size:
         raise ValueError(f"profile: must have as many samples as station ({s.size}), got {r.size}")

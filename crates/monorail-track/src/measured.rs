@@ -166,7 +166,8 @@ impl MeasuredProfile {
     pub fn read_csv(path: &Path) -> Result<Self, ProfileError> {
         let file = path.display().to_string();
         let err = |reason: String| ProfileError::new(&file, None, reason);
-        let meta = std::fs::metadata(path).map_err(|e| err(format!("cannot be read ({e})")))?;
+        let unreadable = |e: std::io::Error| err(format!("cannot be read ({})", io_reason(&e)));
+        let meta = std::fs::metadata(path).map_err(unreadable)?;
         if !meta.is_file() {
             return Err(err("not a regular file".into()));
         }
@@ -176,7 +177,7 @@ impl MeasuredProfile {
                 meta.len()
             )));
         }
-        let bytes = std::fs::read(path).map_err(|e| err(format!("cannot be read ({e})")))?;
+        let bytes = std::fs::read(path).map_err(unreadable)?;
         let text = String::from_utf8(bytes).map_err(|_| err("not UTF-8 text".into()))?;
         Self::parse_csv(&file, &text)
     }
@@ -307,6 +308,15 @@ impl MeasuredProfile {
     }
 }
 
+/// Why a file could not be read, without the OS's error number: "No such file or directory".
+fn io_reason(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" (os error ") {
+        Some(i) => text[..i].to_owned(),
+        None => text,
+    }
+}
+
 /// A header cell as (name, unit): `station_m`, `station [m]`, `station (m)` or `station`
 /// (no unit). Only the three profile columns are split at `_`, so other names stay whole.
 fn column_name(cell: &str) -> (String, Option<String>) {
@@ -429,9 +439,12 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let missing = dir.join("none.csv");
         let e = MeasuredProfile::read_csv(&missing).unwrap_err().to_string();
-        assert!(
-            e.starts_with(&format!("{}: cannot be read (", missing.display())),
-            "{e}"
+        assert_eq!(
+            e,
+            format!(
+                "{}: cannot be read (No such file or directory)",
+                missing.display()
+            )
         );
         let e = MeasuredProfile::read_csv(&dir).unwrap_err().to_string();
         assert!(e.ends_with(": not a regular file"), "{e}");

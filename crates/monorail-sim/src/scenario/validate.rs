@@ -102,8 +102,8 @@ pub(super) fn surfaces(ir: &IrregularitySection) -> [(&'static str, &SurfaceSect
 
 impl Scenario {
     /// Check every field once; errors name the field path and the allowed range. Returns
-    /// the scenario with what the checks built.
-    /// A NetCDF profile file is refused: [`Scenario::validate_reading`] takes its reader.
+    /// the scenario with what the checks built. A NetCDF profile file is refused:
+    /// [`Scenario::validate_reading`] takes its reader.
     pub fn validate(&self) -> Result<ValidScenario, SimError> {
         self.validate_reading(&mut no_netcdf)
     }
