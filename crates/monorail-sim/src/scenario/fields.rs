@@ -405,11 +405,11 @@ pub(crate) const FILE: Field = field(
     "irregularity.<surface>.file",
     "",
     Allowed::Rule(
-        "a CSV profile (station, left, right in m; from Python also NetCDF, `.nc`) covering \
-         the run's stations; psd and its settings and independent then at their defaults",
+        "CSV (station, left, right in m) or, from Python, NetCDF (`.nc`), covering the run's \
+         stations; psd, its settings and independent at their defaults",
     ),
-    "a measured profile replacing the synthesis, times scale, not tapered; a relative path \
-     is from the scenario file's directory (docs/profiles.md)",
+    "a measured profile replacing the synthesis (times scale, not tapered); relative to the \
+     scenario file's directory (docs/profiles.md)",
 )
 .default("none");
 
