@@ -63,15 +63,10 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// Number of samples: from `start` to at least `start + length`.
+    /// Number of samples, at `start + j dx`: from `start` to at least `start + length` (as
+    /// [`crate::synthesize`] lays them out).
     pub fn samples(&self) -> usize {
         (self.length / self.dx).ceil() as usize + 1
-    }
-
-    /// Station of sample `j` (m).
-    #[inline]
-    pub fn station(&self, j: usize) -> f64 {
-        self.start + j as f64 * self.dx
     }
 }
 
