@@ -307,3 +307,20 @@ def test_psd_estimate_refuses_bad_arguments() -> None:
         psd_estimate(s, np.zeros(100), segment_length=100.0)
     with pytest.raises(ValueError, match="^station: must be at least 64 samples"):
         psd_estimate(s[:60], np.zeros(60))
+
+
+def test_cli_profiles_of_a_smooth_scenario_is_refused_and_writes_nothing(tmp_path) -> None:
+    toml = tmp_path / "smooth.toml"
+    toml.write_text("[irregularity]\nenabled = false\n", encoding="utf-8")
+    out = tmp_path / "new" / "profiles"
+    p = subprocess.run(
+        [sys.executable, "-m", "monorail", "profiles", str(toml), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.strip().endswith(
+        "has no irregularity profile to export (every surface is smooth)"
+    )
+    assert not (tmp_path / "new").exists()  # the directories it made are removed again

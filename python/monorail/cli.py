@@ -538,10 +538,12 @@ def _profiles(args: argparse.Namespace) -> int:
     with _output_dir(args.out, _PROFILE_OUTPUTS, args.force) as staging:
         assert staging is not None  # --out is required
         written = export_profiles(scenario, staging)
+        if not written:
+            # Raised inside the output set: the directories it made are removed again.
+            raise _UserError(
+                "scenario: has no irregularity profile to export (every surface is smooth)"
+            )
     name = args.scenario or "the default scenario"
-    if not written:
-        print(f"monorail {__version__}: {name} has no irregularity profile; nothing written")
-        return 0
     files = ", ".join(path.name for path in written.values())
     seed = scenario["irregularity"]["seed"]
     print(f"wrote {files} of {name} (irregularity.seed = {seed}) to {args.out}")
