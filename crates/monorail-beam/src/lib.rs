@@ -5,12 +5,14 @@
 //! Units are SI throughout. The derivation of every matrix is in `docs/beam-model.md`.
 
 pub mod error;
+pub mod girder;
 pub mod modes;
 pub mod route;
 pub mod section;
 pub mod span;
 
 pub use error::{BeamError, Range};
+pub use girder::{Bearings, Girder, GirderShapes};
 pub use modes::ModeShapes;
 pub use route::Route;
 pub use section::{Section, SectionOptions};

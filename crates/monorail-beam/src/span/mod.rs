@@ -490,26 +490,7 @@ impl Span {
         direction: Direction,
         spectrum: Spectrum,
     ) -> Result<Vec<f64>, BeamError> {
-        let kind = match (direction, spectrum) {
-            (Direction::Vertical, Spectrum::Bending) => ModeKind::VerticalBending,
-            (Direction::Lateral, Spectrum::Bending) => ModeKind::LateralBending,
-            (Direction::Vertical, Spectrum::Shear) if self.theory == Theory::Timoshenko => {
-                ModeKind::VerticalShear
-            }
-            (Direction::Lateral, Spectrum::Shear) if self.theory == Theory::Timoshenko => {
-                ModeKind::LateralShear
-            }
-            (Direction::Torsion, Spectrum::Bending) => ModeKind::Torsion,
-            (Direction::Longitudinal, Spectrum::Bending) => ModeKind::Longitudinal,
-            _ => {
-                return Err(BeamError::invalid(
-                    "spectrum",
-                    "\"bending\" for Euler beams, torsion and longitudinal motion \
-                     (\"shear\" exists only for Timoshenko bending)",
-                    "\"shear\"",
-                ));
-            }
-        };
+        let kind = mode_kind(direction, spectrum, self.theory)?;
         let mut f: Vec<f64> = self
             .modes
             .iter()
@@ -666,6 +647,35 @@ impl Span {
             }
         }
     }
+}
+
+/// The kind of mode one direction and spectrum name: the rule `Span` and `Girder` share
+/// (the shear spectrum exists only in Timoshenko bending).
+pub(crate) fn mode_kind(
+    direction: Direction,
+    spectrum: Spectrum,
+    theory: Theory,
+) -> Result<ModeKind, BeamError> {
+    Ok(match (direction, spectrum) {
+        (Direction::Vertical, Spectrum::Bending) => ModeKind::VerticalBending,
+        (Direction::Lateral, Spectrum::Bending) => ModeKind::LateralBending,
+        (Direction::Vertical, Spectrum::Shear) if theory == Theory::Timoshenko => {
+            ModeKind::VerticalShear
+        }
+        (Direction::Lateral, Spectrum::Shear) if theory == Theory::Timoshenko => {
+            ModeKind::LateralShear
+        }
+        (Direction::Torsion, Spectrum::Bending) => ModeKind::Torsion,
+        (Direction::Longitudinal, Spectrum::Bending) => ModeKind::Longitudinal,
+        _ => {
+            return Err(BeamError::invalid(
+                "spectrum",
+                "\"bending\" for Euler beams, torsion and longitudinal motion \
+                 (\"shear\" exists only for Timoshenko bending)",
+                "\"shear\"",
+            ));
+        }
+    })
 }
 
 /// Undamped eigenpairs of a block (ascending, mass-normalised) and its modal damping matrix
