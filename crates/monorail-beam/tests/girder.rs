@@ -7,7 +7,10 @@
 // The references' small dense eliminations read as the algebra with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
-use monorail_beam::{Bearings, Direction, Girder, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_beam::{
+    Bearings, Direction, Girder, PointEntry, PointLoad, Section, SectionOptions, Span, Spectrum,
+    Theory,
+};
 use std::f64::consts::PI;
 
 fn chongqing() -> Section {
@@ -202,7 +205,17 @@ fn euler_frequencies(
     count: usize,
 ) -> Vec<f64> {
     let ei = section.youngs_modulus * section.inertia_vertical;
-    let mu = section.density * section.area;
+    euler_frequencies_of(spans, ei, section.mass_per_length(), end_spring, count)
+}
+
+/// [`euler_frequencies`] of a plane of rigidity `ei` and mass per length `mu`.
+fn euler_frequencies_of(
+    spans: &[f64],
+    ei: f64,
+    mu: f64,
+    end_spring: Option<f64>,
+    count: usize,
+) -> Vec<f64> {
     let total: f64 = spans.iter().sum();
     let det = |b: f64| euler_determinant(spans, b, end_spring, ei);
     let mut roots = Vec::new();
@@ -418,8 +431,9 @@ fn three_moment_deflection(spans: &[f64], ei: f64, p: f64, a: f64, x: f64) -> f6
 #[test]
 fn static_deflection_of_a_continuous_girder_is_the_three_moment_solution() {
     // The girder's flexibility from its kept modes, sum w(a) w(x) / omega^2 with the
-    // largest mode count: the series' terms fall as omega^-2 ~ m^-4, its tail beyond 50
-    // modes on 3 spans is ~1e-4 of the deflection, the elements' static error far smaller.
+    // largest mode count: the series' terms fall as omega^-2 ~ m^-4, its tail beyond 30
+    // modes on 3 spans (~10 half-waves a span) is ~3e-4 of the deflection, the elements'
+    // static error far smaller.
     let s = chongqing();
     let ei = s.youngs_modulus * s.inertia_vertical;
     let spans = [18.0, 25.0, 15.0];
@@ -534,6 +548,355 @@ fn the_modes_are_mass_normalised_and_orthogonal_by_quadrature() {
                 assert!(
                     (lateral - delta).abs() < 1e-9,
                     "{theory:?} lateral {i} {j}: {lateral}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn lateral_bending_on_elastic_bearings_is_the_vertical_frequency_equation_in_its_plane() {
+    // e = 0: lateral bending alone, on lateral springs at both ends of two spans... of one
+    // span (the reference's end springs), rigid inner supports being the reference's too.
+    let s = chongqing();
+    let l: f64 = 22.0;
+    let ei = s.youngs_modulus * s.inertia_lateral;
+    let k = 50.0 * ei / l.powi(3);
+    let bearings = Bearings {
+        lateral_stiffness: k,
+        ..Bearings::default()
+    };
+    let girder = Girder::new(&[l], s, Theory::EulerBernoulli, 4, bearings).unwrap();
+    let got: Vec<f64> = girder
+        .frequencies(Direction::Lateral, Spectrum::Bending)
+        .unwrap()
+        .iter()
+        .map(|f| 2.0 * PI * f)
+        .collect();
+    let reference = euler_frequencies_of(&[l], ei, s.mass_per_length(), Some(k), got.len());
+    assert!(got.len() >= 3);
+    for (a, b) in got.iter().zip(&reference) {
+        assert!(close(*a, *b, MESH), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn torsion_without_warping_over_rigid_supports_is_each_span_alone() {
+    // I_w = 0 and phi = 0 at every support: the spans twist independently, each with
+    // f = n c / (2 L_i), c = sqrt(G J / (rho I_p)) (a string per span); the girder's rate of
+    // twist may jump at the inner support. Tolerance: the mesh's.
+    let s = chongqing();
+    let spans = [18.0, 25.0];
+    let girder = Girder::new(&spans, s, Theory::Timoshenko, 8, rigid()).unwrap();
+    let got = girder
+        .frequencies(Direction::Torsion, Spectrum::Bending)
+        .unwrap();
+    let c = (s.shear_modulus * s.torsion_constant / (s.density * s.polar_inertia)).sqrt();
+    let mut reference: Vec<f64> = spans
+        .iter()
+        .flat_map(|l| (1..=20).map(move |n| n as f64 * c / (2.0 * l)))
+        .collect();
+    reference.sort_by(f64::total_cmp);
+    assert!(got.len() >= 4, "{got:?}");
+    for (a, b) in got.iter().zip(&reference) {
+        assert!(close(*a, *b, MESH), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn longitudinal_modes_are_a_bar_held_at_its_first_support() {
+    // Rigid fixed bearing: f = (2n - 1) c / (4 L) over the whole girder, c = sqrt(E / rho).
+    // On a spring k: u = A cos bx + B sin bx with E A u'(0) = k u(0), u'(L) = 0, i.e.
+    // b L tan(b L) = k L / (E A), one root in each ((n - 1) pi, (n - 1/2) pi), bisected.
+    let s = chongqing();
+    let spans = [18.0, 25.0, 15.0];
+    let total: f64 = spans.iter().sum();
+    let c = (s.youngs_modulus / s.density).sqrt();
+    let n = 5;
+    let girder = Girder::new(&spans, s, Theory::EulerBernoulli, n, rigid()).unwrap();
+    let got = girder
+        .frequencies(Direction::Longitudinal, Spectrum::Bending)
+        .unwrap();
+    for (i, f) in got.iter().enumerate() {
+        let reference = (2 * i + 1) as f64 * c / (4.0 * total);
+        assert!(close(*f, reference, MESH), "{f} vs {reference}");
+    }
+    let ea = s.youngs_modulus * s.area;
+    for ratio in [0.1, 1.0, 10.0] {
+        let k = ratio * ea / total;
+        let bearings = Bearings {
+            longitudinal_stiffness: k,
+            ..Bearings::default()
+        };
+        let girder = Girder::new(&spans, s, Theory::EulerBernoulli, n, bearings).unwrap();
+        let got = girder
+            .frequencies(Direction::Longitudinal, Spectrum::Bending)
+            .unwrap();
+        for (i, f) in got.iter().enumerate() {
+            let g = |z: f64| z * z.tan() - ratio;
+            let (mut lo, mut hi) = (i as f64 * PI + 1e-12, (i as f64 + 0.5) * PI - 1e-12);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if g(mid) < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let reference = 0.5 * (lo + hi) / total * c / (2.0 * PI);
+            assert!(
+                close(*f, reference, MESH),
+                "k = {ratio} EA/L: {f} vs {reference}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bearing_dampers_add_their_modal_damping_and_too_much_is_refused() {
+    // Springs far softer than the span (k L^3 / E I = 0.0125): the two lowest modes are the
+    // rigid span's bounce (omega^2 = 2 k / m, phi = 1 / sqrt(m)) and rocking (omega^2 = 6 k /
+    // m about the centre, phi(end) = (L/2) / sqrt(m L^2 / 12)), so the dampers c at both
+    // ends give xi = c / (m omega) and 3 c / (m omega) on top of the section's ratio. The
+    // span's flexibility lowers the frequencies by ~1e-4 (~k L^3 / (120 E I)): 1e-3.
+    let s = chongqing();
+    let l = 22.0;
+    let m = s.mass_per_length() * l;
+    let k = 1e4;
+    let c = 0.05 * (2.0 * k * m).sqrt();
+    let bearings = Bearings {
+        vertical_stiffness: k,
+        vertical_damping: c,
+        ..Bearings::default()
+    };
+    let girder = Girder::new(&[l], s, Theory::EulerBernoulli, 3, bearings).unwrap();
+    let modes = girder.natural_modes();
+    let bounce = (2.0 * k / m).sqrt();
+    let rocking = (6.0 * k / m).sqrt();
+    assert!(
+        close(modes[0].omega, bounce, 1e-3),
+        "{} vs {bounce}",
+        modes[0].omega
+    );
+    assert!(
+        close(modes[1].omega, rocking, 1e-3),
+        "{} vs {rocking}",
+        modes[1].omega
+    );
+    let xi = [c / (m * bounce), 3.0 * c / (m * rocking)];
+    for (mode, extra) in modes.iter().zip(xi) {
+        let expected = s.damping_ratio + extra;
+        assert!(
+            close(mode.damping_ratio, expected, 1e-3),
+            "{} vs {expected}",
+            mode.damping_ratio
+        );
+    }
+    // The girder's other families keep the section's ratio alone (their bearings rigid).
+    assert_eq!(modes[girder.lateral_dof(0)].damping_ratio, s.damping_ratio);
+    let overdamped = Bearings {
+        vertical_damping: 100.0 * c,
+        ..bearings
+    };
+    let e = Girder::new(&[l], s, Theory::EulerBernoulli, 3, overdamped)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("vertical_damping: must be small enough"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_mode_shape_of_one_span_is_the_normalised_sine() {
+    // sqrt(2 / (rho A L)) sin(n pi x / L) up to sign (Euler); 1e-3 of the amplitude for
+    // the mesh.
+    let s = chongqing();
+    let l = 22.0;
+    let girder = Girder::new(&[l], s, Theory::EulerBernoulli, 4, rigid()).unwrap();
+    let amplitude = (2.0 / (s.mass_per_length() * l)).sqrt();
+    let stations: Vec<f64> = (0..=44).map(|i| i as f64 * 0.5).collect();
+    for n in 1..=4 {
+        let shape = girder
+            .mode_shape(Direction::Vertical, n, &stations)
+            .unwrap();
+        let sign = shape[1].signum();
+        for (x, w) in stations.iter().zip(&shape) {
+            let reference = amplitude * (n as f64 * PI * x / l).sin();
+            assert!(
+                (sign * w - reference).abs() < 1e-3 * amplitude,
+                "n {n} x {x}"
+            );
+        }
+    }
+    let e = girder
+        .mode_shape(Direction::Vertical, 5, &stations)
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("mode: must be an integer in [1, 4]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_point_load_is_the_transpose_of_the_point_map() {
+    // A force F at the section's point (y, h) and a moment vector on the section: the
+    // generalized force of add_point_load must do the virtual work F . u + M . omega of the
+    // point's motion, written here from the section's fields (translation (u, v, w), roll
+    // phi about the shear-centre axis moving the point by (0, -h, y) phi, rotations (phi,
+    // -psi, theta)); and the point map's entries must sum to that motion. Sums of ~100
+    // products: 1e-12 relative.
+    let s = coupled();
+    let bearings = Bearings {
+        vertical_stiffness: 3e8,
+        torsional_stiffness: 4e8,
+        ..Bearings::default()
+    };
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut random = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+        let girder = Girder::new(&[18.0, 25.0], s, theory, 5, bearings).unwrap();
+        let mut shapes = girder.shapes();
+        for (x, y, h) in [
+            (6.3, 0.22, 0.75),
+            (18.0, -0.425, -0.25),
+            (37.9, 0.425, 0.45),
+        ] {
+            girder.evaluate(&mut shapes, x);
+            let q: Vec<f64> = (0..girder.n_dof()).map(|_| random()).collect();
+            // The section's fields from the shapes, by hand.
+            let n = girder.n_modes();
+            let sum = |values: &[f64], first: usize| -> f64 {
+                values.iter().zip(&q[first..]).map(|(a, b)| a * b).sum()
+            };
+            let (v0, l0, u0) = (0, n, 3 * n);
+            let (w, dw, psi) = (
+                sum(&shapes.w, v0),
+                sum(&shapes.w_slope, v0),
+                sum(&shapes.psi, v0),
+            );
+            let (v, dv, theta) = (
+                sum(&shapes.v, l0),
+                sum(&shapes.v_slope, l0),
+                sum(&shapes.theta, l0),
+            );
+            let (phi, dphi) = (sum(&shapes.phi, l0), sum(&shapes.phi_slope, l0));
+            let u = sum(&shapes.u, u0);
+            let displacement = [u, v - h * phi, w + y * phi];
+            let slope = [0.0, dv - h * dphi, dw + y * dphi];
+            let rotation = [phi, -psi, theta];
+            let (mut d, mut sl, mut r, mut t) = ([0.0; 3], [0.0; 3], [0.0; 3], 0.0);
+            girder.for_each_point_entry(&shapes, y, h, |k, e| match e {
+                PointEntry::Displacement(i, c) => d[i] += c * q[k],
+                PointEntry::Slope(i, c) => sl[i] += c * q[k],
+                PointEntry::Rotation(i, c) => r[i] += c * q[k],
+                PointEntry::Twist(c) => t += c * q[k],
+            });
+            let near = |a: f64, b: f64| (a - b).abs() < 1e-12 * b.abs().max(1e-3);
+            for i in 0..3 {
+                assert!(near(d[i], displacement[i]), "{theory:?} displacement {i}");
+                assert!(near(sl[i], slope[i]), "{theory:?} slope {i}");
+                assert!(near(r[i], rotation[i]), "{theory:?} rotation {i}");
+            }
+            assert!(near(t, dphi));
+            let motion = girder.section_motion(&shapes, &q);
+            let (d2, s2) = motion.at_point(y, h);
+            for i in 0..3 {
+                assert!(
+                    near(d2[i], displacement[i]) && near(s2[i], slope[i]),
+                    "{theory:?}"
+                );
+            }
+            assert!(near(motion.w_rotation, psi) && near(motion.v_rotation, theta));
+            assert!(near(motion.phi_slope, dphi));
+
+            let force = [random(), random(), random()];
+            let moment = [random(), random(), random()];
+            let mut load = PointLoad {
+                torque: moment[0],
+                moment_vertical: -moment[1],
+                moment_lateral: moment[2],
+                ..PointLoad::default()
+            };
+            load.add_force_at_point(force, y, h);
+            let mut f = vec![0.0; girder.n_dof()];
+            girder.add_point_load(&shapes, &load, &mut f);
+            let work_modal: f64 = f.iter().zip(&q).map(|(a, b)| a * b).sum();
+            let work: f64 = (0..3)
+                .map(|i| force[i] * displacement[i] + moment[i] * rotation[i])
+                .sum();
+            assert!(near(work_modal, work), "{theory:?}: {work_modal} vs {work}");
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_refused_naming_the_field() {
+    let s = chongqing();
+    let build = |spans: &[f64], n: usize, b: Bearings| {
+        Girder::new(spans, s, Theory::EulerBernoulli, n, b)
+            .unwrap_err()
+            .to_string()
+    };
+    let r = rigid();
+    assert_eq!(
+        build(&[], 4, r),
+        "spans: must be a list of 1 to 20 span lengths, got 0 spans"
+    );
+    assert_eq!(
+        build(&[20.0; 21], 4, r),
+        "spans: must be a list of 1 to 20 span lengths, got 21 spans"
+    );
+    for bad in [f64::NAN, -20.0, 0.0, 1000.5] {
+        let e = build(&[20.0, bad], 4, r);
+        assert!(
+            e.starts_with("spans[1]: must be finite and > 0, in [0.1, 1000] (m), got "),
+            "{e}"
+        );
+    }
+    assert_eq!(
+        build(&[600.0, 600.0], 4, r),
+        "spans (total length): must be finite and > 0, in [0.1, 1000] (m), got 1200.0"
+    );
+    for n in [0, Girder::MAX_MODES + 1] {
+        assert_eq!(
+            build(&[20.0], n, r),
+            format!("n_modes: must be an integer in [1, 30], got {n}")
+        );
+    }
+    let fields: [(&str, fn(&mut Bearings) -> &mut f64); 8] = [
+        ("vertical_stiffness", |b| &mut b.vertical_stiffness),
+        ("vertical_damping", |b| &mut b.vertical_damping),
+        ("lateral_stiffness", |b| &mut b.lateral_stiffness),
+        ("lateral_damping", |b| &mut b.lateral_damping),
+        ("longitudinal_stiffness", |b| &mut b.longitudinal_stiffness),
+        ("longitudinal_damping", |b| &mut b.longitudinal_damping),
+        ("torsional_stiffness", |b| &mut b.torsional_stiffness),
+        ("torsional_damping", |b| &mut b.torsional_damping),
+    ];
+    for (field, get) in fields {
+        let stiffness = field.ends_with("stiffness");
+        let mut bad_values = vec![f64::NAN, -1.0, f64::NEG_INFINITY];
+        if stiffness {
+            bad_values.push(0.0); // a mechanism
+        } else {
+            bad_values.push(f64::INFINITY);
+        }
+        for bad in bad_values {
+            let mut b = rigid();
+            *get(&mut b) = bad;
+            let e = build(&[20.0], 4, b);
+            assert!(e.starts_with(&format!("{field}: must be finite")), "{e}");
+            if stiffness {
+                assert!(
+                    e.contains("in [1e4, 1e13] (N/m or N m/rad), or inf (rigid)"),
+                    "{e}"
                 );
             }
         }

@@ -41,11 +41,12 @@ use element::BendingPlane;
 /// eigen-solver.
 pub const TOTAL_LENGTH_M: Range = Range::closed(0.1, 1000.0, "m");
 
-/// Elements per half-wave of the highest kept mode: Hermite and interdependent Timoshenko
-/// elements with consistent mass converge as `h^4` in frequency, so four elements per
-/// half-wave hold the highest kept mode within about 0.05 % (tests: the convergence and
-/// the comparison with `Span`), the lower ones far closer.
-const ELEMENTS_PER_HALF_WAVE: usize = 4;
+/// Elements per half-wave of the highest kept mode (the mesh has `3 * 2 n_modes` elements,
+/// shared out over the spans by length): both elements converge as `h^4` in frequency, and
+/// three per half-wave hold the worst kept mode of a span within ~1.3e-4 of the closed form
+/// (the convergence test measures 6e-4 at two, 4e-5 at four), the lower modes far closer.
+/// Every element more costs the dense eigen-solver its cube.
+const ELEMENTS_PER_HALF_WAVE: usize = 3;
 /// Elements on every span at least, so that a short span beside long ones is still meshed.
 const MIN_ELEMENTS_PER_SPAN: usize = 8;
 
@@ -85,10 +86,11 @@ pub struct Girder {
 }
 
 impl Girder {
-    /// Largest number of modes per direction accepted: the lateral-torsion family keeps
-    /// twice as many, and the mesh grows with them (a dense eigenproblem of ~1600
-    /// coordinates at 50).
-    pub const MAX_MODES: usize = 50;
+    /// Largest number of modes per direction accepted. The lateral-torsion family keeps
+    /// twice as many and the mesh grows with them: at 30 modes a Timoshenko girder's
+    /// lateral-torsion family has ~1700 coordinates, whose dense eigenproblem takes seconds
+    /// (the cost grows as the cube of the modes).
+    pub const MAX_MODES: usize = 30;
     /// Largest number of spans of one girder: continuous units have a few spans; 20 keeps
     /// the mesh's minimum per span within the dense eigen-solver's reach.
     pub const MAX_SPANS: usize = 20;
