@@ -1,11 +1,13 @@
 //! Track beams of a straddle-type monorail: sections, simply supported spans and routes of
-//! spans, solved by modal superposition (Timoshenko or Euler-Bernoulli bending, torsion with
-//! warping and shear-centre coupling, longitudinal motion).
+//! spans, and continuous girders on bearings (finite-element modes), solved by modal
+//! superposition (Timoshenko or Euler-Bernoulli bending, torsion with warping and
+//! shear-centre coupling, longitudinal motion).
 //!
 //! Units are SI throughout. The derivation of every matrix is in `docs/beam-model.md`.
 
 pub mod error;
 pub mod girder;
+pub mod modal;
 pub mod modes;
 pub mod route;
 pub mod section;
@@ -13,6 +15,7 @@ pub mod span;
 
 pub use error::{BeamError, Range};
 pub use girder::{Bearings, Girder, GirderShapes};
+pub use modal::ModalBeam;
 pub use modes::ModeShapes;
 pub use route::Route;
 pub use section::{Section, SectionOptions};

@@ -870,7 +870,8 @@ fn bad_input_is_refused_naming_the_field() {
             format!("n_modes: must be an integer in [1, 30], got {n}")
         );
     }
-    let fields: [(&str, fn(&mut Bearings) -> &mut f64); 8] = [
+    type Field = fn(&mut Bearings) -> &mut f64;
+    let fields: [(&str, Field); 8] = [
         ("vertical_stiffness", |b| &mut b.vertical_stiffness),
         ("vertical_damping", |b| &mut b.vertical_damping),
         ("lateral_stiffness", |b| &mut b.lateral_stiffness),
