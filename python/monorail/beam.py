@@ -1,4 +1,4 @@
-"""Track-beam tools: sections, simply supported spans, and the beam verification problems.
+"""Track-beam tools: sections, spans, continuous girders and the beam verification problems.
 
 Axes: ``x`` along the beam, ``y`` lateral (left), ``z`` up; SI units throughout.
 
@@ -9,6 +9,9 @@ Axes: ``x`` along the beam, ``y`` lateral (left), ``z`` up; SI units throughout.
   ``span.frequencies(direction, spectrum="bending")`` returns the natural frequencies in Hz,
   ascending, for ``direction`` in ``"vertical" | "lateral" | "torsion" | "longitudinal"`` and
   ``spectrum`` in ``"bending" | "shear"`` (``"shear"``: the Timoshenko upper spectrum).
+- :class:`Girder` -- a girder continuous over its inner supports, on rigid or elastic
+  bearings, its modes by finite elements (``docs/girders.md``); ``girder.frequencies`` as a
+  span's, and ``girder.mode_shape(direction, mode, x)``.
 - :func:`moving_force` -- a constant force crossing a span (Fryba's problem).
 - :func:`moving_sprung_mass` -- a sprung mass crossing a span (Biggs' problem).
 
@@ -25,6 +28,7 @@ import numpy.typing as _npt
 from monorail import _checks, _native
 
 __all__ = [
+    "Girder",
     "Integrator",
     "MovingForceResult",
     "Section",
@@ -44,6 +48,17 @@ FloatArray = _npt.NDArray[_np.float64]
 _THEORIES = ("timoshenko", "euler")
 _DIRECTIONS = ("vertical", "lateral", "torsion", "longitudinal")
 _SPECTRA = ("bending", "shear")
+#: The bearings' fields (N/m, N s/m; N m/rad, N m s/rad for the torsional pair).
+_BEARING_KEYS = (
+    "vertical_stiffness",
+    "vertical_damping",
+    "lateral_stiffness",
+    "lateral_damping",
+    "longitudinal_stiffness",
+    "longitudinal_damping",
+    "torsional_stiffness",
+    "torsional_damping",
+)
 _INTEGRATORS = ("zhai", "newmark", "generalized_alpha")
 #: Zhai's parameters psi and phi (-): from 0.01 (below it the predictor's extrapolation
 #: vanishes to rounding) to 1; 1/2 is the method's recommended value. The one range still
@@ -322,6 +337,165 @@ class Span:
             _checks.text(direction, "direction", _DIRECTIONS),
             _checks.text(spectrum, "spectrum", _SPECTRA),
         )
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+class Girder:
+    """A girder continuous over its inner supports, on bearings; immutable.
+
+    Its modes are computed by finite elements (``docs/girders.md``).
+
+    Parameters
+    ----------
+    spans : sequence of float
+        Span lengths (m), 1 to 20 of them (``monorail._native.Girder.MAX_SPANS``), each in
+        [0.1, 1000], in total at most 1000 m. One span: a simply supported span.
+    section : Section
+        Material and cross-section.
+    theory : {"timoshenko", "euler"}
+        Beam theory of the bending modes.
+    n_modes : int
+        Modes kept per direction, an integer in [1, 30] (``monorail._native.Girder.MAX_MODES``):
+        ``n_modes`` vertical, ``2 * n_modes`` lateral-torsion and ``n_modes`` longitudinal.
+    bearings : dict, optional
+        The bearings, the same at every support: any of ``vertical_stiffness``,
+        ``vertical_damping``, ``lateral_stiffness``, ``lateral_damping``,
+        ``longitudinal_stiffness``, ``longitudinal_damping``, ``torsional_stiffness``,
+        ``torsional_damping`` (N/m, N s/m; N m/rad, N m s/rad). A missing stiffness is rigid
+        (``inf``), a missing damping 0. The longitudinal bearing holds the first support only.
+
+    Raises
+    ------
+    ValueError
+        A bad argument, named, with its allowed range and the value given.
+    """
+
+    __slots__ = ("_native", "_section")
+
+    _native: _native.Girder
+    _section: Section
+
+    def __init__(
+        self,
+        spans: Any,
+        section: Section,
+        theory: str = "timoshenko",
+        n_modes: int = 10,
+        bearings: dict[str, float] | None = None,
+    ) -> None:
+        if not isinstance(section, Section):
+            raise ValueError(
+                f"section: must be a monorail.beam.Section, got {type(section).__name__}"
+            )
+        if isinstance(spans, str | bytes) or not hasattr(spans, "__len__"):
+            raise ValueError(
+                f"spans: must be a sequence of span lengths, got {_checks.echo(spans)}"
+            )
+        if isinstance(spans, _np.ndarray) and spans.ndim != 1:
+            raise ValueError(f"spans: must be a 1-D sequence, got shape {spans.shape}")
+        lengths = [_checks.real(length, f"spans[{i}]") for i, length in enumerate(spans)]
+        if bearings is None:
+            bearings = {}
+        if not isinstance(bearings, dict):
+            raise ValueError(
+                f"bearings: must be a dict of the keys {', '.join(_BEARING_KEYS)}, "
+                f"got {_checks.echo(bearings)}"
+            )
+        for key in bearings:
+            if key not in _BEARING_KEYS:
+                raise ValueError(
+                    f"bearings: must have keys among {', '.join(_BEARING_KEYS)}, got {key!r}"
+                )
+        native = _native.Girder(
+            lengths,
+            section._native,
+            _checks.text(theory, "theory", _THEORIES),
+            _checks.integer(n_modes, "n_modes", 1, _native.Girder.MAX_MODES),
+            {key: _checks.real(value, key) for key, value in bearings.items()},
+        )
+        object.__setattr__(self, "_native", native)
+        object.__setattr__(self, "_section", section)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Girder is immutable: cannot set {name!r}")
+
+    @property
+    def spans(self) -> list[float]:
+        """Span lengths (m)."""
+        return self._native.spans
+
+    @property
+    def length(self) -> float:
+        """Total length (m)."""
+        return self._native.length
+
+    @property
+    def section(self) -> Section:
+        """The section."""
+        return self._section
+
+    @property
+    def theory(self) -> str:
+        """``"timoshenko"`` or ``"euler"``."""
+        return self._native.theory
+
+    @property
+    def n_modes(self) -> int:
+        """Modes kept per direction (the lateral-torsion family keeps twice as many)."""
+        return self._native.n_modes
+
+    @property
+    def n_dof(self) -> int:
+        """Modal coordinates in total, ``4 * n_modes``."""
+        return self._native.n_dof
+
+    @property
+    def n_elements(self) -> int:
+        """Finite elements along the girder."""
+        return self._native.n_elements
+
+    @property
+    def bearings(self) -> dict[str, float]:
+        """The bearings, every field (``inf``: rigid)."""
+        return self._native.bearings
+
+    def frequencies(self, direction: str, spectrum: str = "bending") -> FloatArray:
+        """Return the natural frequencies (Hz, ascending) of one direction among the kept modes.
+
+        The arguments are those of :meth:`Span.frequencies`. A lateral-torsion mode counts as
+        ``"torsion"`` when the roll holds most of its kinetic energy, else as ``"lateral"``.
+        """
+        return self._native.frequencies(
+            _checks.text(direction, "direction", _DIRECTIONS),
+            _checks.text(spectrum, "spectrum", _SPECTRA),
+        )
+
+    def mode_shape(self, direction: str, mode: int, x: Any) -> FloatArray:
+        """Return the mass-normalised shape of one mode at the stations ``x``.
+
+        Parameters
+        ----------
+        direction : {"vertical", "lateral", "torsion", "longitudinal"}
+            Which modes: the field returned is ``w``, ``v`` (shear centre), the roll ``phi``
+            or ``u``.
+        mode : int
+            1-based, in the order of :meth:`frequencies` (bending spectrum).
+        x : float or 1-D array of float
+            Stations (m from the girder's start); off the girder the shape is 0.
+        """
+        stations = _checks.array(x, "x", ndim=None)
+        if stations.ndim > 1:
+            raise ValueError(f"x: must be a number or a 1-D array, got shape {stations.shape}")
+        if isinstance(mode, bool | _np.bool_) or not isinstance(mode, int | _np.integer):
+            raise ValueError(f"mode: must be an integer >= 1, got {_checks.echo(mode)}")
+        shape = self._native.mode_shape(
+            _checks.text(direction, "direction", _DIRECTIONS),
+            int(mode),
+            stations.ravel().tolist(),
+        )
+        return shape.reshape(stations.shape)
 
     def __repr__(self) -> str:
         return repr(self._native)

@@ -1,11 +1,15 @@
-//! Bindings of a single span: its section, its modal model and the moving-load benchmarks.
+//! Bindings of a single span (its section, its modal model and the moving-load benchmarks)
+//! and of a continuous girder's modes.
 
-use monorail_sim::beam::{Direction, LENGTH_M, Section, SectionOptions, Span, Spectrum, Theory};
+use monorail_sim::beam::{
+    Bearings, Direction, Girder, LENGTH_M, Section, SectionOptions, Span, Spectrum, Theory,
+};
 use monorail_sim::beam_benchmarks::{FORCE_N, SPEED_M_S};
 use monorail_sim::integrate::{Method, ZhaiParams, critical_omega_h};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::collections::HashMap;
 
 use crate::errors::{OrRaise, count, invalid, no_panic, parse};
 
@@ -248,6 +252,163 @@ impl PySpan {
     }
 }
 
+/// The bearings' fields by name, in the order Python documents them.
+const BEARING_FIELDS: [&str; 8] = [
+    "vertical_stiffness",
+    "vertical_damping",
+    "lateral_stiffness",
+    "lateral_damping",
+    "longitudinal_stiffness",
+    "longitudinal_damping",
+    "torsional_stiffness",
+    "torsional_damping",
+];
+
+fn bearing_field<'a>(b: &'a mut Bearings, name: &str) -> Option<&'a mut f64> {
+    Some(match name {
+        "vertical_stiffness" => &mut b.vertical_stiffness,
+        "vertical_damping" => &mut b.vertical_damping,
+        "lateral_stiffness" => &mut b.lateral_stiffness,
+        "lateral_damping" => &mut b.lateral_damping,
+        "longitudinal_stiffness" => &mut b.longitudinal_stiffness,
+        "longitudinal_damping" => &mut b.longitudinal_damping,
+        "torsional_stiffness" => &mut b.torsional_stiffness,
+        "torsional_damping" => &mut b.torsional_damping,
+        _ => return None,
+    })
+}
+
+/// A girder continuous over its inner supports, on bearings, its modes by finite elements.
+#[pyclass(frozen, name = "Girder", module = "monorail._native")]
+struct PyGirder {
+    inner: Girder,
+    section: PySection,
+}
+
+#[pymethods]
+impl PyGirder {
+    /// Largest number of modes per direction.
+    #[classattr]
+    const MAX_MODES: usize = Girder::MAX_MODES;
+    /// Largest number of spans.
+    #[classattr]
+    const MAX_SPANS: usize = Girder::MAX_SPANS;
+
+    /// `bearings`: the fields by name (missing: rigid, undamped).
+    #[new]
+    #[pyo3(signature = (spans, section, theory="timoshenko", n_modes=10, bearings=None))]
+    fn new(
+        spans: Vec<f64>,
+        section: PyRef<'_, PySection>,
+        theory: &str,
+        n_modes: i64,
+        bearings: Option<HashMap<String, f64>>,
+    ) -> PyResult<Self> {
+        let theory: Theory = parse(theory)?;
+        let n = count(
+            "n_modes",
+            n_modes,
+            &format!("an integer in [1, {}]", Girder::MAX_MODES),
+        )?;
+        let mut b = Bearings::default();
+        for (name, value) in bearings.unwrap_or_default() {
+            let field = bearing_field(&mut b, &name).ok_or_else(|| {
+                invalid(
+                    "bearings",
+                    &format!("keys among {}", BEARING_FIELDS.join(", ")),
+                    format!("{name:?}"),
+                )
+            })?;
+            *field = value;
+        }
+        let inner = Girder::new(&spans, section.inner, theory, n, b).or_raise()?;
+        Ok(Self {
+            inner,
+            section: section.clone(),
+        })
+    }
+
+    #[getter]
+    fn spans(&self) -> Vec<f64> {
+        self.inner.spans().to_vec()
+    }
+    #[getter]
+    fn length(&self) -> f64 {
+        self.inner.length()
+    }
+    #[getter]
+    fn section(&self) -> PySection {
+        self.section.clone()
+    }
+    #[getter]
+    fn theory(&self) -> &'static str {
+        match self.inner.theory() {
+            Theory::Timoshenko => "timoshenko",
+            Theory::EulerBernoulli => "euler",
+        }
+    }
+    #[getter]
+    fn n_modes(&self) -> usize {
+        self.inner.n_modes()
+    }
+    #[getter]
+    fn n_dof(&self) -> usize {
+        self.inner.n_dof()
+    }
+    #[getter]
+    fn n_elements(&self) -> usize {
+        self.inner.n_elements()
+    }
+    /// The bearings, every field by name.
+    #[getter]
+    fn bearings(&self) -> HashMap<String, f64> {
+        let mut b = *self.inner.bearings();
+        BEARING_FIELDS
+            .iter()
+            .map(|&name| {
+                let value = bearing_field(&mut b, name).map_or(f64::NAN, |v| *v);
+                (name.to_owned(), value)
+            })
+            .collect()
+    }
+
+    #[pyo3(signature = (direction, spectrum="bending"))]
+    fn frequencies<'py>(
+        &self,
+        py: Python<'py>,
+        direction: &str,
+        spectrum: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let d: Direction = parse(direction)?;
+        let s: Spectrum = parse(spectrum)?;
+        let f = self.inner.frequencies(d, s).or_raise()?;
+        Ok(f.into_pyarray(py))
+    }
+
+    /// Mass-normalised shape of mode `mode` (1-based) of `direction` at the stations `x`.
+    fn mode_shape<'py>(
+        &self,
+        py: Python<'py>,
+        direction: &str,
+        mode: i64,
+        x: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let d: Direction = parse(direction)?;
+        let m = count("mode", mode, "an integer >= 1")?;
+        let shape = self.inner.mode_shape(d, m, &x).or_raise()?;
+        Ok(shape.into_pyarray(py))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Girder(spans={:?}, theory={:?}, n_modes={})",
+            self.inner.spans(),
+            self.theory(),
+            self.inner.n_modes()
+        )
+    }
+}
+
 /// Moving constant force over a span; returns a dict of NumPy arrays.
 #[pyfunction]
 #[pyo3(signature = (span, force, speed, dt, integrator="zhai", t_end=None, direction="vertical"))]
@@ -348,6 +509,7 @@ fn check_beam_argument(name: &str, value: f64) -> PyResult<f64> {
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySection>()?;
     m.add_class::<PySpan>()?;
+    m.add_class::<PyGirder>()?;
     m.add_function(wrap_pyfunction!(moving_force, m)?)?;
     m.add_function(wrap_pyfunction!(moving_sprung_mass, m)?)?;
     m.add_function(wrap_pyfunction!(zhai_critical_omega_h, m)?)?;

@@ -1,11 +1,12 @@
 //! What the Python bindings use of the lower crates, by domain, so that they depend on this
 //! crate alone. Only what they use: add a name here when a binding needs it.
 
-/// Sections, spans and their enums.
+/// Sections, spans, girders and their enums.
 pub mod beam {
     pub use monorail_beam::span::LENGTH_M;
     pub use monorail_beam::{
-        BeamError, Direction, Range, Section, SectionOptions, Span, Spectrum, Theory,
+        BeamError, Bearings, Direction, Girder, Range, Section, SectionOptions, Span, Spectrum,
+        Theory,
     };
 }
 
