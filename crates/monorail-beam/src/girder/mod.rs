@@ -88,7 +88,7 @@ pub struct Girder {
 impl Girder {
     /// Largest number of modes per direction accepted. The lateral-torsion family keeps
     /// twice as many and the mesh grows with them: at 30 modes a Timoshenko girder's
-    /// lateral-torsion family has ~1700 coordinates, whose dense eigenproblem takes seconds
+    /// lateral-torsion family has ~1300 coordinates, whose dense eigenproblem takes ~2 s
     /// (the cost grows as the cube of the modes).
     pub const MAX_MODES: usize = 30;
     /// Largest number of spans of one girder: continuous units have a few spans; 20 keeps
