@@ -12,14 +12,26 @@
 use faer::{Mat, Side};
 
 use super::assemble::FamilyMatrices;
+use crate::error::BeamError;
 
 /// The `count` lowest eigenpairs: circular frequencies ascending and the mass-normalised
 /// modes (`x' M x = 1`) as the columns of a `n x count` matrix.
-pub(crate) fn lowest_modes(family: &FamilyMatrices, count: usize) -> (Vec<f64>, Mat<f64>) {
-    let llt = family
-        .stiffness
-        .llt(Side::Lower)
-        .expect("the stiffness of a girder restrained by its bearings is positive definite");
+///
+/// The bearings' ranges keep `K` positive definite; should round-off still defeat its
+/// factor (a bearing at the edge of its range on an extreme section), the error names
+/// `stiffness_fields` rather than the solver panicking.
+pub(crate) fn lowest_modes(
+    family: &FamilyMatrices,
+    count: usize,
+    stiffness_fields: &str,
+) -> Result<(Vec<f64>, Mat<f64>), BeamError> {
+    let llt = family.stiffness.llt(Side::Lower).map_err(|_| {
+        BeamError::invalid(
+            stiffness_fields,
+            "a stiffness that leaves the girder restrained to round-off",
+            "a stiffness matrix that is not positive definite",
+        )
+    })?;
     let l = llt.L();
     // B = L^-1 (L^-1 M)': M is symmetric, so this is L^-1 M L^-T.
     let mut b = family.mass.clone();
@@ -48,5 +60,5 @@ pub(crate) fn lowest_modes(family: &FamilyMatrices, count: usize) -> (Vec<f64>, 
         }
         omega.push(1.0 / mu[col].sqrt());
     }
-    (omega, modes)
+    Ok((omega, modes))
 }

@@ -186,7 +186,7 @@ impl Girder {
             &matrices,
             n_modes,
             s.damping_ratio,
-            "vertical_damping",
+            ("vertical_stiffness", "vertical_damping"),
         )?;
 
         let dofs = assemble::lateral_dofs(
@@ -205,7 +205,10 @@ impl Girder {
             &matrices,
             2 * n_modes,
             s.damping_ratio,
-            "lateral_damping, torsional_damping",
+            (
+                "lateral_stiffness, torsional_stiffness",
+                "lateral_damping, torsional_damping",
+            ),
         )?;
 
         let dofs = assemble::longitudinal_dofs(
@@ -222,7 +225,7 @@ impl Girder {
             &matrices,
             n_modes,
             s.damping_ratio,
-            "longitudinal_damping",
+            ("longitudinal_stiffness", "longitudinal_damping"),
         )?;
 
         let mut girder = Self {
@@ -283,9 +286,10 @@ impl Girder {
                 share[2] += whole.quadratic(&d[nb..], nb);
             }
         }
-        let mut counts = std::collections::HashMap::new();
+        // The ordinal of each mode among its kind, counted in ascending order.
+        let mut counts = [0usize; 6];
         let mut push = |modes: &mut Vec<NaturalMode>, kind: ModeKind, (omega, xi): (f64, f64)| {
-            let n = counts.entry(kind as u8).or_insert(0);
+            let n = &mut counts[kind as usize];
             *n += 1;
             modes.push(NaturalMode {
                 n: *n,
@@ -483,16 +487,17 @@ fn modal_terms(m: &NaturalMode) -> (f64, f64) {
 
 /// Solve one family for its `count` lowest modes, with their damping ratios: the section's
 /// ratio plus the bearings' dampers on the mode, `phi' C_b phi / (2 omega)` (the modes'
-/// off-diagonal damping neglected). A ratio of 1 or more is refused naming `damping_field`.
+/// off-diagonal damping neglected). A ratio of 1 or more is refused naming `damping_field`,
+/// a stiffness the eigen-solver cannot factor naming `stiffness_fields`.
 fn family(
     mesh: &Mesh,
     dofs: &FamilyDofs,
     matrices: &FamilyMatrices,
     count: usize,
     section_ratio: f64,
-    damping_field: &str,
+    (stiffness_fields, damping_field): (&str, &str),
 ) -> Result<(FamilyModes, Vec<(f64, f64)>), BeamError> {
-    let (omega, shapes) = eigen::lowest_modes(matrices, count);
+    let (omega, shapes) = eigen::lowest_modes(matrices, count, stiffness_fields)?;
     let mut modes = Vec::with_capacity(count);
     for (m, &w) in omega.iter().enumerate() {
         let bearing: f64 = dofs
