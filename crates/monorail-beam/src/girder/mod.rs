@@ -24,6 +24,7 @@ mod assemble;
 mod bearings;
 mod eigen;
 mod element;
+mod family;
 mod shapes;
 #[cfg(test)]
 mod tests;
@@ -31,9 +32,10 @@ mod tests;
 pub use bearings::{BEARING_DAMPING, BEARING_STIFFNESS, Bearings};
 pub use shapes::GirderShapes;
 
-use assemble::{FamilyDofs, FamilyMatrices, Mesh, TorsionLine};
+use assemble::{FamilyMatrices, Mesh, TorsionLine};
 use bearings::Support;
 use element::BendingPlane;
+use family::{FamilyModes, family};
 
 /// A girder's total length (m): 0.1 m (one shortest span) to 1 km, as long as the longest
 /// single span: continuous units of track beams and viaducts are a few hundred metres, and
@@ -49,24 +51,6 @@ pub const TOTAL_LENGTH_M: Range = Range::closed(0.1, 1000.0, "m");
 const ELEMENTS_PER_HALF_WAVE: usize = 3;
 /// Elements on every span at least, so that a short span beside long ones is still meshed.
 const MIN_ELEMENTS_PER_SPAN: usize = 8;
-
-/// The modes of one family: for each element and each kept mode, the values of the
-/// element's local dofs (constrained ones 0), element-major.
-#[derive(Debug, Clone)]
-struct FamilyModes {
-    count: usize,
-    per_element: usize,
-    values: Vec<f64>,
-}
-
-impl FamilyModes {
-    /// Local dofs of mode `m` on element `e`.
-    #[inline]
-    fn of(&self, e: usize, m: usize) -> &[f64] {
-        let start = (e * self.count + m) * self.per_element;
-        &self.values[start..start + self.per_element]
-    }
-}
 
 /// A girder continuous over `spans.len()` spans with its modal model.
 #[derive(Debug, Clone)]
@@ -354,7 +338,8 @@ impl Girder {
     pub fn nodes(&self) -> &[f64] {
         &self.mesh.nodes
     }
-    /// Every mode, in coordinate order.
+    /// Every mode, in coordinate order; `n` is its ordinal among the kept modes of its kind
+    /// (ascending frequency), where `Span`'s is the mode's wave number.
     pub fn natural_modes(&self) -> &[NaturalMode] {
         &self.modes
     }
@@ -483,54 +468,4 @@ impl Girder {
 #[inline]
 fn modal_terms(m: &NaturalMode) -> (f64, f64) {
     (2.0 * m.damping_ratio * m.omega, m.omega * m.omega)
-}
-
-/// Solve one family for its `count` lowest modes, with their damping ratios: the section's
-/// ratio plus the bearings' dampers on the mode, `phi' C_b phi / (2 omega)` (the modes'
-/// off-diagonal damping neglected). A ratio of 1 or more is refused naming `damping_field`,
-/// a stiffness the eigen-solver cannot factor naming `stiffness_fields`.
-fn family(
-    mesh: &Mesh,
-    dofs: &FamilyDofs,
-    matrices: &FamilyMatrices,
-    count: usize,
-    section_ratio: f64,
-    (stiffness_fields, damping_field): (&str, &str),
-) -> Result<(FamilyModes, Vec<(f64, f64)>), BeamError> {
-    let (omega, shapes) = eigen::lowest_modes(matrices, count, stiffness_fields)?;
-    let mut modes = Vec::with_capacity(count);
-    for (m, &w) in omega.iter().enumerate() {
-        let bearing: f64 = dofs
-            .dampers
-            .iter()
-            .map(|&(i, c)| c * shapes[(i, m)] * shapes[(i, m)])
-            .sum();
-        let xi = section_ratio + bearing / (2.0 * w);
-        if !crate::section::DAMPING_RATIO.contains(xi) {
-            return Err(BeamError::invalid(
-                damping_field,
-                "small enough that every mode's damping ratio stays below 1",
-                format!("a damping ratio of {xi} in mode {} of the family", m + 1),
-            ));
-        }
-        modes.push((w, xi));
-    }
-    let per = dofs.per_element;
-    let mut values = vec![0.0; mesh.n_elements() * count * per];
-    for e in 0..mesh.n_elements() {
-        for (j, g) in dofs.of_element(e).iter().enumerate() {
-            let Some(g) = *g else { continue };
-            for m in 0..count {
-                values[(e * count + m) * per + j] = shapes[(g, m)];
-            }
-        }
-    }
-    Ok((
-        FamilyModes {
-            count,
-            per_element: per,
-            values,
-        },
-        modes,
-    ))
 }
