@@ -903,3 +903,43 @@ fn bad_input_is_refused_naming_the_field() {
         }
     }
 }
+
+#[test]
+fn two_equal_timoshenko_spans_hold_the_simply_supported_spectrum_in_their_antisymmetric_modes() {
+    // Antisymmetric about the middle support, a mode of two equal spans has zero moment
+    // (and bimoment) there: each span moves as a simply supported one, so every frequency
+    // of Span's closed form (Timoshenko, coupled lateral-torsion too) is among the girder's.
+    // The nearest girder frequency to each of the lowest within the mesh's 1e-3.
+    let l = 22.0;
+    for section in [chongqing(), coupled()] {
+        let girder = Girder::new(&[l, l], section, Theory::Timoshenko, 8, rigid()).unwrap();
+        let span = Span::new(l, section, Theory::Timoshenko, 8).unwrap();
+        let vertical: Vec<f64> = family_omegas(&girder, 0, 8)
+            .iter()
+            .map(|w| w / (2.0 * PI))
+            .collect();
+        let lateral: Vec<f64> = family_omegas(&girder, 8, 16)
+            .iter()
+            .map(|w| w / (2.0 * PI))
+            .collect();
+        let nearest = |list: &[f64], f: f64| {
+            list.iter()
+                .map(|g| (g / f - 1.0).abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        for f in hz(&span, Direction::Vertical, Spectrum::Bending)
+            .iter()
+            .take(3)
+        {
+            assert!(nearest(&vertical, *f) < MESH, "vertical {f}");
+        }
+        let mut merged: Vec<f64> = hz(&span, Direction::Lateral, Spectrum::Bending)
+            .into_iter()
+            .chain(hz(&span, Direction::Torsion, Spectrum::Bending))
+            .collect();
+        merged.sort_by(f64::total_cmp);
+        for f in merged.iter().take(5) {
+            assert!(nearest(&lateral, *f) < MESH, "lateral-torsion {f}");
+        }
+    }
+}
