@@ -4,9 +4,10 @@
 //! to the motion of a point of a section by the same [`PointEntry`] terms, so a model written
 //! against [`ModalBeam`] holds either.
 
+use crate::error::BeamError;
 use crate::girder::{Girder, GirderShapes};
 use crate::modes::ModeShapes;
-use crate::span::{NaturalMode, PointEntry, PointLoad, SectionMotion, Span};
+use crate::span::{Direction, NaturalMode, PointEntry, PointLoad, SectionMotion, Span, Spectrum};
 
 /// A beam solved by modal superposition (see the module docs). Every method is the
 /// implementing type's own, of the same name.
@@ -40,7 +41,16 @@ pub trait ModalBeam {
     fn solve_mass(&self, rhs: &mut [f64]);
     fn mass_times(&self, x: &[f64], out: &mut [f64]);
     fn energy(&self, q: &[f64], q_dot: &[f64]) -> f64;
+    fn for_each_matrix_entry(
+        &self,
+        offset: usize,
+        cm: f64,
+        cc: f64,
+        ck: f64,
+        visit: impl FnMut(usize, usize, f64),
+    );
     fn highest_mode(&self) -> (f64, f64);
+    fn frequencies(&self, direction: Direction, spectrum: Spectrum) -> Result<Vec<f64>, BeamError>;
 }
 
 /// Forward each method to the type's inherent one of the same name.
@@ -95,8 +105,25 @@ macro_rules! forward {
         fn energy(&self, q: &[f64], q_dot: &[f64]) -> f64 {
             <$beam>::energy(self, q, q_dot)
         }
+        fn for_each_matrix_entry(
+            &self,
+            offset: usize,
+            cm: f64,
+            cc: f64,
+            ck: f64,
+            visit: impl FnMut(usize, usize, f64),
+        ) {
+            <$beam>::for_each_matrix_entry(self, offset, cm, cc, ck, visit)
+        }
         fn highest_mode(&self) -> (f64, f64) {
             <$beam>::highest_mode(self)
+        }
+        fn frequencies(
+            &self,
+            direction: Direction,
+            spectrum: Spectrum,
+        ) -> Result<Vec<f64>, BeamError> {
+            <$beam>::frequencies(self, direction, spectrum)
         }
     };
 }
