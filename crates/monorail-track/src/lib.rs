@@ -13,6 +13,7 @@ pub mod compound;
 pub mod error;
 pub mod horizontal;
 pub mod irregularity;
+pub mod joints;
 pub mod measured;
 pub mod seeds;
 pub mod surfaces;
