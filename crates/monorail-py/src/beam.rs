@@ -215,10 +215,7 @@ impl PySpan {
     }
     #[getter]
     fn theory(&self) -> &'static str {
-        match self.inner.theory() {
-            Theory::Timoshenko => "timoshenko",
-            Theory::EulerBernoulli => "euler",
-        }
+        self.inner.theory().name()
     }
     #[getter]
     fn n_modes(&self) -> usize {
@@ -342,10 +339,7 @@ impl PyGirder {
     }
     #[getter]
     fn theory(&self) -> &'static str {
-        match self.inner.theory() {
-            Theory::Timoshenko => "timoshenko",
-            Theory::EulerBernoulli => "euler",
-        }
+        self.inner.theory().name()
     }
     #[getter]
     fn n_modes(&self) -> usize {

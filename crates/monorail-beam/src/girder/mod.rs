@@ -402,11 +402,7 @@ impl Girder {
 
     /// Highest circular frequency (rad/s) and its damping ratio.
     pub fn highest_mode(&self) -> (f64, f64) {
-        self.modes
-            .iter()
-            .map(|m| (m.omega, m.damping_ratio))
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .unwrap_or((0.0, 0.0))
+        crate::span::highest_of(&self.modes)
     }
 
     /// Visit every block of the modal matrices as `(offset, dim, mass, damping, stiffness)`,

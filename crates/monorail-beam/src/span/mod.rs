@@ -31,6 +31,16 @@ pub enum Theory {
     EulerBernoulli,
 }
 
+impl Theory {
+    /// The theory's name as a scenario writes it (what [`str::parse`] reads back).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Timoshenko => "timoshenko",
+            Self::EulerBernoulli => "euler",
+        }
+    }
+}
+
 impl std::str::FromStr for Theory {
     type Err = BeamError;
     fn from_str(s: &str) -> Result<Self, BeamError> {
@@ -114,6 +124,16 @@ pub struct NaturalMode {
     pub kind: ModeKind,
     pub omega: f64,
     pub damping_ratio: f64,
+}
+
+/// The highest circular frequency (rad/s) among `modes` and its damping ratio; `(0, 0)` for
+/// none.
+pub(crate) fn highest_of(modes: &[NaturalMode]) -> (f64, f64) {
+    modes
+        .iter()
+        .map(|m| (m.omega, m.damping_ratio))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap_or((0.0, 0.0))
 }
 
 /// A small dense block (dimension 1 to 3) of the span's modal matrices, row-major.
@@ -547,11 +567,7 @@ impl Span {
 
     /// Highest circular frequency of the span (rad/s) and its damping ratio.
     pub fn highest_mode(&self) -> (f64, f64) {
-        self.modes
-            .iter()
-            .map(|m| (m.omega, m.damping_ratio))
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .unwrap_or((0.0, 0.0))
+        highest_of(&self.modes)
     }
 
     /// Visit every block of the span's modal matrices as `(offset, dim, mass, damping,
