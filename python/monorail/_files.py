@@ -17,12 +17,14 @@ what it held before.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import shutil
 import signal
 import stat
 import tempfile
 import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
@@ -33,12 +35,79 @@ __all__ = [
     "deferred_signals",
     "prepare_output_dir",
     "remove_created",
+    "remove_stale_staging",
     "shown",
     "write_netcdf",
 ]
 
-#: The name prefix of a staging directory inside an output directory.
+#: The name prefix of a staging directory inside an output directory. The full name is
+#: ``.monorail-staging.<host>.<pid>.<created>.<random>``: the host (a hash of its name), the
+#: owner's process id and the time it was made (Unix seconds), so that a later command on the
+#: same ``--out`` can tell a directory left by a killed process (SIGKILL runs no clean-up).
 STAGING_PREFIX = ".monorail-staging."
+
+
+def _host() -> str:
+    import socket
+
+    return hashlib.sha256(socket.gethostname().encode()).hexdigest()[:8]
+
+
+def _staging_prefix() -> str:
+    return f"{STAGING_PREFIX}{_host()}.{os.getpid()}.{int(time.time())}."
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process: alive
+        return True
+    return True
+
+
+def _started_after(pid: int, created: int) -> bool:
+    """Return whether process ``pid`` started after ``created`` (its pid then reused)."""
+    try:
+        started = os.stat(f"/proc/{pid}").st_ctime
+    except OSError:
+        return False  # no /proc (macOS): a live pid is taken as the owner
+    return started > created + 1
+
+
+def remove_stale_staging(out: Path) -> list[tuple[Path, int]]:
+    """Remove the staging directories in ``out`` left by processes no longer running.
+
+    A directory is stale when it was made on this host by a process that has ended, or
+    whose pid now belongs to a process started after the directory was made. Returns the
+    removed directories with their owners' pids. Directories of other hosts or of running
+    processes are left alone.
+    """
+    removed: list[tuple[Path, int]] = []
+    try:
+        entries = list(os.scandir(out))
+    except OSError:
+        return removed
+    host = _host()
+    for entry in entries:
+        if not entry.name.startswith(STAGING_PREFIX):
+            continue
+        parts = entry.name[len(STAGING_PREFIX) :].split(".")
+        if len(parts) != 4 or parts[0] != host or not (parts[1] + parts[2]).isdigit():
+            continue
+        pid, created = int(parts[1]), int(parts[2])
+        if pid == os.getpid() or (_alive(pid) and not _started_after(pid, created)):
+            continue
+        try:
+            if not entry.is_dir(follow_symlinks=False):
+                continue
+        except OSError:
+            continue
+        shutil.rmtree(entry.path, ignore_errors=True)
+        if not os.path.lexists(entry.path):
+            removed.append((Path(entry.path), pid))
+    return removed
 
 
 def shown(path: Path | str) -> str:
@@ -227,12 +296,15 @@ class StagedOutputs:
         self.force = force
         self.field = field
         self.created: list[Path] = []
+        #: Staging directories of ended processes removed from ``out``, with their pids.
+        self.removed_stale: list[tuple[Path, int]] = []
         staging: Path | None = None
         try:
             # Deferred: an interrupt cannot fall between making a directory and noting it.
             with deferred_signals():
                 self.created = prepare_output_dir(out, self.names, force, field)
-                staging = Path(tempfile.mkdtemp(dir=out, prefix=STAGING_PREFIX))
+                self.removed_stale = remove_stale_staging(out)
+                staging = Path(tempfile.mkdtemp(dir=out, prefix=_staging_prefix()))
         except BaseException as err:
             if staging is not None:
                 shutil.rmtree(staging, ignore_errors=True)

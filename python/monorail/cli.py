@@ -96,9 +96,17 @@ def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterato
     if out is None:
         yield None
         return
+    if not out:
+        raise _UserError("--out: must be a directory path, got ''")
     staged: StagedOutputs | None = None
     try:
         staged = StagedOutputs(Path(out), names, force)
+        for path, pid in staged.removed_stale:
+            print(
+                f"monorail: removed {shown(path)}, the staging directory of process {pid}, "
+                "which ended without cleaning up",
+                file=sys.stderr,
+            )
         yield staged.dir
     except OSError as err:
         if staged is None:
@@ -106,8 +114,15 @@ def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterato
         staged.discard()
         final = staged.final(err.filename)
         if final is None:
-            raise
+            raise _UserError(_unstaged(str(err), staged)) from None
         raise _UserError(f"--out: cannot write {shown(final)} ({_reason(err)})") from None
+    except ValueError as err:
+        if staged is None:
+            raise
+        staged.discard()
+        if str(staged.dir) not in str(err):
+            raise
+        raise ValueError(_unstaged(str(err), staged)) from None
     except BaseException:
         if staged is not None:
             staged.discard()
@@ -120,12 +135,45 @@ def _output_dir(out: str | None, names: tuple[str, ...], force: bool) -> Iterato
         ) from None
 
 
+def _unstaged(message: str, staged: StagedOutputs) -> str:
+    """Return ``message`` naming the final paths the user asked for.
+
+    The staging directory is named as ``--out``, a temporary file ``.name.abc123.tmp`` as
+    ``name``: paths the user never typed.
+    """
+    import re
+
+    text = message.replace(str(staged.dir), str(staged.out))
+    return re.sub(r"(^|/)\.([^/'\"\s]+)\.[A-Za-z0-9_]+\.tmp\b", r"\1\2", text)
+
+
 def _reason(err: OSError) -> str:
     """Return why a write failed, in a few words (HDF5's own messages run to lines)."""
     if err.errno:
         return os.strerror(err.errno)
     text = " ".join(str(err.strerror or err).split())
     return text if len(text) <= 80 else text[:77] + "..."
+
+
+@contextlib.contextmanager
+def _reported_recomputation() -> Iterator[None]:
+    """Print a line when a study runs again samples whose checkpoint files did not verify."""
+    import warnings
+
+    from monorail.study import CheckpointRecomputed
+
+    with warnings.catch_warnings():
+        shown_before = warnings.showwarning
+
+        def show(message: Any, category: Any, *args: Any, **kwargs: Any) -> None:
+            if issubclass(category, CheckpointRecomputed):
+                print(f"monorail: {message}", file=sys.stderr)
+            else:
+                shown_before(message, category, *args, **kwargs)
+
+        warnings.simplefilter("always", CheckpointRecomputed)
+        warnings.showwarning = show
+        yield
 
 
 def _study_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -502,7 +550,7 @@ def _mc(args: argparse.Namespace) -> int:
     from monorail.study import monte_carlo
 
     scenario = _scenario(args.scenario)
-    with _output_dir(args.out, _MC_OUTPUTS, args.force) as staging:
+    with _output_dir(args.out, _MC_OUTPUTS, args.force) as staging, _reported_recomputation():
         result = monte_carlo(scenario, args.samples, **_study_kwargs(args))
         summary = result.summary()
         name = args.scenario or "the default scenario"
@@ -559,7 +607,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
     scenario = _scenario(None if args.scenario == "default" else args.scenario)
     values = [_value(v) for v in args.values]
-    with _output_dir(args.out, _SWEEP_OUTPUTS, args.force) as staging:
+    with _output_dir(args.out, _SWEEP_OUTPUTS, args.force) as staging, _reported_recomputation():
         table = sweep(scenario, args.parameter, values, args.samples, **_study_kwargs(args))
         picked = _shown_columns(list(table.columns))
         means = table[picked].groupby(level=0).mean()
@@ -591,7 +639,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     out = Path(args.out)
     started = time.monotonic()
-    with _output_dir(args.out, paper.OUTPUTS, args.force) as staging:
+    with _output_dir(args.out, paper.OUTPUTS, args.force) as staging, _reported_recomputation():
         assert staging is not None  # --out has a default
         paper.reproduce(staging, n_samples=args.samples, **_study_kwargs(args))
     minutes = (time.monotonic() - started) / 60

@@ -15,14 +15,18 @@ gives bitwise the same table on any number of threads, on any executor and in an
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import hashlib
 import itertools
 import json
 import math
 import os
+import stat
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -34,21 +38,22 @@ import numpy as np
 import numpy.typing as npt
 
 from monorail import _native, evaluation
-from monorail._files import atomic_write
+from monorail._checks import echo
+from monorail._files import atomic_write, shown
 from monorail.scenario import Scenario
 
 if TYPE_CHECKING:
     import pandas
     import xarray
 
-__all__ = ["MonteCarloResult", "monte_carlo", "sample_seed", "sweep"]
+__all__ = ["CheckpointRecomputed", "MonteCarloResult", "monte_carlo", "sample_seed", "sweep"]
 
 FloatArray = npt.NDArray[np.float64]
 
 #: Most samples of one study (a sample is a whole run; a million is weeks of machine time).
 MAX_SAMPLES = 1_000_000
 #: Checkpoint file layout version: a change makes old checkpoints unreadable, never misread.
-_CHECKPOINT_FORMAT = 1
+_CHECKPOINT_FORMAT = 2
 
 
 def sample_seed(seed: int, sample: int) -> int:
@@ -145,7 +150,17 @@ def _run_chunk(
     Picklable in, picklable out: this is what executors are sent. ``stop`` (thread executors
     only: signals reach the main thread alone) stops the chunk within 0.1 s once set.
     """
-    batch = _batch(scenario_json, settings)
+    return _run_batch(_batch(scenario_json, settings), seed, samples, threads, stop)
+
+
+def _run_batch(
+    batch: Any, seed: int, samples: list[int], threads: int, stop: threading.Event | None
+) -> tuple[list[str] | None, list[_Sample], float]:
+    """Run some samples on a built model.
+
+    A thread executor's chunk is given the study's own: a model built again in a thread
+    could not be stopped by ``stop``.
+    """
     out: list[_Sample] = []
 
     def keep(sample: int, s: int, values: Any, error: str | None, channels: Any) -> None:
@@ -157,17 +172,108 @@ def _run_chunk(
 
 # ------------------------------------------------------------------------------ checkpoint
 
+#: The fields of a checkpoint record, each checked on reading.
+_RECORD_FIELDS = ("key", "sample", "seed", "columns", "values", "error", "channels", "checksum")
+#: A temporary file of a checkpoint older than this (s) belongs to no running study (a write
+#: takes milliseconds): it was left by a killed process and is removed.
+_STALE_TMP_S = 3600.0
+
+
+def _checksum(record: dict[str, Any]) -> str:
+    """Return the SHA-256 of a record without its checksum, as canonical JSON.
+
+    Floats are written as Python's shortest round-trip repr, so a record read back and
+    written again gives the same text: the checksum verifies the numbers bit for bit.
+    """
+    body = {k: v for k, v in record.items() if k != "checksum"}
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _is_int(x: Any) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool)
+
+
+def _floats(x: Any, n: int | None = None) -> bool:
+    """Return whether ``x`` is a list of numbers (``n`` of them if given); NaN is one."""
+    return (
+        isinstance(x, list)
+        and (n is None or len(x) == n)
+        and all(isinstance(v, float) or _is_int(v) for v in x)
+    )
+
+
+def _sample_problem(
+    s: Any, sample: int, seed: int, columns: list[str], n_channels: int
+) -> str | None:
+    """Return what is wrong with a finished sample of a study (None when it is sound).
+
+    What a checkpoint record and an executor's chunk must both hold: the sample asked for,
+    its seed, one value per column (or none, with the failure's message) and the kept
+    channels, one series each, of one length.
+    """
+    if not isinstance(s, _Sample):
+        return f"holds a {type(s).__name__} where a sample goes"
+    if not _is_int(s.sample) or s.sample != sample:
+        return f"holds sample {echo(s.sample)} where sample {sample} goes"
+    if not _is_int(s.seed) or s.seed != sample_seed(seed, sample):
+        return f"holds the seed {echo(s.seed)}, not the sample's {sample_seed(seed, sample)}"
+    if s.values is None:
+        if not isinstance(s.error, str):
+            return f"has no values and no error message (error {echo(s.error)})"
+        if s.channels is not None:
+            return "has kept channels for a failed sample"
+        return None
+    if s.error is not None:
+        return f"has values and an error ({echo(s.error)})"
+    if not _floats(s.values, len(columns)):
+        got = len(s.values) if isinstance(s.values, list) else echo(s.values)
+        return f"has values {got} where the study has {len(columns)} columns"
+    if n_channels == 0:
+        return None if s.channels is None else "has kept channels the study did not ask for"
+    if not (isinstance(s.channels, list) and len(s.channels) == n_channels):
+        return f"must have {n_channels} kept channels"
+    if not all(_floats(c) for c in s.channels) or len({len(c) for c in s.channels}) != 1:
+        return "has kept channels that are not series of numbers of one length"
+    return None
+
+
+def _record_problem(d: Any, key: str, columns: list[str]) -> str | None:
+    """Return what is wrong with the form of a parsed record (None when it is sound)."""
+    if not isinstance(d, dict):
+        return f"holds a JSON {type(d).__name__}, not a record"
+    if set(d) != set(_RECORD_FIELDS):
+        missing = sorted(set(_RECORD_FIELDS) - set(d))
+        extra = sorted(set(d) - set(_RECORD_FIELDS))
+        return f"has the fields missing {missing} and unknown {echo(extra)}"
+    if not isinstance(d["checksum"], str) or d["checksum"] != _checksum(d):
+        return "does not match its checksum"
+    if d["key"] != key:
+        return "belongs to another study (its key differs)"
+    if d["columns"] != columns:
+        return "has other columns than the study's"
+    return None
+
 
 class _Checkpoint:
     """Finished samples of one study on disk, one file each, written atomically.
 
     The study's key hashes the scenario, the seed, the index settings, the package version
-    and the file format; samples live in ``DIR/<key>/sample-<i>.json`` and each file repeats
-    the key and its sample number, so a changed scenario never reads old samples and a
-    stray file is never mixed in.
+    and the file format; samples live in ``DIR/<key>/sample-<i>.json``. Each record repeats
+    the key, its sample number, its seed and the study's columns, and carries a SHA-256
+    checksum of all of them and its values: a file that does not parse, does not verify or
+    does not hold what the study expects is never merged; its sample is run again and
+    reported (:attr:`MonteCarloResult.recomputed`).
     """
 
-    def __init__(self, root: Path, scenario: Scenario, seed: int, settings: _Settings) -> None:
+    def __init__(
+        self,
+        root: Path,
+        scenario: Scenario,
+        seed: int,
+        settings: _Settings,
+        columns: list[str],
+    ) -> None:
         from monorail import __version__
 
         identity = {
@@ -179,34 +285,75 @@ class _Checkpoint:
         }
         text = json.dumps(identity, sort_keys=True)
         self.key = hashlib.sha256(text.encode()).hexdigest()[:24]
+        self.seed, self.columns, self.n_channels = seed, columns, len(settings.channels)
         self.dir = Path(root) / self.key
         try:
             self.dir.mkdir(parents=True, exist_ok=True)
+            if not self.dir.is_dir() or self.dir.is_symlink():
+                raise NotADirectoryError(errno.ENOTDIR, "not a directory")
         except OSError as err:
-            raise ValueError(f"checkpoint: cannot create {str(self.dir)!r} ({err})") from None
+            raise ValueError(
+                f"checkpoint: cannot create {shown(self.dir)} ({err.strerror})"
+            ) from None
+        self._remove_stale_temporaries()
         study = self.dir / "study.json"
-        if not study.exists():
+        if not study.is_file():
             atomic_write(study, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+    def _remove_stale_temporaries(self) -> None:
+        now = time.time()
+        for tmp in self.dir.glob(".*.tmp"):
+            with contextlib.suppress(OSError):
+                if now - tmp.lstat().st_mtime > _STALE_TMP_S:
+                    tmp.unlink()
 
     def _path(self, sample: int) -> Path:
         return self.dir / f"sample-{sample:07d}.json"
 
-    def load(self, samples: Sequence[int]) -> tuple[list[str] | None, dict[int, _Sample]]:
-        columns: list[str] | None = None
+    def load(self, samples: Sequence[int]) -> tuple[dict[int, _Sample], dict[int, str]]:
+        """Return the samples on disk that verify, and why each other file was not read."""
         done: dict[int, _Sample] = {}
+        bad: dict[int, str] = {}
         for i in samples:
+            path = self._path(i)
             try:
-                d = json.loads(self._path(i).read_text(encoding="utf-8"))
-            except (OSError, ValueError):
+                st = os.lstat(path)
+            except FileNotFoundError:
                 continue  # not run yet (atomic writes leave no partial file)
-            if d.get("key") != self.key or d.get("sample") != i:
-                continue
-            done[i] = _Sample(i, int(d["seed"]), d["values"], d["error"], d.get("channels"))
-            columns = columns or d.get("columns")
-        return columns, done
+            except OSError as err:
+                reason = err.strerror
+                raise ValueError(f"checkpoint: cannot read {shown(path)} ({reason})") from None
+            if not stat.S_ISREG(st.st_mode):
+                raise ValueError(f"checkpoint: {shown(path)} must be a regular file")
+            s, problem = self._read(path, i)
+            if s is None:
+                bad[i] = f"{path.name} {problem}"
+            else:
+                done[i] = s
+        return done, bad
 
-    def store(self, s: _Sample, columns: list[str] | None) -> None:
-        record = {"key": self.key, "columns": columns, **s.__dict__}
+    def _read(self, path: Path, i: int) -> tuple[_Sample | None, str | None]:
+        try:
+            d = json.loads(path.read_bytes().decode("utf-8"))
+            problem = _record_problem(d, self.key, self.columns)
+        except OSError as err:
+            return None, f"cannot be read ({err.strerror})"
+        except (ValueError, RecursionError):  # not UTF-8, not JSON, nested beyond reason
+            return None, "is not a JSON record"
+        if problem is not None:
+            return None, problem
+        if d["sample"] != i:
+            return None, f"holds sample {echo(d['sample'])}"
+        s = _Sample(i, d["seed"], d["values"], d["error"], d["channels"])
+        problem = _sample_problem(s, i, self.seed, self.columns, self.n_channels)
+        if problem is not None:
+            return None, problem
+        s.values = None if s.values is None else [float(v) for v in s.values]
+        return s, None
+
+    def store(self, s: _Sample) -> None:
+        record = {"key": self.key, "columns": self.columns, **s.__dict__}
+        record["checksum"] = _checksum(record)
         text = json.dumps(record)
         atomic_write(self._path(s.sample), lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
@@ -274,6 +421,12 @@ def _statistics(data: Any) -> dict[str, Any]:
     }
 
 
+def _empty_series(name: str) -> pandas.Series:
+    import pandas as pd
+
+    return pd.Series(dtype=object, name=name).rename_axis("sample")
+
+
 @dataclass
 class MonteCarloResult:
     """The samples of one study.
@@ -308,6 +461,9 @@ class MonteCarloResult:
     channel_rate: float | None = None
     #: When the study's result was assembled (UTC, ISO 8601), for its provenance.
     created: str = field(default_factory=lambda: datetime.now(UTC).isoformat(timespec="seconds"))
+    #: Samples whose checkpoint file did not parse, verify or hold the study's sample, by
+    #: sample, with the reason: they were run again (their table rows are the new runs').
+    recomputed: pandas.Series = field(default_factory=lambda: _empty_series("reason"))
 
     def summary(self) -> pandas.DataFrame:
         """Return mean, std, p5, p50, p95 (and the count of finished samples) per index.
@@ -406,6 +562,10 @@ def _chunks(samples: list[int], size: int) -> list[list[int]]:
     return [samples[k : k + size] for k in range(0, len(samples), size)]
 
 
+class CheckpointRecomputed(UserWarning):
+    """Checkpoint files that did not parse or verify: their samples were run again."""
+
+
 class _Study:
     """The bookkeeping of one study: what is done, what is left, and its table at the end.
 
@@ -418,7 +578,7 @@ class _Study:
         n: int,
         seed: int,
         settings: _Settings,
-        checkpoint: str | Path | None,
+        checkpoint: Path | None,
         bar: _Progress,
     ) -> None:
         self.scenario, self.seed, self.settings, self.bar = scenario, seed, settings, bar
@@ -427,37 +587,76 @@ class _Study:
         # refuse (a bad setting, channel or step) is refused now, naming the field.
         self.batch = _batch(self.json, settings)
         self.channel_rate: float = self.batch.kept_sample_rate()
+        # Known from the model: what every sample, from a checkpoint or an executor, holds.
+        self.columns: list[str] = list(self.batch.columns() or [])
         self.samples = list(range(n))
         self.store = (
-            None if checkpoint is None else _Checkpoint(Path(checkpoint), scenario, seed, settings)
+            None
+            if checkpoint is None
+            else _Checkpoint(checkpoint, scenario, seed, settings, self.columns)
         )
-        self.columns, self.done = self.store.load(self.samples) if self.store else (None, {})
+        self.done: dict[int, _Sample] = {}
+        #: Samples whose checkpoint file was not read, and why (they are run again).
+        self.recomputed: dict[int, str] = {}
+        if self.store is not None:
+            self.done, self.recomputed = self.store.load(self.samples)
         self.todo = [i for i in self.samples if i not in self.done]
         self.lock = threading.Lock()
+        if self.recomputed:
+            first = next(iter(self.recomputed.items()))
+            warnings.warn(
+                f"checkpoint: {len(self.recomputed)} sample(s) run again, their files not "
+                f"read (e.g. sample {first[0]}: {first[1]}) in {shown(self.store.dir)}",
+                CheckpointRecomputed,
+                stacklevel=3,
+            )
         if self.done:
             bar.advance(len(self.done))
 
-    def finished(self, columns: list[str] | None, s: _Sample) -> None:
+    def finished(self, s: _Sample) -> None:
         with self.lock:
-            self.columns = self.columns or columns
             self.done[s.sample] = s
             if self.store is not None:
-                self.store.store(s, self.columns)
+                self.store.store(s)
             self.bar.advance()
 
-    def on_chunk(self, result: tuple[list[str] | None, list[_Sample], float]) -> None:
+    def on_chunk(self, chunk: list[int], result: Any) -> None:
+        """Take a chunk's samples once all of them are what the study asked for."""
+        problem = self._chunk_problem(chunk, result)
+        if problem is not None:
+            raise ValueError(f"executor: the chunk of samples {echo(chunk)} came back {problem}")
+        for s in result[1]:
+            self.finished(s)
+
+    def _chunk_problem(self, chunk: list[int], result: Any) -> str | None:
+        if not (isinstance(result, tuple | list) and len(result) == 3):
+            return f"as {echo(result)}, not (columns, samples, rate)"
         columns, outs, _rate = result
-        for s in outs:
-            self.finished(columns, s)
+        if list(columns or []) != self.columns:
+            n = len(columns) if isinstance(columns, list | tuple) else echo(columns)
+            return f"with {n} columns, not the study's {len(self.columns)}"
+        if not isinstance(outs, list) or len(outs) != len(chunk):
+            n = len(outs) if isinstance(outs, list) else echo(outs)
+            return f"with {n} samples, not {len(chunk)}"
+        if not all(isinstance(o, _Sample) for o in outs):
+            return "with something else than samples"
+        if sorted(o.sample for o in outs if _is_int(o.sample)) != chunk:
+            return "with other samples than those sent"
+        n_channels = len(self.settings.channels)
+        for o in outs:
+            problem = _sample_problem(o, o.sample, self.seed, self.columns, n_channels)
+            if problem is not None:
+                return f"with sample {o.sample} that {problem}"
+        return None
 
     def submit(
         self, executor: Any, size: int, threads: int, stop: threading.Event | None
-    ) -> list[tuple[Any, _Study]]:
-        args = (self.json, self.settings, self.seed)
-        return [
-            (executor.submit(_run_chunk, *args, chunk, threads, stop), self)
-            for chunk in _chunks(self.todo, size)
-        ]
+    ) -> list[tuple[Any, _Study, list[int]]]:
+        if isinstance(executor, ThreadPoolExecutor):
+            fn, args = _run_batch, (self.batch, self.seed)
+        else:
+            fn, args = _run_chunk, (self.json, self.settings, self.seed)
+        return [(chunk, fn, (*args, chunk, threads, stop)) for chunk in _chunks(self.todo, size)]
 
     def run_threads(self, workers: int | None) -> None:
         """Run what is left on the core's thread pool (``None``: one thread per core)."""
@@ -466,12 +665,12 @@ class _Study:
         batch = self.batch
 
         def on_sample(i: int, s: int, values: Any, error: str | None, channels: Any) -> None:
-            self.finished(batch.columns(), _make_sample(i, s, values, error, channels))
+            self.finished(_make_sample(i, s, values, error, channels))
 
         batch.run(self.seed, self.todo, workers or 0, on_sample)
 
     def result(self) -> MonteCarloResult:
-        return _assemble(
+        r = _assemble(
             self.scenario,
             self.seed,
             self.settings,
@@ -480,15 +679,78 @@ class _Study:
             self.done,
             self.channel_rate,
         )
+        import pandas as pd
+
+        r.recomputed = pd.Series(self.recomputed, dtype=object, name="reason").rename_axis("sample")
+        return r
 
 
-def _wait_all(futures: list[tuple[Any, _Study]], stop: threading.Event | None = None) -> None:
+#: After an error or Ctrl-C, how long (s) chunks still running may take to be handed over
+#: (thread chunks end within 0.1 s of the stop event); the study returns then.
+_INTERRUPT_GRACE_S = 1.0
+
+
+def _submit_all(
+    executor: Any, work: list[tuple[list[int], Callable[..., Any], tuple[Any, ...], _Study]]
+) -> list[tuple[Any, _Study, list[int]]]:
+    """Submit every chunk and check that what comes back is a future.
+
+    On a failure, what was submitted is cancelled and the error names the executor.
+    """
+    futures: list[tuple[Any, _Study, list[int]]] = []
+    try:
+        for chunk, fn, args, study in work:
+            try:
+                future = executor.submit(fn, *args)
+            except Exception as err:  # a shut-down pool, a submit of another signature
+                raise ValueError(
+                    f"executor: submit(fn, *args) failed ({type(err).__name__}: {echo(str(err))})"
+                ) from None
+            if not all(callable(getattr(future, m, None)) for m in ("done", "result")):
+                raise ValueError(
+                    "executor: submit() must return a future with done() and result(), "
+                    f"got {echo(future)}"
+                )
+            futures.append((future, study, chunk))
+    except BaseException:
+        for f, _, _ in futures:
+            _cancel(f)
+        raise
+    return futures
+
+
+def _cancel(future: Any) -> None:
+    cancel = getattr(future, "cancel", None)
+    if callable(cancel):
+        with contextlib.suppress(Exception):
+            cancel()
+
+
+def _run_on(
+    executor: Any,
+    studies: list[_Study],
+    size: int,
+    threads: int,
+    stop: threading.Event | None,
+) -> None:
+    work = [
+        (chunk, fn, args, st)
+        for st in studies
+        for chunk, fn, args in st.submit(executor, size, threads, stop)
+    ]
+    _wait_all(_submit_all(executor, work), stop)
+
+
+def _wait_all(
+    futures: list[tuple[Any, _Study, list[int]]], stop: threading.Event | None = None
+) -> None:
     """Hand each chunk's result to its study as it finishes.
 
     concurrent.futures and Dask futures both have ``done()``, ``result()`` and ``cancel()``.
     On an error or Ctrl-C: ``stop`` is set (chunks running on threads end within 0.1 s),
-    what has not started is cancelled, every chunk that did finish is still handed over
-    (to its checkpoint), and the first error is re-raised.
+    what has not started is cancelled, the chunks that finish within
+    :data:`_INTERRUPT_GRACE_S` are still handed over (to their checkpoint), and the first
+    error is re-raised.
     """
     pending = list(futures)
     try:
@@ -499,24 +761,63 @@ def _wait_all(futures: list[tuple[Any, _Study]], stop: threading.Event | None = 
                 continue
             for p in finished:
                 pending.remove(p)
-                p[1].on_chunk(p[0].result())
+                p[1].on_chunk(p[2], p[0].result())
     except BaseException:
         if stop is not None:
             stop.set()
-        for f, _ in pending:
-            f.cancel()
-        for f, study in pending:
-            try:
-                if not f.cancelled():
-                    study.on_chunk(f.result(timeout=30))
-            except BaseException:  # noqa: BLE001, S110 - the first error is re-raised below
-                pass
+        for f, _, _ in pending:
+            _cancel(f)
+        deadline = time.monotonic() + _INTERRUPT_GRACE_S
+        while pending and time.monotonic() < deadline:
+            for p in list(pending):
+                with contextlib.suppress(Exception):  # the first error is re-raised below
+                    if not p[0].done():
+                        continue
+                    pending.remove(p)
+                    cancelled = getattr(p[0], "cancelled", None)
+                    if not (callable(cancelled) and cancelled()):
+                        p[1].on_chunk(p[2], p[0].result())
+            time.sleep(0.02)
         raise
 
 
 def _executor_threads(executor: Any) -> threading.Event | None:
     """Return a stop event for a thread executor (its chunks do not see Ctrl-C), else None."""
     return threading.Event() if isinstance(executor, ThreadPoolExecutor) else None
+
+
+def _checked_executor(executor: Any) -> Any:
+    """Return ``executor`` after checking it has ``submit``.
+
+    Its futures are checked as they come (:func:`_submit_all`).
+    """
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(
+            "executor: must have submit(fn, *args) returning futures (a concurrent.futures "
+            f"executor, a Dask distributed.Client), got {echo(executor)}"
+        )
+    return executor
+
+
+def _checked_progress(progress: Any) -> bool | Callable[[int, int], object]:
+    if isinstance(progress, bool | np.bool_):
+        return bool(progress)
+    if callable(progress):
+        return progress  # type: ignore[no-any-return]
+    raise ValueError(
+        f"progress: must be True, False or a callable (done, total), got {echo(progress)}"
+    )
+
+
+def _checked_checkpoint(checkpoint: Any) -> Path | None:
+    if checkpoint is None:
+        return None
+    if not isinstance(checkpoint, str | os.PathLike):
+        raise ValueError(f"checkpoint: must be a directory path, got {echo(checkpoint)}")
+    text = os.fsdecode(os.fspath(checkpoint))
+    if not text or "\0" in text:
+        raise ValueError(f"checkpoint: must be a directory path, got {echo(text)}")
+    return Path(text)
 
 
 def _chunk_size(chunk_size: int | None) -> int:
@@ -589,6 +890,8 @@ def monte_carlo(
     if workers is not None:
         workers = _count(workers, "workers", 1, 1024)
     size = _chunk_size(chunk_size)
+    executor = _checked_executor(executor)
+    progress = _checked_progress(progress)
     settings = _settings(segment, band, method, lowpass_hz, channels, decimate)
     study = _Study(
         *_study_args(scenario, n_samples, seed, checkpoint, settings),
@@ -597,8 +900,7 @@ def monte_carlo(
     if executor is None:
         study.run_threads(workers)
     elif study.todo:
-        stop = _executor_threads(executor)
-        _wait_all(study.submit(executor, size, workers or 1, stop), stop)
+        _run_on(executor, [study], size, workers or 1, _executor_threads(executor))
     return study.result()
 
 
@@ -608,12 +910,12 @@ def _study_args(
     seed: int,
     checkpoint: str | Path | None,
     settings: _Settings,
-) -> tuple[Scenario, int, int, _Settings, str | Path | None]:
+) -> tuple[Scenario, int, int, _Settings, Path | None]:
     """Check a study's arguments (naming the one at fault) and return them for a study."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario: must be a monorail.Scenario, got {type(scenario).__name__}")
     n = _count(n_samples, "n_samples", 1, MAX_SAMPLES)
-    return scenario, n, _seed(seed), settings, checkpoint
+    return scenario, n, _seed(seed), settings, _checked_checkpoint(checkpoint)
 
 
 def _settings(
@@ -730,12 +1032,16 @@ def sweep(
     names, grids = _sweep_grid(parameter, values)
     unknown = set(monte_carlo_options) - set(_SWEEP_OPTIONS)
     if unknown:
-        raise ValueError(f"sweep: unknown option(s) {sorted(unknown)}; allowed: {_SWEEP_OPTIONS}")
+        raise ValueError(
+            f"sweep: unknown option(s) {echo(sorted(unknown))}; allowed: {_SWEEP_OPTIONS}"
+        )
     options = dict(monte_carlo_options)
     n = _count(n_samples, "n_samples", 1, MAX_SAMPLES)
     workers = options.get("workers")
     workers = None if workers is None else _count(workers, "workers", 1, 1024)
     size = _chunk_size(options.get("chunk_size"))
+    executor = _checked_executor(options.get("executor"))
+    progress = _checked_progress(options.get("progress", True))
     settings = _settings(
         **{k: options[k] for k in ("segment", "band", "method", "lowpass_hz") if k in options}
     )
@@ -748,24 +1054,21 @@ def sweep(
         try:
             scenarios.append(Scenario(data))
         except ValueError as err:
-            shown = ", ".join(f"{k} = {v!r}" for k, v in zip(names, case, strict=True))
-            raise ValueError(f"{shown}: {err}") from None
-    bar = _Progress(len(cases) * n, options.get("progress", True), "sweep")
+            case_text = ", ".join(f"{k} = {echo(v)}" for k, v in zip(names, case, strict=True))
+            raise ValueError(f"{case_text}: {err}") from None
+    bar = _Progress(len(cases) * n, progress, "sweep")
     seed, checkpoint = options.get("seed", 0), options.get("checkpoint")
     studies = [_Study(*_study_args(sc, n, seed, checkpoint, settings), bar) for sc in scenarios]
-    executor = options.get("executor")
     if executor is None:
         # The cases are different models: run them side by side, one thread each, on a
         # thread pool (the core releases the GIL), rather than one after another.
         stop = threading.Event()
         with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-            _wait_all([f for st in studies for f in st.submit(pool, size, 1, stop)], stop)
+            _run_on(pool, studies, size, 1, stop)
     else:
-        stop = _executor_threads(executor)
-        _wait_all(
-            [f for st in studies for f in st.submit(executor, size, workers or 1, stop)], stop
-        )
+        _run_on(executor, studies, size, workers or 1, _executor_threads(executor))
     frames = []
+    recomputed = []
     for case, study in zip(cases, studies, strict=True):
         result = study.result()
         frame = result.indices.copy()
@@ -773,33 +1076,86 @@ def sweep(
         for name, value in zip(names, case, strict=True):
             frame[name] = value
         frames.append(frame.reset_index())
-    table = pd.concat(frames, ignore_index=True)
-    return table.set_index([*names, "sample"])
+        recomputed += [(*case, i, why) for i, why in result.recomputed.items()]
+    table = pd.concat(frames, ignore_index=True).set_index([*names, "sample"])
+    # The samples whose checkpoint files were not read (run again), by case and sample.
+    table.attrs["recomputed"] = recomputed
+    return table
+
+
+def _field_key(dotted: Any) -> Any:
+    """Return a dotted field as it names a field: list indices as numbers (``0`` = ``00``)."""
+    if not isinstance(dotted, str):
+        return dotted
+    return ".".join(str(int(p)) if p.isdigit() else p for p in dotted.split("."))
+
+
+def _normalized(value: Any) -> Any:
+    """Return a sweep value as the scenario takes it.
+
+    A NumPy scalar becomes a Python one, -0.0 becomes 0.0 (the same field value: an index
+    holding both would not be unique).
+    """
+    value = value.item() if isinstance(value, np.generic) else value
+    if isinstance(value, float) and value == 0.0:
+        return 0.0
+    return value
+
+
+def _value_key(value: Any) -> Any:
+    """Return what makes two sweep values the same field value: 100 and 100.0 are."""
+    if isinstance(value, bool):
+        return ("bool", value)
+    if isinstance(value, int | float):
+        if isinstance(value, float) and value.is_integer():
+            return ("number", int(value))
+        return ("number", value)
+    return ("other", json.dumps(value, sort_keys=True, default=repr))
 
 
 def _sweep_grid(parameter: Any, values: Any) -> tuple[list[str], list[list[Any]]]:
-    """Return the swept fields and their value lists, checked (naming what is wrong)."""
+    """Return the swept fields and their value lists, checked (naming what is wrong).
+
+    Refused before anything runs: a field named twice (or inside another swept field), and
+    a value given twice, after normalization (``100`` and ``100.0``, ``-0.0`` and ``0.0``
+    are one value: the table's index would not be unique).
+    """
     if isinstance(parameter, str):
         names, grids = [parameter], [values]
     elif isinstance(parameter, list | tuple) and len(parameter) == 2:
         names = list(parameter)
         if not (isinstance(values, list | tuple) and len(values) == 2):
             raise ValueError(
-                f"values: must be two lists for the fields {names}, got {values!r:.80}"
+                f"values: must be two lists for the fields {echo(names)}, got {echo(values)}"
             )
         grids = list(values)
+        a, b = (_field_key(n) for n in names)
+        if isinstance(a, str) and isinstance(b, str):
+            if a == b:
+                raise ValueError(f"parameter: must name two fields, got {echo(names[0])} twice")
+            if a.startswith(b + ".") or b.startswith(a + "."):
+                raise ValueError(
+                    f"parameter: must name two separate fields, got {echo(names)} "
+                    "(one is inside the other)"
+                )
     else:
-        raise ValueError(f"parameter: must be one field or a list of two, got {parameter!r:.80}")
+        raise ValueError(f"parameter: must be one field or a list of two, got {echo(parameter)}")
     out = []
     for name, grid in zip(names, grids, strict=True):
         if isinstance(grid, str | bytes) or not isinstance(grid, Sequence | np.ndarray):
-            raise ValueError(f"values: must be a list of values for {name}, got {grid!r:.80}")
-        grid = [v.item() if isinstance(v, np.generic) else v for v in grid]
+            raise ValueError(f"values: must be a list of values for {name}, got {echo(grid)}")
+        grid = [_normalized(v) for v in grid]
         if not grid:
             raise ValueError(f"values: must not be empty for {name}")
-        shown = [json.dumps(v, sort_keys=True, default=str) for v in grid]
-        if len(set(shown)) != len(shown):
-            raise ValueError(f"values: must not repeat a value for {name}, got {grid!r:.80}")
+        seen: dict[Any, Any] = {}
+        for v in grid:
+            key = _value_key(v)
+            if key in seen:
+                raise ValueError(
+                    f"values: must not repeat a value for {name}, got {echo(seen[key])} and "
+                    f"{echo(v)} (the same value)"
+                )
+            seen[key] = v
         out.append(grid)
     return names, out
 

@@ -126,9 +126,9 @@ impl PyBatch {
         self.inner.kept_sample_rate()
     }
 
-    /// Names of the scalar indices, once a sample has succeeded (else None).
-    fn columns(&self) -> Option<Vec<String>> {
-        self.inner.columns()
+    /// Names of the scalar indices, every sample's values in this order.
+    fn columns(&self) -> Vec<String> {
+        self.inner.columns().to_vec()
     }
 
     /// Run `samples` of the study seeded `seed` on `threads` threads (0: all cores).

@@ -14,7 +14,7 @@ use monorail_vehicle::{BodyKind, StaticEquilibrium};
 use rayon::prelude::*;
 
 use crate::error::SimError;
-use crate::indices::{IndexSettings, RecordView, record_indices};
+use crate::indices::{IndexSettings, RecordIndices, RecordView, record_indices};
 use crate::run::{check_start, run_built, static_equilibrium};
 use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 
@@ -62,7 +62,8 @@ pub struct Batch {
     cars: Vec<String>,
     settings: IndexSettings,
     kept: KeptChannels,
-    columns: Mutex<Option<Vec<String>>>,
+    /// The names of the scalar indices, known from the model (cars and recorded spans).
+    columns: Vec<String>,
 }
 
 impl Batch {
@@ -97,6 +98,7 @@ impl Batch {
             .filter(|b| b.kind == BodyKind::CarBody)
             .map(|b| train.cars()[b.car].name.clone())
             .collect();
+        let columns = RecordIndices::scalar_names(&cars, &known);
         Ok(Self {
             scenario,
             built,
@@ -104,7 +106,7 @@ impl Batch {
             cars,
             settings,
             kept,
-            columns: Mutex::new(None),
+            columns,
         })
     }
 
@@ -114,9 +116,10 @@ impl Batch {
     }
 
     /// The names of the scalar indices (`"MCF.sperling_vertical"`, `"beam.deflection_max"`,
-    /// ...), known once a sample has succeeded.
-    pub fn columns(&self) -> Option<Vec<String>> {
-        self.columns.lock().ok()?.clone()
+    /// ...), every sample's values in this order: what a sample run elsewhere (an executor's
+    /// worker) must return.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
     }
 
     /// Run sample `index` of the study seeded `seed`. A run that fails numerically (or a
@@ -160,11 +163,7 @@ impl Batch {
         let record = run_built(&self.scenario, &self.built, track, &self.eq, &mut progress)?;
         let indices = record_indices(&RecordView::of(&record, &self.cars), &self.settings)?;
         let (names, values): (Vec<String>, Vec<f64>) = indices.scalars().into_iter().unzip();
-        if let Ok(mut columns) = self.columns.lock() {
-            // Every sample of one model has the same indices; the first one names them.
-            debug_assert!(columns.as_ref().is_none_or(|c| *c == names));
-            columns.get_or_insert(names);
-        }
+        debug_assert_eq!(names, self.columns);
         let mut channels = Vec::with_capacity(self.kept.names.len());
         for name in &self.kept.names {
             let x = record.channel(name).ok_or_else(|| {
@@ -286,6 +285,26 @@ mod tests {
             one[0].output, one[2].output,
             "different seeds, different samples"
         );
+    }
+
+    #[test]
+    fn columns_are_known_before_any_sample_and_name_a_plain_runs_indices() {
+        // Two cars on three spans: the names a plain run's indices give (the reference,
+        // made from a record), every car's and every span's, before the batch runs any.
+        let mut scenario = small();
+        scenario.train.cars = Some(2);
+        scenario.route.n_spans = 3;
+        scenario.solver.t_end = Some(0.5);
+        let batch = Batch::new(&scenario, IndexSettings::default(), KeptChannels::default())
+            .expect("valid");
+        let record = simulate(&scenario).expect("runs");
+        let cars: Vec<String> = batch.cars.clone();
+        assert_eq!(cars.len(), 2);
+        let direct = record_indices(&RecordView::of(&record, &cars), &IndexSettings::default())
+            .expect("indices");
+        let names: Vec<String> = direct.scalars().into_iter().map(|(n, _)| n).collect();
+        assert_eq!(batch.columns(), names.as_slice());
+        assert!(names.iter().any(|n| n == "span3.fully_crossed"));
     }
 
     #[test]

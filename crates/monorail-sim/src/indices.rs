@@ -87,7 +87,7 @@ impl<'a> RecordView<'a> {
 }
 
 /// Indices of one car body's acceleration in one direction.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RideIndices {
     /// Peak magnitude and RMS at the centre (m/s^2).
     pub max: f64,
@@ -120,7 +120,7 @@ pub const TIRE_KINDS: [(&str, &str); 3] = [
 ];
 
 /// Indices of one car.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct CarIndices {
     pub name: String,
     pub vertical: RideIndices,
@@ -133,7 +133,7 @@ pub struct CarIndices {
 }
 
 /// Indices of one span at mid-span.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SpanIndices {
     /// Peak deflection (m, positive downward).
     pub deflection_max: f64,
@@ -240,6 +240,22 @@ impl RecordIndices {
         ]
     }
 
+    /// The names of [`RecordIndices::scalars`] for a record of these cars and channels,
+    /// known before any run (every record of one model has the same).
+    pub fn scalar_names(cars: &[String], channels: &[String]) -> Vec<String> {
+        let skeleton = Self {
+            cars: cars
+                .iter()
+                .map(|name| CarIndices {
+                    name: name.clone(),
+                    ..CarIndices::default()
+                })
+                .collect(),
+            spans: vec![SpanIndices::default(); span_count(channels)],
+        };
+        skeleton.scalars().into_iter().map(|(name, _)| name).collect()
+    }
+
     /// Every scalar index as `(name, value)`, the columns of a Monte Carlo table: per car
     /// `"{car}.{key}"` (e.g. `"MCF.sperling_vertical"`), then `"beam.{key}"` and
     /// `"span{k}.{key}"` with `"span{k}.fully_crossed"` (0 or 1); NaN where an index does not
@@ -273,6 +289,14 @@ impl RecordIndices {
         }
         out
     }
+}
+
+/// The spans a record holds: those with a mid-span deflection channel.
+fn span_count(channels: &[String]) -> usize {
+    channels
+        .iter()
+        .filter(|c| c.starts_with("span") && c.ends_with(".midspan.deflection"))
+        .count()
 }
 
 fn ride(
@@ -361,11 +385,7 @@ pub fn record_indices(
             contact_loss_events: lost.len(),
         });
     }
-    let n_spans = view
-        .channels
-        .iter()
-        .filter(|c| c.starts_with("span") && c.ends_with(".midspan.deflection"))
-        .count();
+    let n_spans = span_count(view.channels);
     let mut spans = Vec::with_capacity(n_spans);
     for s in 1..=n_spans {
         let w = view.channel(&format!("span{s}.midspan.deflection"))?;

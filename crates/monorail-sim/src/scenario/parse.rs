@@ -5,13 +5,45 @@
 use monorail_vehicle::TrainPreset;
 use serde::Deserialize;
 
+use super::field::{Field, Scalar};
+use super::fields::field_docs;
 use super::{Scenario, ValidScenario};
 use crate::error::SimError;
 
 /// Largest scenario or preset file read (bytes).
 pub const MAX_FILE_BYTES: usize = 1 << 20;
 
-/// Refuse subnormal numbers anywhere in the scenario (`path` names the field).
+/// The row of the field table of a field's path (`irregularity.guide.scale` is the row of
+/// `irregularity.<surface>.scale`, `alignment.elements[2].radius` of
+/// `alignment.elements[].radius`).
+fn row_of(path: &str) -> Option<&'static Field> {
+    let mut generic = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                generic.push_str("[]");
+            }
+            ']' => in_index = false,
+            _ if in_index => {}
+            _ => generic.push(c),
+        }
+    }
+    let generic = ["running", "guide", "stabilizing"]
+        .iter()
+        .find_map(|s| {
+            generic
+                .strip_prefix(&format!("irregularity.{s}."))
+                .map(|rest| format!("irregularity.<surface>.{rest}"))
+        })
+        .unwrap_or(generic);
+    field_docs().iter().find(|f| f.path == generic)
+}
+
+/// Refuse subnormal numbers anywhere in the scenario (`path` names the field): by the
+/// field's own range when it excludes the value, else as subnormal, saying 0 is allowed
+/// only where the field's range holds it.
 pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), SimError> {
     use serde_json::Value;
     match v {
@@ -21,11 +53,17 @@ pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), Sim
                 && x.abs() < f64::MIN_POSITIVE
                 && n.is_f64()
             {
-                return Err(SimError::invalid(
-                    path,
-                    "0 or of magnitude >= 2.2e-308 (not subnormal)",
-                    x,
-                ));
+                let row = row_of(path);
+                if let Some(f) = row {
+                    f.check_at(path, x)?;
+                }
+                let zero_allowed = row.is_none_or(|f| f.ranges().iter().all(|r| 0.0.within(r)));
+                let allowed = if zero_allowed {
+                    "0 or of magnitude >= 2.2e-308 (not subnormal)"
+                } else {
+                    "of magnitude >= 2.2e-308 (not subnormal)"
+                };
+                return Err(SimError::invalid(path, allowed, x));
             }
             Ok(())
         }

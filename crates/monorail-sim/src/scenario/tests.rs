@@ -456,3 +456,23 @@ fn write_the_docs_tables() {
     }
     std::fs::write(DOCS, text).unwrap();
 }
+
+#[test]
+fn a_subnormal_is_refused_in_the_words_of_its_fields_range() {
+    // A step of 1e-310 s is outside the step's own range: that range is the message.
+    let dt = err("[solver]\ndt = 1e-310\n");
+    assert!(dt.contains("solver.dt: must be >= 1e-7 (s)"), "{dt}");
+    // A scale may be 0 (in [0, 100]): the subnormal message offers 0, naming the surface.
+    let scale = err("[irregularity.guide]\nscale = 1e-310\n");
+    assert!(
+        scale.contains("irregularity.guide.scale: must be 0 or of magnitude >= 2.2e-308"),
+        "{scale}"
+    );
+    // A radius of a custom element is in a magnitude range that refuses 0 and 1e-310.
+    let radius = err(
+        "[alignment]\nkind = \"custom\"\n[[alignment.elements]]\ntype = \"arc\"\n\
+         length = 10.0\nradius = 1e-310\n",
+    );
+    assert!(radius.contains("alignment.elements[0].radius: must be"), "{radius}");
+    assert!(!radius.contains("0 or of magnitude"), "{radius}");
+}
