@@ -750,6 +750,23 @@ def test_a_nan_in_an_integer_field_names_the_field(field):
     assert str(err.value).startswith(f"{field}: "), str(err.value)
 
 
+@pytest.mark.parametrize(
+    ("text", "field"),
+    [
+        ("[irregularity]\nharmonics = nan\n", "irregularity.harmonics"),
+        ("[irregularity]\nseed = inf\n", "irregularity.seed"),
+        ("[route]\nn_modes = -inf\n", "route.n_modes"),
+        ("[train]\ncars = nan\n", "train.cars"),
+    ],
+)
+def test_a_nan_in_an_integer_field_of_a_toml_file_names_the_field(text, field, tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError) as err:
+        monorail.Scenario.from_toml(path)
+    assert str(err.value).startswith(f"{field}: must be a finite number"), str(err.value)
+
+
 def test_long_values_are_cut_in_study_messages():
     long = "z" * 100_000
     for call in (
@@ -759,7 +776,14 @@ def test_long_values_are_cut_in_study_messages():
         lambda: monorail.sweep(TINY, long, [1]),
         lambda: monorail.sweep(TINY, "train.speed_kmh", [1], **{long: 1}),
         lambda: monorail.sweep(TINY, [long, "train.cars"], [[1], [1]]),
+        lambda: monorail.monte_carlo(TINY, 1, method=long),
+        lambda: monorail.monte_carlo(TINY, 1, seed=10**5000),
+        lambda: monorail.monte_carlo(TINY, 10**5000),
+        lambda: monorail.sweep(TINY, "train.speed_kmh", [10**5000]),
+        lambda: monorail.sweep(TINY, "alignment.slope_changes." + "9" * 5000 + ".x", [1]),
     ):
         with pytest.raises(ValueError) as err:
             call()
-        assert len(str(err.value)) < 400, str(err.value)[:200]
+        text = str(err.value)
+        assert len(text) < 400 and ": " in text, text[:200]
+        assert "Exceeds the limit" not in text or text.startswith("train.speed_kmh = "), text

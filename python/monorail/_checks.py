@@ -30,8 +30,16 @@ _ECHO = 80
 
 
 def echo(value: Any) -> str:
-    """Return ``repr(value)`` cut to 80 characters (with ``...`` when cut)."""
-    text = repr(value)
+    """Return ``repr(value)`` cut to 80 characters (with ``...`` when cut).
+
+    An integer too long to write (Python refuses more than 4300 digits) is shown by its size.
+    """
+    if isinstance(value, int) and value.bit_length() > 256:
+        return f"an integer of {value.bit_length()} bits"
+    try:
+        text = repr(value)
+    except ValueError:  # a container of such integers
+        return f"a {type(value).__name__} too large to show"
     return text if len(text) <= _ECHO else text[: _ECHO - 3] + "..."
 
 
@@ -152,7 +160,7 @@ def integer(value: Any, name: str, low: int, high: int) -> int:
     if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
         raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(value)}")
     if not low <= int(value) <= high:
-        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {int(value)}")
+        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(int(value))}")
     return int(value)
 
 

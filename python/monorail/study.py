@@ -63,9 +63,9 @@ def sample_seed(seed: int, sample: int) -> int:
 
 def _count(value: Any, name: str, low: int, high: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {value!r:.80}")
+        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(value)}")
     if not low <= int(value) <= high:
-        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {value}")
+        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(int(value))}")
     return int(value)
 
 
@@ -289,7 +289,7 @@ class _Checkpoint:
         self.dir = Path(root) / self.key
         try:
             self.dir.mkdir(parents=True, exist_ok=True)
-            if not self.dir.is_dir() or self.dir.is_symlink():
+            if not self.dir.is_dir():
                 raise NotADirectoryError(errno.ENOTDIR, "not a directory")
         except OSError as err:
             raise ValueError(
@@ -323,6 +323,9 @@ class _Checkpoint:
             except OSError as err:
                 reason = err.strerror
                 raise ValueError(f"checkpoint: cannot read {shown(path)} ({reason})") from None
+            if stat.S_ISLNK(st.st_mode):
+                bad[i] = f"{path.name} is a symbolic link"  # replaced, never followed
+                continue
             if not stat.S_ISREG(st.st_mode):
                 raise ValueError(f"checkpoint: {shown(path)} must be a regular file")
             s, problem = self._read(path, i)
@@ -934,9 +937,9 @@ def _settings(
     """
     names = () if channels is None else tuple(channels)
     if isinstance(channels, str) or not all(isinstance(c, str) for c in names):
-        raise ValueError(f"channels: must be a list of channel names, got {channels!r:.80}")
-    if not isinstance(method, str):
-        raise ValueError(f'method: must be "fft" or "filter", got {method!r:.80}')
+        raise ValueError(f"channels: must be a list of channel names, got {echo(channels)}")
+    if not isinstance(method, str) or len(method) > 40:
+        raise ValueError(f'method: must be one of "fft", "filter", got {echo(method)}')
     cutoff = None if lowpass_hz is None else evaluation._cutoff(lowpass_hz, "lowpass_hz", None)
     return _Settings(
         evaluation._segment(segment),
@@ -959,7 +962,7 @@ def _set_field(data: dict[str, Any], dotted: str, value: Any) -> None:
     """
     if not isinstance(dotted, str) or "." not in dotted:
         raise ValueError(
-            f"parameter: must be a dotted field like 'alignment.radius', got {dotted!r:.80}"
+            f"parameter: must be a dotted field like 'alignment.radius', got {echo(dotted)}"
         )
     if dotted == "irregularity.seed":
         raise ValueError(
@@ -970,15 +973,17 @@ def _set_field(data: dict[str, Any], dotted: str, value: Any) -> None:
     table: Any = data
     for k, part in enumerate(path):
         where = ".".join(path[: k + 1])
-        if isinstance(table, list) and part.isdigit() and int(part) < len(table):
+        if isinstance(table, list) and part.isdigit() and len(part) < 19 and int(part) < len(table):
             table = table[int(part)]
         elif isinstance(table, dict) and isinstance(table.get(part), dict | list):
             table = table[part]
         else:
-            raise ValueError(f"parameter: the scenario has no table {where!r:.80}")
+            raise ValueError(f"parameter: the scenario has no table {echo(where)}")
     if not isinstance(table, dict) or name not in table:
         known = ", ".join(sorted(table)) if isinstance(table, dict) else "a list"
-        raise ValueError(f"parameter: {'.'.join(path)} has no field {name!r:.40} (fields: {known})")
+        raise ValueError(
+            f"parameter: {'.'.join(path)} has no field {echo(name[:40])} (fields: {known})"
+        )
     table[name] = value.item() if isinstance(value, np.generic) else value
 
 
@@ -1087,7 +1092,7 @@ def _field_key(dotted: Any) -> Any:
     """Return a dotted field as it names a field: list indices as numbers (``0`` = ``00``)."""
     if not isinstance(dotted, str):
         return dotted
-    return ".".join(str(int(p)) if p.isdigit() else p for p in dotted.split("."))
+    return ".".join((p.lstrip("0") or "0") if p.isdigit() else p for p in dotted.split("."))
 
 
 def _normalized(value: Any) -> Any:

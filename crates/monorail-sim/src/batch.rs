@@ -92,7 +92,7 @@ impl Batch {
             ));
         }
         let train = &built.train;
-        let cars = train
+        let cars: Vec<String> = train
             .bodies()
             .iter()
             .filter(|b| b.kind == BodyKind::CarBody)

@@ -253,7 +253,11 @@ impl RecordIndices {
                 .collect(),
             spans: vec![SpanIndices::default(); span_count(channels)],
         };
-        skeleton.scalars().into_iter().map(|(name, _)| name).collect()
+        skeleton
+            .scalars()
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect()
     }
 
     /// Every scalar index as `(name, value)`, the columns of a Monte Carlo table: per car

@@ -42,8 +42,8 @@ fn row_of(path: &str) -> Option<&'static Field> {
 }
 
 /// Refuse subnormal numbers anywhere in the scenario (`path` names the field): by the
-/// field's own range when it excludes the value, else as subnormal, saying 0 is allowed
-/// only where the field's range holds it.
+/// field's own range when it excludes the value, else as subnormal, offering 0 only where
+/// the field's ranges hold it.
 pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), SimError> {
     use serde_json::Value;
     match v {
@@ -57,7 +57,13 @@ pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), Sim
                 if let Some(f) = row {
                     f.check_at(path, x)?;
                 }
-                let zero_allowed = row.is_none_or(|f| f.ranges().iter().all(|r| 0.0.within(r)));
+                // 0 is offered only where the field's ranges are known to hold it (a
+                // condition checked in code may refuse it).
+                let zero_allowed = row.is_some_and(|f| {
+                    f.also.is_empty()
+                        && !f.ranges().is_empty()
+                        && f.ranges().iter().all(|r| 0.0.within(r))
+                });
                 let allowed = if zero_allowed {
                     "0 or of magnitude >= 2.2e-308 (not subnormal)"
                 } else {
@@ -357,10 +363,35 @@ fn parse_toml(text: &str) -> Result<Scenario, SimError> {
     let json = || serde_json::to_value(&value).unwrap_or(serde_json::Value::Null);
     tables_where_tables(&json())?;
     Scenario::deserialize(value.clone()).map_err(|e| {
-        locate(&json()).unwrap_or_else(|| {
-            SimError::invalid("scenario", "a scenario of the schema", e.message())
-        })
+        // NaN and infinities have no JSON spelling (the copy holds null there): an integer
+        // field given one is named here, as the Python dict form names it.
+        non_finite(&value, "")
+            .or_else(|| locate(&json()))
+            .unwrap_or_else(|| {
+                SimError::invalid("scenario", "a scenario of the schema", e.message())
+            })
     })
+}
+
+/// The first NaN or infinity of a TOML document, as an error naming its field.
+fn non_finite(v: &toml::Value, path: &str) -> Option<SimError> {
+    use toml::Value;
+    let child = |key: String| {
+        if path.is_empty() {
+            key
+        } else {
+            format!("{path}.{key}")
+        }
+    };
+    match v {
+        Value::Float(x) if !x.is_finite() => Some(SimError::invalid(path, "a finite number", x)),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| non_finite(x, &format!("{path}[{i}]"))),
+        Value::Table(t) => t.iter().find_map(|(k, x)| non_finite(x, &child(k.clone()))),
+        _ => None,
+    }
 }
 
 /// A JSON scenario read against the schema, not yet validated.

@@ -473,6 +473,23 @@ fn a_subnormal_is_refused_in_the_words_of_its_fields_range() {
         "[alignment]\nkind = \"custom\"\n[[alignment.elements]]\ntype = \"arc\"\n\
          length = 10.0\nradius = 1e-310\n",
     );
-    assert!(radius.contains("alignment.elements[0].radius: must be"), "{radius}");
+    assert!(
+        radius.contains("alignment.elements[0].radius: must be"),
+        "{radius}"
+    );
     assert!(!radius.contains("0 or of magnitude"), "{radius}");
+}
+
+#[test]
+fn a_nan_in_an_integer_field_is_named() {
+    let e = err("[irregularity]\nharmonics = nan\n");
+    assert!(
+        e.starts_with("irregularity.harmonics: must be a finite number, got NaN"),
+        "{e}"
+    );
+    let e = err("[route]\nn_spans = 2\nn_modes = -inf\n");
+    assert!(
+        e.starts_with("route.n_modes: must be a finite number"),
+        "{e}"
+    );
 }
