@@ -27,8 +27,11 @@ A command's output files are one set: written to a hidden staging directory insi
 and moved into place together when all are complete, so ``--out`` holds either the whole new
 set or, after any failure or interrupt, exactly what it held before (a directory the command
 created is removed again). With ``--force`` the new set replaces the previous one whole: a
-file of the command's that the new set lacks is removed. Checkpoints (``--checkpoint``)
-are written as each sample finishes and survive an interrupt, to resume from.
+file of the command's that the new set lacks is removed. A staging directory left by a
+killed command (SIGKILL runs no clean-up) is removed by the next command on the same ``--out``,
+with a line saying so. Checkpoints (``--checkpoint``) are written as each sample finishes and
+survive an interrupt, to resume from; a checkpoint file that does not verify is run again,
+with a line saying so. An empty ``--out`` or ``--checkpoint`` is refused.
 """
 
 from __future__ import annotations

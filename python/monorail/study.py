@@ -9,7 +9,9 @@ gives bitwise the same table on any number of threads, on any executor and in an
 
 - :func:`monte_carlo`: one scenario, ``n_samples`` samples, on the core's thread pool or an
   executor (``concurrent.futures.ProcessPoolExecutor``, a Dask ``distributed.Client``), with
-  an optional checkpoint directory that makes an interrupted study resumable;
+  an optional checkpoint directory that makes an interrupted study resumable (every record
+  checksummed and checked field by field: a file that does not verify is run again, never
+  merged);
 - :func:`sweep`: the same over the values of one scenario field, or a grid of two.
 """
 
@@ -37,7 +39,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from monorail import _native, evaluation
+from monorail import _checks, _native, evaluation
 from monorail._checks import echo
 from monorail._files import atomic_write, shown
 from monorail.scenario import Scenario
@@ -62,11 +64,7 @@ def sample_seed(seed: int, sample: int) -> int:
 
 
 def _count(value: Any, name: str, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(value)}")
-    if not low <= int(value) <= high:
-        raise ValueError(f"{name}: must be an integer in [{low}, {high}], got {echo(int(value))}")
-    return int(value)
+    return _checks.integer(value, name, low, high)
 
 
 def _seed(seed: Any) -> int:
@@ -741,7 +739,13 @@ def _run_on(
         for st in studies
         for chunk, fn, args in st.submit(executor, size, threads, stop)
     ]
-    _wait_all(_submit_all(executor, work), stop)
+    try:
+        futures = _submit_all(executor, work)
+    except BaseException:
+        if stop is not None:
+            stop.set()  # the chunks already running on threads end within 0.1 s
+        raise
+    _wait_all(futures, stop)
 
 
 def _wait_all(
