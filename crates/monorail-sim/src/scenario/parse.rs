@@ -5,13 +5,45 @@
 use monorail_vehicle::TrainPreset;
 use serde::Deserialize;
 
+use super::field::{Field, Scalar};
+use super::fields::field_docs;
 use super::{Scenario, ValidScenario};
 use crate::error::SimError;
 
 /// Largest scenario or preset file read (bytes).
 pub const MAX_FILE_BYTES: usize = 1 << 20;
 
-/// Refuse subnormal numbers anywhere in the scenario (`path` names the field).
+/// The row of the field table of a field's path (`irregularity.guide.scale` is the row of
+/// `irregularity.<surface>.scale`, `alignment.elements[2].radius` of
+/// `alignment.elements[].radius`).
+fn row_of(path: &str) -> Option<&'static Field> {
+    let mut generic = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                generic.push_str("[]");
+            }
+            ']' => in_index = false,
+            _ if in_index => {}
+            _ => generic.push(c),
+        }
+    }
+    let generic = ["running", "guide", "stabilizing"]
+        .iter()
+        .find_map(|s| {
+            generic
+                .strip_prefix(&format!("irregularity.{s}."))
+                .map(|rest| format!("irregularity.<surface>.{rest}"))
+        })
+        .unwrap_or(generic);
+    field_docs().iter().find(|f| f.path == generic)
+}
+
+/// Refuse subnormal numbers anywhere in the scenario (`path` names the field): by the
+/// field's own range when it excludes the value, else as subnormal, offering 0 only where
+/// the field's ranges hold it.
 pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), SimError> {
     use serde_json::Value;
     match v {
@@ -21,11 +53,23 @@ pub(super) fn no_subnormals(v: &serde_json::Value, path: &str) -> Result<(), Sim
                 && x.abs() < f64::MIN_POSITIVE
                 && n.is_f64()
             {
-                return Err(SimError::invalid(
-                    path,
-                    "0 or of magnitude >= 2.2e-308 (not subnormal)",
-                    x,
-                ));
+                let row = row_of(path);
+                if let Some(f) = row {
+                    f.check_at(path, x)?;
+                }
+                // 0 is offered only where the field's ranges are known to hold it (a
+                // condition checked in code may refuse it).
+                let zero_allowed = row.is_some_and(|f| {
+                    f.also.is_empty()
+                        && !f.ranges().is_empty()
+                        && f.ranges().iter().all(|r| 0.0.within(r))
+                });
+                let allowed = if zero_allowed {
+                    "0 or of magnitude >= 2.2e-308 (not subnormal)"
+                } else {
+                    "of magnitude >= 2.2e-308 (not subnormal)"
+                };
+                return Err(SimError::invalid(path, allowed, x));
             }
             Ok(())
         }
@@ -353,10 +397,35 @@ fn parse_toml(text: &str) -> Result<Scenario, SimError> {
     let json = || serde_json::to_value(&value).unwrap_or(serde_json::Value::Null);
     tables_where_tables(&json())?;
     Scenario::deserialize(value.clone()).map_err(|e| {
-        locate(&json()).unwrap_or_else(|| {
-            SimError::invalid("scenario", "a scenario of the schema", e.message())
-        })
+        // NaN and infinities have no JSON spelling (the copy holds null there): an integer
+        // field given one is named here, as the Python dict form names it.
+        non_finite(&value, "")
+            .or_else(|| locate(&json()))
+            .unwrap_or_else(|| {
+                SimError::invalid("scenario", "a scenario of the schema", e.message())
+            })
     })
+}
+
+/// The first NaN or infinity of a TOML document, as an error naming its field.
+fn non_finite(v: &toml::Value, path: &str) -> Option<SimError> {
+    use toml::Value;
+    let child = |key: String| {
+        if path.is_empty() {
+            key
+        } else {
+            format!("{path}.{key}")
+        }
+    };
+    match v {
+        Value::Float(x) if !x.is_finite() => Some(SimError::invalid(path, "a finite number", x)),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| non_finite(x, &format!("{path}[{i}]"))),
+        Value::Table(t) => t.iter().find_map(|(k, x)| non_finite(x, &child(k.clone()))),
+        _ => None,
+    }
 }
 
 /// A JSON scenario read against the schema, not yet validated.
