@@ -191,12 +191,15 @@ def test_checkpoint_resumes_without_running_done_samples(threaded, tmp_path):
     assert calls[0] == 2 and calls[-1] == N
     assert np.array_equal(bits(full.indices), bits(threaded.indices))
     assert np.array_equal(bits(first.indices), bits(threaded.indices.iloc[:2]))
-    # A stored sample is read, not rerun: change one on disk and the table shows it.
+    # A stored sample edited on disk no longer matches its checksum: it is recomputed (and
+    # said so), never merged, and the table is the clean run's.
     stored = json.loads(files[0].read_text())
     stored["values"][0] = 123.0
     files[0].write_text(json.dumps(stored))
-    again = monorail.monte_carlo(SMALL, N, seed=11, checkpoint=tmp_path, progress=False)
-    assert again.indices.iloc[0, 0] == 123.0
+    with pytest.warns(monorail.study.CheckpointRecomputed):
+        again = monorail.monte_carlo(SMALL, N, seed=11, checkpoint=tmp_path, progress=False)
+    assert list(again.recomputed.index) == [0]
+    assert np.array_equal(bits(again.indices), bits(threaded.indices))
 
 
 def test_changed_study_never_reads_old_samples(tmp_path):
