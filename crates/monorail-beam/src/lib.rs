@@ -17,7 +17,7 @@ pub use error::{BeamError, Range};
 pub use girder::{Bearings, Girder, GirderShapes};
 pub use modal::ModalBeam;
 pub use modes::ModeShapes;
-pub use route::Route;
+pub use route::{BeamRef, Opening, Route, RouteBeam, RouteShapes};
 pub use section::{Section, SectionOptions};
 pub use span::{
     Direction, ModeKind, ModeTerms, NaturalMode, PointEntry, PointLoad, SectionMotion, Span,

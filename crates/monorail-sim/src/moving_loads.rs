@@ -1,7 +1,7 @@
 //! Constant point loads moving at constant speed over a route of flexible spans: the
 //! moving-force benchmark (Fryba) and the beam kernel the train model builds on.
 
-use monorail_beam::{ModeShapes, PointLoad, Route};
+use monorail_beam::{ModalBeam, PointLoad, Route, RouteShapes};
 use monorail_integrate::{
     LinearBlock, SecondOrderSystem, StiffMode, TangentAssembler, TangentSystem,
 };
@@ -18,17 +18,16 @@ pub struct MovingLoads {
     route: Route,
     loads: Vec<MovingLoad>,
     speed: f64,
-    shapes: ModeShapes,
+    shapes: RouteShapes,
 }
 
 impl MovingLoads {
     pub fn new(route: Route, loads: Vec<MovingLoad>, speed: f64) -> Self {
-        let n_max = route.spans().iter().map(|s| s.n_modes()).max().unwrap_or(1);
         Self {
+            shapes: route.shapes(),
             route,
             loads,
             speed,
-            shapes: ModeShapes::new(n_max),
         }
     }
 
@@ -41,9 +40,9 @@ impl MovingLoads {
         for load in &self.loads {
             let s = load.initial_station + self.speed * t;
             if let Some((i, x)) = self.route.locate(s) {
-                let span = &self.route.spans()[i];
+                let span = self.route.beam(i);
                 let o = self.route.dof_offset(i);
-                self.shapes.evaluate(span.length(), x);
+                span.evaluate(&mut self.shapes, x);
                 span.add_point_load(&self.shapes, &load.load, &mut f[o..o + span.n_dof()]);
             }
         }

@@ -1,6 +1,6 @@
 //! Running a scenario and recording its channels.
 
-use monorail_beam::{Direction, Spectrum};
+use monorail_beam::{Direction, ModalBeam, Spectrum};
 use monorail_integrate::{Integrator, Method, ZhaiParams};
 use monorail_vehicle::BodyKind;
 
@@ -220,12 +220,20 @@ pub(crate) fn run_built(
         sample_rate,
         step: dt,
         profile: Some(system.track().profile.clone()),
+        span_beams: system
+            .route()
+            .openings()
+            .iter()
+            .map(|o| o.beam + 1)
+            .collect(),
         deck_band: system
             .route()
-            .spans()
+            .openings()
             .iter()
-            .map(|sp| {
-                let f = sp
+            .map(|o| {
+                let f = system
+                    .route()
+                    .beam(o.beam)
                     .frequencies(Direction::Vertical, Spectrum::Bending)
                     .unwrap_or_default();
                 let third = f.get(2).copied().unwrap_or(0.0);

@@ -353,7 +353,7 @@ impl Catalog {
             ),
             ("torsion", MID_TORSION, Some(Section::Torsion)),
         ];
-        for s in 0..route.spans().len() {
+        for s in 0..route.openings().len() {
             for (what, family, quantity) in midspan {
                 let source = match quantity {
                     Some(quantity) => Source::Section { probe: s, quantity },
@@ -443,7 +443,7 @@ impl Catalog {
                 }
             }
         }
-        let n_spans = route.spans().len();
+        let n_spans = route.openings().len();
         for (k, probe) in probes.iter().enumerate() {
             let name = probe.name();
             for (what, family, quantity) in [

@@ -53,6 +53,9 @@ pub struct Record {
     /// the greatest of 30 Hz, 1.5 times its first vertical bending frequency and its third
     /// (EN 1990 Annex A2, A2.4.4.2.1).
     pub deck_band: Vec<f64>,
+    /// Per span (route order), the beam that holds it: 1-based in route order, the same
+    /// number for every span of one continuous girder.
+    pub span_beams: Vec<usize>,
     /// The track's profile, whose grade places the tires along the car (level when absent).
     pub profile: Option<VerticalProfile>,
 }

@@ -2,7 +2,7 @@
 //! pays only for what is selected: the suspension and the tires' creep are evaluated at a
 //! sample only when one of their channels is recorded.
 
-use monorail_beam::{ModeShapes, PointEntry, Span};
+use monorail_beam::{ModalBeam, PointEntry, Route};
 use monorail_kinematics::BODY_DOF;
 
 use super::catalog::{Catalog, Channel};
@@ -76,11 +76,11 @@ pub(crate) struct SectionProbe {
 }
 
 impl SectionProbe {
-    /// The probe at `x` (m from the span's start) of `span`, whose first coordinate is
-    /// `offset` in the system.
-    pub(crate) fn new(span: &Span, x: f64, offset: usize) -> Self {
-        let mut shapes = ModeShapes::new(span.n_modes());
-        shapes.evaluate(span.length(), x);
+    /// The probe at `x` (m from the beam's start) of `span` (a span or a girder), whose first
+    /// coordinate is `offset` in the system.
+    pub(crate) fn new(span: impl ModalBeam, x: f64, offset: usize) -> Self {
+        let mut shapes = span.shapes();
+        span.evaluate(&mut shapes, x);
         let mut p = Self {
             w: Vec::new(),
             v: Vec::new(),
@@ -151,15 +151,20 @@ impl Sampler {
         let sources: Vec<Source> = channels.iter().map(|c| c.source).collect();
         let route = system.route();
         let beam0 = system.beam_offset();
+        // `x` from span `k`'s first support, on the beam that holds it.
+        let probe = |route: &Route, k: usize, x: f64| {
+            let o = route.openings()[k];
+            let offset = beam0 + route.dof_offset(o.beam);
+            SectionProbe::new(route.beam(o.beam), o.beam_x + x, offset)
+        };
         let mut probes: Vec<SectionProbe> = route
-            .spans()
+            .openings()
             .iter()
             .enumerate()
-            .map(|(k, sp)| SectionProbe::new(sp, 0.5 * sp.length(), beam0 + route.dof_offset(k)))
+            .map(|(k, o)| probe(route, k, 0.5 * o.length))
             .collect();
         for p in &catalog.probes {
-            let sp = &route.spans()[p.span];
-            probes.push(SectionProbe::new(sp, p.x, beam0 + route.dof_offset(p.span)));
+            probes.push(probe(route, p.span, p.x));
         }
         let needs_suspension = sources
             .iter()
@@ -169,7 +174,7 @@ impl Sampler {
             .any(|s| matches!(s, Source::Tire(_, q) if *q != TireQuantity::Radial));
         let sampler = Self {
             sources,
-            span_static: vec![0.0; route.spans().len()],
+            span_static: vec![0.0; route.openings().len()],
             probes,
             needs_suspension,
             needs_creep,

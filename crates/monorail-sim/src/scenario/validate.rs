@@ -345,15 +345,16 @@ impl Scenario {
             "at most 1000 probes",
             out.beam_probes.len(),
         )?;
-        let n_spans = route.spans().len();
+        let openings = route.openings();
+        let n_spans = openings.len();
         let mut probes: Vec<BeamProbe> = Vec::with_capacity(out.beam_probes.len());
         for (i, &[span, x]) in out.beam_probes.iter().enumerate() {
-            let length = route.spans().first().map_or(0.0, |s| s.length());
+            let length = openings.first().map_or(0.0, |o| o.length);
             let k = span as usize;
             let ok = span.fract() == 0.0
                 && span >= 1.0
                 && k <= n_spans
-                && (0.0..=route.spans()[k - 1].length()).contains(&x);
+                && (0.0..=openings[k - 1].length).contains(&x);
             let probe = BeamProbe {
                 span: k.saturating_sub(1),
                 x,

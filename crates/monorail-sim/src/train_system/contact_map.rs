@@ -5,7 +5,7 @@
 //! diagnostics; `contact_at` is the force evaluation's fast path, the same sums from the
 //! beam's section motion at the contact station.
 
-use monorail_beam::{ModeShapes, PointEntry};
+use monorail_beam::{BeamRef, ModalBeam, PointEntry, RouteShapes};
 use monorail_kinematics::{BODY_DOF, PointJacobian, Rotation as Rot, point_motion};
 
 use super::forces::TireResponse;
@@ -86,7 +86,7 @@ impl TrainOnRoute {
         let Some((span_index, x)) = self.model.route.locate(s) else {
             return;
         };
-        let span = &self.model.route.spans()[span_index];
+        let span = self.model.route.beam(span_index);
         let o = self.model.n_vehicle + self.model.route.dof_offset(span_index);
         let nd = span.n_dof();
         m.len = BODY_DOF + nd;
@@ -100,7 +100,7 @@ impl TrainOnRoute {
         }
         // Left and right tires at one offset share the shapes.
         if self.shapes_at != Some((span_index, x)) {
-            self.shapes.evaluate(span.length(), x);
+            span.evaluate(&mut self.shapes, x);
             self.shapes_at = Some((span_index, x));
         }
         let (r, cv, a) = (&mut m.r, &mut m.cv, &mut m.a);
@@ -198,9 +198,9 @@ impl TrainOnRoute {
         if matches!(self.station_motion, Some((key, ..)) if key == (span, x)) {
             return;
         }
-        let sp = &self.model.route.spans()[span];
+        let sp = self.model.route.beam(span);
         if self.shapes_at != Some((span, x)) {
-            self.shapes.evaluate(sp.length(), x);
+            sp.evaluate(&mut self.shapes, x);
             self.shapes_at = Some((span, x));
         }
         let o = self.model.n_vehicle + self.model.route.dof_offset(span);
@@ -219,8 +219,8 @@ impl TrainOnRoute {
     #[inline(always)]
     fn for_each_beam_entry(
         tire: &TireData,
-        span: &monorail_beam::Span,
-        shapes: &ModeShapes,
+        span: BeamRef<'_>,
+        shapes: &RouteShapes,
         mut visit: impl FnMut(usize, Entry),
     ) {
         // The surface point's map `B` (monorail-beam): `R = -B`, `C = +B_x`, and the aligning

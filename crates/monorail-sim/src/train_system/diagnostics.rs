@@ -2,6 +2,7 @@
 //! the static loads, the mechanical energy and the contacts' power (the conservation check),
 //! the stiffest modes that bound an explicit step, and the coordinates' names.
 
+use monorail_beam::{BeamRef, ModalBeam};
 use monorail_contact::{ContactMonitor, radial_force_unclipped};
 #[cfg(doc)]
 use monorail_integrate::SecondOrderSystem;
@@ -29,19 +30,20 @@ impl TrainOnRoute {
         self.model.tires.iter().map(|t| t.law.preload).collect()
     }
 
-    /// Quasi-static mid-span deflection of every span (m, downward; `out[span]`) under the
-    /// running tires' static loads at their stations at time `t`: the reference of dynamic
-    /// amplification.
-    pub fn static_midspan_deflections(&self, t: f64, out: &mut [f64]) {
+    /// Quasi-static mid-span deflection of every span (m, downward; `out[span]`, the
+    /// openings in route order) under the running tires' static loads at their stations at
+    /// time `t`: the reference of dynamic amplification. A load on a continuous girder bends
+    /// every span of it.
+    pub fn static_midspan_deflections(&mut self, t: f64, out: &mut [f64]) {
         out.fill(0.0);
-        let spans = self.model.route.spans();
+        let route = &self.model.route;
         for (i, tire) in self.model.tires.iter().enumerate() {
             if tire.surface != Surface::Running {
                 continue;
             }
-            if let Some((k, x)) = self.model.route.locate(self.tire_station(i, t)) {
-                let sp = &spans[k];
-                out[k] += sp.static_midspan_deflection(x, tire.law.preload);
+            if let Some((k, x)) = route.locate(self.tire_station(i, t)) {
+                let p = tire.law.preload;
+                route.add_static_midspan_deflections(k, x, p, &mut self.static_shapes, out);
             }
         }
     }
@@ -181,18 +183,33 @@ impl TrainOnRoute {
             .sum();
         // With the beam's blocks advanced exactly, what stays explicit is the tires' load on
         // them: the tire stiffness against the modal mass, the coupling frequency.
-        for (i, span) in self.model.route.spans().iter().enumerate() {
-            let (w, xi) = span.highest_mode();
-            let modal_mass = 0.5 * span.section().mass_per_length() * span.length();
+        // A girder's mass-normalised modes weigh like a span's `rho A L / 2` over its
+        // shortest span (where one can concentrate): the conservative bound.
+        let route = &self.model.route;
+        for (i, beam) in route.beams().enumerate() {
+            let (w, xi) = beam.highest_mode();
+            let first = route.openings().partition_point(|o| o.beam < i);
+            let (shortest, name) = match beam {
+                BeamRef::Simple(span) => (span.length(), format!("span {}", first + 1)),
+                BeamRef::Continuous(g) => (
+                    g.spans().iter().copied().fold(f64::INFINITY, f64::min),
+                    format!(
+                        "the girder over spans {}-{}",
+                        first + 1,
+                        first + g.spans().len()
+                    ),
+                ),
+            };
+            let modal_mass = 0.5 * beam.section().mass_per_length() * shortest;
             out.push(StiffMode::of_linear_blocks(
                 (w * w + k_total / modal_mass).sqrt(),
                 xi,
-                format!("the highest mode kept on span {}", i + 1),
+                format!("the highest mode kept on {name}"),
             ));
             out.push(StiffMode::new(
                 (k_total / modal_mass).sqrt(),
                 xi,
-                format!("the tires loading span {}", i + 1),
+                format!("the tires loading {name}"),
             ));
         }
         out

@@ -3,7 +3,7 @@
 //! yawing bodies, and their assembly into the generalized forces of the bodies and the spans
 //! (`R' F + a' M`: action and reaction through one map).
 
-use monorail_beam::PointLoad;
+use monorail_beam::{ModalBeam, PointLoad};
 use monorail_contact::{
     friction_limited, longitudinal_force, radial_force_unclipped, side_force_and_moment, slip_angle,
 };
@@ -214,7 +214,7 @@ impl TrainOnRoute {
     fn flush_station_load(&self, station: (usize, f64), load: &PointLoad, f: &mut [f64]) {
         debug_assert_eq!(self.shapes_at, Some(station));
         let (span, _) = station;
-        let sp = &self.model.route.spans()[span];
+        let sp = self.model.route.beam(span);
         let o = self.model.n_vehicle + self.model.route.dof_offset(span);
         sp.add_point_load(&self.shapes, load, &mut f[o..o + sp.n_dof()]);
     }

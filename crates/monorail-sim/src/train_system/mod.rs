@@ -42,7 +42,7 @@ pub(crate) mod test_support;
 
 use std::sync::Arc;
 
-use monorail_beam::{ModeShapes, Route, SectionMotion};
+use monorail_beam::{ModalBeam, Route, RouteShapes, SectionMotion};
 use monorail_contact::{ContactMonitor, TireKind, TireParams};
 use monorail_kinematics::{BODY_DOF, PointJacobian, Rotation as Rot, point_jacobian};
 use monorail_track::{Surface, Track};
@@ -122,8 +122,10 @@ pub struct TrainModel {
 /// workspace (caches of the time-only geometry, the tire map scratch, the contact monitor).
 pub struct TrainOnRoute {
     model: Arc<TrainModel>,
-    shapes: ModeShapes,
-    /// `(span, x)` the shapes were last evaluated at.
+    shapes: RouteShapes,
+    /// Scratch modes of the quasi-static deflections (never those of `shapes_at`).
+    static_shapes: RouteShapes,
+    /// `(beam, x)` the shapes were last evaluated at.
     shapes_at: Option<(usize, f64)>,
     map: TireMap,
     /// Time-only geometry of every tire, connection and body frame, valid at `geometry_time`.
@@ -297,25 +299,13 @@ impl TrainOnRoute {
 
     /// A fresh workspace on a shared model: runs on different threads share the model.
     pub fn from_model(model: Arc<TrainModel>) -> Self {
-        let max_span = model
-            .route
-            .spans()
-            .iter()
-            .map(|s| s.n_dof())
-            .max()
-            .unwrap_or(0);
-        let max_modes = model
-            .route
-            .spans()
-            .iter()
-            .map(|s| s.n_modes())
-            .max()
-            .unwrap_or(1);
+        let max_span = model.route.beams().map(|b| b.n_dof()).max().unwrap_or(0);
         let len = BODY_DOF + max_span;
         let n_tires = model.tires.len();
         Self {
+            shapes: model.route.shapes(),
+            static_shapes: model.route.shapes(),
             model,
-            shapes: ModeShapes::new(max_modes),
             shapes_at: None,
             map: TireMap::new(len.max(2 * BODY_DOF)),
             geometry_time: f64::NAN,

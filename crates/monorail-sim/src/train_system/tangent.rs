@@ -2,6 +2,7 @@
 //! geometric stiffness, the suspension's tangent, the spans' blocks and every tire's dense
 //! block on its bogie and span from the tire laws' derivatives (`monorail_contact::tire`).
 
+use monorail_beam::ModalBeam;
 use monorail_contact::{
     longitudinal_force_derivative, radial_force_derivatives, side_force_and_moment_derivatives,
 };
@@ -53,7 +54,7 @@ impl TangentSystem for TrainOnRoute {
             let mut cols: Vec<usize> = (b0..b0 + BODY_DOF).collect();
             if let Some((s, _)) = self.model.route.locate(self.tire_station(i, t)) {
                 let o = nv + self.model.route.dof_offset(s);
-                cols.extend(o..o + self.model.route.spans()[s].n_dof());
+                cols.extend(o..o + self.model.route.beam(s).n_dof());
             }
             for &r in &cols {
                 for &c in &cols {
