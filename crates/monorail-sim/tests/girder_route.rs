@@ -334,3 +334,111 @@ fn a_train_crosses_a_three_span_girder() {
     }
     assert_eq!(seen, [true; 5]);
 }
+
+/// A head car over a three-span continuous girder then a one-span girder on the given
+/// bearings, from the scenario's long form of the route.
+fn girder_scenario(bearings: &str) -> String {
+    format!(
+        "[train]\ncars = 1\n[route]\napproach = 20.0\n\
+         [[route.girders]]\nspans = [22.0, 25.0, 22.0]\nn_modes = 6\n\
+         [[route.girders]]\nspans = [22.0]\ntheory = \"euler\"\n\
+         [route.bearings]\n{bearings}\n[alignment]\nkind = \"straight\"\n"
+    )
+}
+
+#[test]
+fn a_scenario_of_girders_records_and_indexes_every_span() {
+    use monorail_sim::{IndexSettings, RecordView, Scenario, record_indices, simulate};
+    let toml = girder_scenario("vertical_stiffness = 2e9\nvertical_damping = 1e6");
+    let record = simulate(&Scenario::from_toml(&toml).unwrap()).unwrap();
+    // Four spans on two beams, numbered across them.
+    assert_eq!(record.span_beams, [1, 1, 1, 2]);
+    for k in 1..=4 {
+        let w = record
+            .channel(&format!("span{k}.midspan.deflection"))
+            .unwrap();
+        assert!(w.iter().all(|x| x.is_finite()));
+        assert!(w.iter().any(|&x| x != 0.0), "span {k}");
+    }
+    let cars = ["MCF".to_owned()];
+    let indices =
+        record_indices(&RecordView::of(&record, &cars), &IndexSettings::default()).unwrap();
+    assert_eq!(indices.spans.len(), 4);
+    // The whole car crossed every span (the run ends when it has run `exit` past the last).
+    assert_eq!(indices.crossed_spans(), [1, 2, 3, 4]);
+}
+
+#[test]
+fn bad_girders_are_refused_naming_the_field() {
+    use monorail_sim::Scenario;
+    let err = |toml: &str| {
+        Scenario::from_toml(toml)
+            .and_then(|s| monorail_sim::Validated::validated(&s).map(|_| ()))
+            .unwrap_err()
+            .to_string()
+    };
+    let with = |girder: &str| format!("[[route.girders]]\n{girder}\n");
+    for (toml, starts) in [
+        (
+            with("spans = []"),
+            "route.girders[0].spans: must be a list of 1 to 20",
+        ),
+        (
+            with("spans = [22.0, nan]"),
+            "route.girders[0].spans[1]: must be <= 100",
+        ),
+        (
+            with("spans = [22.0, -3.0]"),
+            "route.girders[0].spans[1]: must be > ",
+        ),
+        (
+            with("spans = [22.0, 130.0]"),
+            "route.girders[0].spans[1]: must be <= 100",
+        ),
+        (
+            with("spans = [22.0]\ncount = 0"),
+            "route.girders[0].count: must be in [1, 1000]",
+        ),
+        (
+            with("spans = [22.0, 22.0]\nn_modes = 31"),
+            "route.girders[0].n_modes: must be in [1, 30]",
+        ),
+        (
+            with("spans = [22.0]\ncount = 1001"),
+            "route.girders[0].count: must be in [1, 1000]",
+        ),
+        (
+            format!(
+                "{}{}",
+                with("spans = [22.0]"),
+                with("spans = [22.0]\ncount = 1000")
+            ),
+            "route.girders: must be at most 1000 spans in all",
+        ),
+        (
+            format!("[route]\nspan_length = 25.0\n{}", with("spans = [22.0]")),
+            "route.girders: must be given without route.n_spans and route.span_length",
+        ),
+        (
+            format!(
+                "{}[route.bearings]\nlateral_damping = -1.0\n",
+                with("spans = [22.0]")
+            ),
+            "route.bearings.lateral_damping: must be finite and >= 0, in [0, 1e10]",
+        ),
+        (
+            format!(
+                "{}[route.bearings]\nvertical_stiffness = nan\n",
+                with("spans = [22.0]")
+            ),
+            "route.bearings.vertical_stiffness: must be ",
+        ),
+        (
+            with("spans = [22.0]\nbeam = \"nope\""),
+            "route.girders[0].beam: ",
+        ),
+    ] {
+        let e = err(&toml);
+        assert!(e.starts_with(starts), "{toml}\n=> {e}");
+    }
+}

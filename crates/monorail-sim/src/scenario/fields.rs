@@ -4,7 +4,7 @@
 //! docs/scenario.md document the fields from the same rows ([`field_docs`]). A row's
 //! workings are in `field.rs`.
 
-use monorail_beam::Span;
+use monorail_beam::{Girder, Span};
 
 pub use super::field::{Allowed, Bound, Field, Range};
 use super::field::{above, closed, field};
@@ -136,6 +136,71 @@ pub(crate) const EXIT: Field = field(
     Allowed::Ranges(&[closed(0.0, MAX_LENGTH, "in [0, 1e5] (m)")]),
     "rigid ground the whole train reaches after the last span",
 );
+pub(crate) const GIRDERS: Field = field(
+    "route.girders[i]",
+    "",
+    Allowed::Rule(
+        "a table `{ spans = [..], beam, count, theory, n_modes }`; at most 1000 spans in all",
+    ),
+    "girders in route order, each continuous over its spans (the long form of `n_spans`)",
+)
+.also("not with `route.n_spans` (other than its default) or `route.span_length`")
+.default("none (the short form)");
+pub(crate) const GIRDER_SPANS: Field = field(
+    "route.girders[i].spans[j]",
+    "m",
+    Allowed::Ranges(&[Range {
+        lo: Bound::Unbounded,
+        hi: Bound::Closed(100.0),
+        magnitude: false,
+        says: "<= 100 (m)",
+    }]),
+    "the girder's span lengths in route order, 1 to 20 of them",
+)
+.also("> a bogie (2.6 m for the default train)");
+pub(crate) const GIRDER_BEAM: Field = field(
+    "route.girders[i].beam",
+    "",
+    Allowed::Rule("an embedded beam preset (`monorail.presets()[\"beam\"]`)"),
+    "the girder's section, material and damping",
+)
+.default("`route.beam`");
+pub(crate) const GIRDER_COUNT: Field = field(
+    "route.girders[i].count",
+    "",
+    Allowed::Ranges(&[closed(1.0, 1000.0, "in [1, 1000]")]),
+    "how many such girders follow each other",
+)
+.default("1");
+pub(crate) const GIRDER_THEORY: Field = field(
+    "route.girders[i].theory",
+    "",
+    Allowed::Choice(&["timoshenko", "euler"]),
+    "the girder's beam theory",
+)
+.default("`route.theory`");
+const _: () = assert!(
+    Girder::MAX_MODES == 30,
+    "route.girders[i].n_modes says [1, 30]"
+);
+pub(crate) const GIRDER_N_MODES: Field = field(
+    "route.girders[i].n_modes",
+    "",
+    Allowed::Ranges(&[closed(1.0, Span::MAX_MODES as f64, "in [1, 200]")]),
+    "the girder's modes per direction",
+)
+.also("<= 30 on a girder of several spans or on elastic bearings (finite elements)")
+.default("`route.n_modes`");
+pub(crate) const BEARINGS: Field = field(
+    "route.bearings",
+    "N/m, N s/m (torsional: N m/rad, N m s/rad)",
+    Allowed::Rule(
+        "a table of `vertical_`, `lateral_`, `longitudinal_`, `torsional_` + `stiffness` \
+         (in [1e4, 1e13], or inf: rigid) and `damping` (in [0, 1e10])",
+    ),
+    "the bearings of every girder, alike at every support",
+)
+.default("rigid (every stiffness inf), undamped");
 
 pub(crate) const KIND: Field = field(
     "alignment.kind",
@@ -515,6 +580,13 @@ const FIELDS: &[Field] = &[
     N_MODES,
     APPROACH,
     EXIT,
+    GIRDERS,
+    GIRDER_SPANS,
+    GIRDER_BEAM,
+    GIRDER_COUNT,
+    GIRDER_THEORY,
+    GIRDER_N_MODES,
+    BEARINGS,
     KIND,
     CURVE_RADIUS,
     TRANSITION_LENGTH,

@@ -20,6 +20,7 @@ mod alignment;
 mod build;
 mod field;
 pub mod fields;
+mod girders;
 mod measured;
 mod parse;
 mod presets;

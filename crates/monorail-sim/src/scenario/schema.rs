@@ -50,6 +50,116 @@ pub struct RouteSection {
     pub approach: f64,
     /// Rigid ground the whole train runs onto after the last span (m), >= 0.
     pub exit: f64,
+    /// The route as girders in order, each continuous over its spans (the long form of
+    /// `n_spans` and `span_length`; empty: the short form).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub girders: Vec<GirderSection>,
+    /// The bearings of every girder (default rigid).
+    pub bearings: BearingsSection,
+}
+
+/// `[[route.girders]]`: `count` girders alike, each continuous over `spans`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GirderSection {
+    /// Span lengths (m), in route order.
+    pub spans: Vec<f64>,
+    /// Beam preset name; default the route's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beam: Option<String>,
+    /// How many such girders follow each other, in [1, 1000].
+    #[serde(default = "one")]
+    pub count: usize,
+    /// `"timoshenko"` or `"euler"`; default the route's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theory: Option<String>,
+    /// Modes per direction; default the route's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n_modes: Option<usize>,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// `[route.bearings]`: a spring and a damper per direction at every support of every girder
+/// (N/m, N s/m; the torsional N m/rad, N m s/rad). An absent stiffness (or `inf`) is rigid,
+/// an absent damping 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BearingsSection {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertical_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertical_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub longitudinal_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub longitudinal_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torsional_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torsional_damping: Option<f64>,
+}
+
+impl BearingsSection {
+    /// Every field by its path, with its value or default (rigid, undamped).
+    pub(crate) fn fields(&self) -> [(&'static str, f64); 8] {
+        let (k, c) = (f64::INFINITY, 0.0);
+        [
+            (
+                "route.bearings.vertical_stiffness",
+                self.vertical_stiffness.unwrap_or(k),
+            ),
+            (
+                "route.bearings.vertical_damping",
+                self.vertical_damping.unwrap_or(c),
+            ),
+            (
+                "route.bearings.lateral_stiffness",
+                self.lateral_stiffness.unwrap_or(k),
+            ),
+            (
+                "route.bearings.lateral_damping",
+                self.lateral_damping.unwrap_or(c),
+            ),
+            (
+                "route.bearings.longitudinal_stiffness",
+                self.longitudinal_stiffness.unwrap_or(k),
+            ),
+            (
+                "route.bearings.longitudinal_damping",
+                self.longitudinal_damping.unwrap_or(c),
+            ),
+            (
+                "route.bearings.torsional_stiffness",
+                self.torsional_stiffness.unwrap_or(k),
+            ),
+            (
+                "route.bearings.torsional_damping",
+                self.torsional_damping.unwrap_or(c),
+            ),
+        ]
+    }
+
+    /// The bearings these fields give.
+    pub(crate) fn bearings(&self) -> monorail_beam::Bearings {
+        let [vk, vc, lk, lc, xk, xc, tk, tc] = self.fields().map(|(_, v)| v);
+        monorail_beam::Bearings {
+            vertical_stiffness: vk,
+            vertical_damping: vc,
+            lateral_stiffness: lk,
+            lateral_damping: lc,
+            longitudinal_stiffness: xk,
+            longitudinal_damping: xc,
+            torsional_stiffness: tk,
+            torsional_damping: tc,
+        }
+    }
 }
 
 impl Default for RouteSection {
@@ -62,6 +172,8 @@ impl Default for RouteSection {
             n_modes: 10,
             approach: 20.0,
             exit: 10.0,
+            girders: Vec::new(),
+            bearings: BearingsSection::default(),
         }
     }
 }

@@ -78,7 +78,7 @@ pub fn validations_on_this_thread() -> u64 {
     VALIDATIONS.with(Cell::get)
 }
 
-fn check(
+pub(super) fn check(
     ok: bool,
     field: &str,
     allowed: &str,
@@ -274,8 +274,12 @@ impl Scenario {
             &format!("> {bogie} m (longer than a bogie)"),
             length,
         )?;
-        let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
-        let route = Route::new(vec![span; r.n_spans], r.approach)?;
+        let route = if r.girders.is_empty() {
+            let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
+            Route::new(vec![span; r.n_spans], r.approach)?
+        } else {
+            super::girders::route(r, bogie)?
+        };
         let (kind, plan, profile) = self.alignment_checked(kind)?;
         let ir = &self.irregularity;
         let mut specs = [None, None, None];
