@@ -1,0 +1,52 @@
+"""A route of continuous girders from Python: the scenario's long form, its checks, a run.
+
+The girder's physics is verified in crates/monorail-sim/tests/girder_route.rs (a moving force
+against the closed-form modes of two continuous spans, the three-moment influence line); here
+the Python layer is checked to carry the long form through.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import monorail
+
+
+def girders(**route: object) -> monorail.Scenario:
+    return monorail.Scenario.default().replace(
+        train={"cars": 1},
+        route={
+            "n_modes": 4,
+            "approach": 5.0,
+            "exit": 0.0,
+            "girders": [{"spans": [22.0, 22.0, 22.0]}, {"spans": [22.0], "theory": "euler"}],
+            **route,
+        },
+        solver={"output_rate": 500.0},
+    )
+
+
+def test_every_span_of_every_girder_has_its_midspan_channels() -> None:
+    s = girders(bearings={"vertical_stiffness": 2e9})
+    assert monorail.Scenario.from_dict(s.to_dict()) == s
+    r = monorail.simulate(s)
+    for k in range(1, 5):
+        w = r.channel(f"span{k}.midspan.deflection")
+        assert w.max() > 0.0, k
+    with pytest.raises(KeyError, match="no channel"):
+        r.channel("span5.midspan.deflection")
+
+
+@pytest.mark.parametrize(
+    ("route", "path"),
+    [
+        ({"girders": [{"spans": []}]}, "route.girders[0].spans"),
+        ({"girders": [{"spans": [22.0], "count": 0}]}, "route.girders[0].count"),
+        ({"girders": [{"spans": [22.0, -1.0]}]}, r"route.girders\[0\].spans\[1\]"),
+        ({"span_length": 25.0}, "route.girders"),
+        ({"bearings": {"torsional_damping": -1.0}}, "route.bearings.torsional_damping"),
+    ],
+)
+def test_bad_girders_name_the_field(route: dict, path: str) -> None:
+    with pytest.raises(ValueError, match=path.replace("[0]", r"\[0\]")):
+        monorail.simulate(girders(**route))
