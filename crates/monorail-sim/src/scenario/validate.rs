@@ -78,7 +78,7 @@ pub fn validations_on_this_thread() -> u64 {
     VALIDATIONS.with(Cell::get)
 }
 
-fn check(
+pub(super) fn check(
     ok: bool,
     field: &str,
     allowed: &str,
@@ -274,8 +274,12 @@ impl Scenario {
             &format!("> {bogie} m (longer than a bogie)"),
             length,
         )?;
-        let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
-        let route = Route::new(vec![span; r.n_spans], r.approach)?;
+        let route = if r.girders.is_empty() {
+            let span = Span::new(length, beam.section()?, theory, r.n_modes)?;
+            Route::new(vec![span; r.n_spans], r.approach)?
+        } else {
+            super::girders::route(r, bogie)?
+        };
         let (kind, plan, profile) = self.alignment_checked(kind)?;
         let ir = &self.irregularity;
         let mut specs = [None, None, None];
@@ -345,15 +349,16 @@ impl Scenario {
             "at most 1000 probes",
             out.beam_probes.len(),
         )?;
-        let n_spans = route.spans().len();
+        let openings = route.openings();
+        let n_spans = openings.len();
         let mut probes: Vec<BeamProbe> = Vec::with_capacity(out.beam_probes.len());
         for (i, &[span, x]) in out.beam_probes.iter().enumerate() {
-            let length = route.spans().first().map_or(0.0, |s| s.length());
+            let length = openings.first().map_or(0.0, |o| o.length);
             let k = span as usize;
             let ok = span.fract() == 0.0
                 && span >= 1.0
                 && k <= n_spans
-                && (0.0..=route.spans()[k - 1].length()).contains(&x);
+                && (0.0..=openings[k - 1].length).contains(&x);
             let probe = BeamProbe {
                 span: k.saturating_sub(1),
                 x,
