@@ -35,6 +35,10 @@ def test_every_span_of_every_girder_has_its_midspan_channels() -> None:
         assert w.max() > 0.0, k
     with pytest.raises(KeyError, match="no channel"):
         r.channel("span5.midspan.deflection")
+    # The three spans of the continuous girder are beam 1, the single span beam 2: in the
+    # result and in its dataset (the scenario above says so, not the code).
+    assert r.span_beams == [1, 1, 1, 2]
+    assert r.to_xarray()["span_beam"].values.tolist() == [1, 1, 1, 2]
 
 
 @pytest.mark.parametrize(

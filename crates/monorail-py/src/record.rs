@@ -85,6 +85,13 @@ impl PyRecord {
         Self::new(py, record)
     }
 
+    /// Per span (route order), the beam holding it: 1-based, the same for every span of
+    /// one continuous girder.
+    #[getter]
+    fn span_beams(&self) -> Vec<usize> {
+        self.record.span_beams.clone()
+    }
+
     /// `(t, tire, lost)` of every contact event.
     #[getter]
     fn events(&self) -> Vec<(f64, String, bool)> {

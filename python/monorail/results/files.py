@@ -205,6 +205,11 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
             ("tire",), np.array([result.static_tire_forces.get(n, np.nan) for n in tires]), "N"
         ),
         "span": var(("span",), np.array(spans, dtype=np.int64)),
+        "span_beam": var(
+            ("span",),
+            np.array([result.span_beams[s - 1] for s in spans], dtype=np.int64),
+            long_name="the beam holding the span, 1-based in route order (one per girder)",
+        ),
     }
     if tires and result.tire_offsets:
         coords["tire_station"] = var(

@@ -94,6 +94,9 @@ class Result:
         #: Per span, the upper frequency (Hz) of the band a deck's acceleration is judged in:
         #: max(30 Hz, 1.5 f1, f3) of its vertical bending (EN 1990 Annex A2).
         self.deck_band: list[float] = [float(f) for f in record.deck_band]
+        #: Per span (route order, span 1 first), the beam that holds it: 1-based in route
+        #: order, the same number for every span of one continuous girder.
+        self.span_beams: list[int] = [int(b) for b in record.span_beams]
         self.scenario = scenario
         self.created: str = datetime.now(UTC).isoformat(timespec="seconds")
         self._index = {name: i for i, name in enumerate(self.channels)}
