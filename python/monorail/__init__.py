@@ -26,7 +26,8 @@ from monorail._native import SimulationError, __version__
 from monorail.evaluation import sperling, sperling_segments
 from monorail.results import ContactEvent, Result
 from monorail.scenario import Scenario
-from monorail.study import MonteCarloResult, monte_carlo, sample_seed, sweep
+from monorail.study import MonteCarloResult, monte_carlo, sample_seed
+from monorail.sweeps import sweep
 
 __all__ = [
     "ContactEvent",

@@ -631,7 +631,7 @@ _SWEEP_OUTPUTS = ("sweep.csv", "sweep.nc")
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from monorail.study import sweep
+    from monorail.sweeps import sweep
 
     scenario = _scenario(None if args.scenario == "default" else args.scenario)
     values = [_value(v) for v in args.values]

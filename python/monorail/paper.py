@@ -29,7 +29,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from monorail.scenario import Scenario
-from monorail.study import _statistics, sweep
+from monorail.study import _statistics
+from monorail.sweeps import sweep
 
 if TYPE_CHECKING:
     import pandas
