@@ -54,3 +54,23 @@ def test_every_span_of_every_girder_has_its_midspan_channels() -> None:
 def test_bad_girders_name_the_field(route: dict, path: str) -> None:
     with pytest.raises(ValueError, match=path.replace("[0]", r"\[0\]")):
         monorail.simulate(girders(**route))
+
+
+def test_a_girder_scenario_round_trips_through_its_file(tmp_path) -> None:
+    s = girders()
+    path = tmp_path / "girders.toml"
+    s.to_toml(path)
+    assert "n_spans" not in path.read_text(encoding="utf-8")
+    assert monorail.Scenario.from_toml(path) == s
+    # The run's header names the girders, not the short form's ten spans.
+    header = monorail.simulate(s.replace(solver={"t_end": 0.1})).header()
+    assert "2 girders, 4 spans, 88 m" in header, header
+
+
+def test_a_file_giving_both_forms_of_the_route_is_refused(tmp_path) -> None:
+    # In a file a given n_spans is seen even at its default, 10 (in a dict the defaults fill
+    # it, so there it counts only when changed).
+    path = tmp_path / "both.toml"
+    path.write_text("[route]\nn_spans = 10\n[[route.girders]]\nspans = [22.0]\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"route.girders: .*route.n_spans = 10"):
+        monorail.Scenario.from_toml(path)

@@ -421,6 +421,13 @@ fn bad_girders_are_refused_naming_the_field() {
             format!("[route]\nspan_length = 25.0\n{}", with("spans = [22.0]")),
             "route.girders: must be given without route.n_spans and route.span_length",
         ),
+        // In a file a given n_spans is seen even at its default value, 10.
+        (
+            format!("[route]\nn_spans = 10\n{}", with("spans = [22.0]")),
+            "route.girders: must be given without route.n_spans and route.span_length \
+             (the short form of the route), got both forms (route.n_spans = 10, \
+             route.span_length = not given)",
+        ),
         (
             format!(
                 "{}[route.bearings]\nlateral_damping = -1.0\n",
@@ -443,4 +450,15 @@ fn bad_girders_are_refused_naming_the_field() {
         let e = err(&toml);
         assert!(e.starts_with(starts), "{toml}\n=> {e}");
     }
+}
+
+#[test]
+fn a_scenario_of_girders_round_trips_through_its_toml() {
+    use monorail_sim::Scenario;
+    let s = Scenario::from_toml(&girder_scenario("")).unwrap();
+    let text = s.to_toml();
+    // The file it writes holds the long form alone (a file's n_spans beside girders is
+    // refused), and reads back to the same scenario.
+    assert!(!text.contains("n_spans"), "{text}");
+    assert_eq!(Scenario::from_toml(&text).unwrap(), s);
 }

@@ -53,6 +53,17 @@ _SUMMARY_ROWS = tuple(
 )
 
 
+def _route_line(route: dict[str, Any], length: float) -> str:
+    """Describe the route: its identical spans (the short form), or its girders."""
+    girders = route.get("girders") or []
+    if not girders:
+        return f"{route['n_spans']} x {length:g} m {route['theory']} spans ({route['beam']})"
+    count = sum(int(g.get("count", 1)) for g in girders)
+    spans = sum(len(g["spans"]) * int(g.get("count", 1)) for g in girders)
+    total = sum(sum(g["spans"]) * int(g.get("count", 1)) for g in girders)
+    return f"{count} girders, {spans} spans, {total:g} m"
+
+
 def header(result: Result) -> str:
     """Return :meth:`Result.header <monorail.Result.header>` of ``result``."""
     rate = f"{result.sample_rate:g} Hz recorded"
@@ -76,8 +87,7 @@ def header(result: Result) -> str:
             f"train: {len(result.cars)} cars of {train['preset']} ({train['load_case']}) at "
             f"{train['speed_kmh']:g} km/h",
             f"line: {sc['alignment']['kind']}, {radius}, grade {grade.min():+.2f} % to "
-            f"{grade.max():+.2f} %; {route['n_spans']} x {length:g} m {route['theory']} "
-            f"spans ({route['beam']})",
+            f"{grade.max():+.2f} %; {_route_line(route, length)}",
             f"solver: {solver['integrator']}, dt = {result.step:g} s, {span_t} simulated, {rate}",
         ]
     )

@@ -144,7 +144,10 @@ pub(crate) const GIRDERS: Field = field(
     ),
     "girders in route order, each continuous over its spans (the long form of `n_spans`)",
 )
-.also("not with `route.n_spans` (other than its default) or `route.span_length`")
+.also(
+    "not with `route.n_spans` or `route.span_length` (in a dict, `n_spans` at its default \
+     counts as not given: the defaults fill it)",
+)
 .default("none (the short form)");
 pub(crate) const GIRDER_SPANS: Field = field(
     "route.girders[i].spans[j]",

@@ -19,19 +19,43 @@ fn girders_path() -> &'static str {
     GIRDERS.path.trim_end_matches("[i]")
 }
 
-/// Refuse the short form and the long form together, naming both.
+/// Refuse the short form and the long form together, naming both. In a built scenario
+/// (a dict, a struct) `n_spans` at its default counts as not given: the defaults fill it.
 fn one_form(r: &RouteSection) -> Result<(), SimError> {
     let short_default = super::schema::RouteSection::default().n_spans;
-    check(
-        r.n_spans == short_default && r.span_length.is_none(),
+    if r.n_spans == short_default && r.span_length.is_none() {
+        Ok(())
+    } else {
+        let length = r
+            .span_length
+            .map_or_else(|| "not given".to_string(), |l| l.to_string());
+        Err(both_forms(&r.n_spans.to_string(), &length))
+    }
+}
+
+/// A TOML document's `[route]`: there a given `n_spans` is seen even at its default value,
+/// so `n_spans = 10` beside `[[route.girders]]` is refused instead of ignored.
+pub(super) fn one_form_in_document(route: &toml::Table) -> Result<(), SimError> {
+    let given = |key: &str| route.get(key).filter(|_| route.contains_key("girders"));
+    let shown =
+        |v: Option<&toml::Value>| v.map_or_else(|| "not given".to_string(), |v| v.to_string());
+    match (given("n_spans"), given("span_length")) {
+        (None, None) => Ok(()),
+        (n, l) => Err(both_forms(&shown(n), &shown(l))),
+    }
+}
+
+/// The error of a route given in both forms.
+fn both_forms(n_spans: &str, span_length: &str) -> SimError {
+    SimError::invalid(
         girders_path(),
         &format!(
             "given without {} and {} (the short form of the route)",
             N_SPANS.path, SPAN_LENGTH.path
         ),
         format!(
-            "both forms ({} = {}, {} = {:?})",
-            N_SPANS.path, r.n_spans, SPAN_LENGTH.path, r.span_length
+            "both forms ({} = {n_spans}, {} = {span_length})",
+            N_SPANS.path, SPAN_LENGTH.path
         ),
     )
 }

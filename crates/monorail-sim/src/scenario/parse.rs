@@ -314,7 +314,16 @@ impl Scenario {
 
     /// Serialize to TOML.
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a scenario always serializes")
+        if self.route.girders.is_empty() {
+            return toml::to_string(self).expect("a scenario always serializes");
+        }
+        // The long form of the route stands alone, so the file reads back: beside girders a
+        // file's `n_spans` is refused even at its default.
+        let mut doc = toml::Value::try_from(self).expect("a scenario always serializes");
+        if let Some(route) = doc.get_mut("route").and_then(toml::Value::as_table_mut) {
+            route.remove("n_spans");
+        }
+        toml::to_string(&doc).expect("a scenario always serializes")
     }
 
     /// Parse JSON (the Python dict form); unknown keys are errors. Every error is one line
@@ -396,6 +405,9 @@ fn parse_toml(text: &str) -> Result<Scenario, SimError> {
     // tree), deserializing one path at a time.
     let json = || serde_json::to_value(&value).unwrap_or(serde_json::Value::Null);
     tables_where_tables(&json())?;
+    if let Some(route) = value.get("route").and_then(toml::Value::as_table) {
+        super::girders::one_form_in_document(route)?;
+    }
     Scenario::deserialize(value.clone()).map_err(|e| {
         // NaN and infinities have no JSON spelling (the copy holds null there): an integer
         // field given one is named here, as the Python dict form names it.
