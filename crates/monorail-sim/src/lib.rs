@@ -5,6 +5,7 @@ pub mod batch;
 pub mod beam_benchmarks;
 pub mod error;
 pub mod indices;
+pub mod joints;
 pub mod moving_loads;
 pub mod record;
 pub mod run;

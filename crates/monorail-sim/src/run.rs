@@ -7,9 +7,10 @@ use monorail_vehicle::BodyKind;
 use std::sync::Arc;
 
 use monorail_track::Track;
-use monorail_vehicle::StaticEquilibrium;
+use monorail_vehicle::{StaticEquilibrium, Train};
 
 use crate::error::SimError;
+use crate::joints::RouteJoints;
 use crate::record::{Catalog, Channel, NamedEvent, Record, SampleState, Sampler, Selection};
 use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
@@ -59,8 +60,13 @@ pub fn simulate_with_progress<S: Validated + ?Sized>(
 
 /// The train's rest state on rigid ground, before the run.
 pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium, SimError> {
-    b.train
-        .static_equilibrium(b.gravity)
+    equilibrium(&b.train, b.gravity)
+}
+
+/// `train`'s rest state on rigid ground under `gravity`.
+pub(crate) fn equilibrium(train: &Train, gravity: f64) -> Result<StaticEquilibrium, SimError> {
+    train
+        .static_equilibrium(gravity)
         .map_err(|e| SimError::invalid("train", "a train supported by its tires", e))
 }
 
@@ -77,7 +83,14 @@ fn start(
         front_station: 0.0,
         shear_centre_depth: b.shear_centre_depth,
     };
-    let system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
+    let system = TrainOnRoute::with_joints(
+        b.train.clone(),
+        b.route.clone(),
+        track,
+        eq,
+        opts,
+        b.joints.clone(),
+    )?;
     let (dt, record_every) = match (valid.scenario().solver.dt, b.method) {
         (None, Method::Zhai(params)) => {
             automatic_explicit_step(&system, params, b.dt, b.record_every)
@@ -220,6 +233,10 @@ pub(crate) fn run_built(
         sample_rate,
         step: dt,
         profile: Some(system.track().profile.clone()),
+        joint_stations: system
+            .joints()
+            .map(RouteJoints::stations)
+            .unwrap_or_default(),
         span_beams: system
             .route()
             .openings()
@@ -313,7 +330,12 @@ fn sampler(
     b: &BuiltScenario,
     system: &TrainOnRoute,
 ) -> (Sampler, Vec<Channel>) {
-    let catalog = Catalog::new(system.train(), system.route(), valid.beam_probes());
+    let catalog = Catalog::with_joints(
+        system.train(),
+        system.route(),
+        valid.beam_probes(),
+        system.joints(),
+    );
     let selected = match valid.selection() {
         Some(sel) => sel.channels.clone(),
         None => Selection::default_of(&catalog).channels,

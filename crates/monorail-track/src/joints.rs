@@ -20,6 +20,7 @@
 //! static deflection `d` (the chord of the flattened circle, `2 sqrt(2 R d - d^2)`).
 
 use crate::error::TrackError;
+use crate::surfaces::Surface;
 
 /// The open gap of a joint (m): from none to 0.3 m (finger plates of monorail beams open by
 /// tens of millimetres; 0.3 m is beyond any expansion length of a 40 m girder).
@@ -147,6 +148,117 @@ impl JointGeometry {
     }
 }
 
+/// One joint along the track: its station (the gap's centre), its gap, and where the next
+/// beam's surfaces stand against the last one's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joint {
+    /// Station of the joint (m).
+    pub station: f64,
+    /// Open length the tires cross (m), on every surface.
+    pub gap: f64,
+    /// The next beam's running surface above the last one's (m).
+    pub step: f64,
+    /// The next beam's guide and stabilizing faces to the left of the last one's (m): the
+    /// left faces move outward by it, the right faces inward.
+    pub side_step: f64,
+}
+
+/// The joints of a track in station order, with the level each leaves behind: what a tire
+/// reads of them at any station, added to the surface irregularity.
+///
+/// A beam stands at the sum of the steps of the joints before it (running surface) and of
+/// their side steps (side faces); before the first joint the surfaces are the surveyed ones.
+/// Each station reads its nearest joint only: the envelopes of neighbouring joints must not
+/// overlap, i.e. the joints lie more than a patch plus a gap apart (beams are far longer).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrackJoints {
+    joints: Vec<Joint>,
+    /// Before each joint: the running surface's level and the side faces' lateral offset.
+    levels: Vec<[f64; 2]>,
+}
+
+impl TrackJoints {
+    /// The joints `joints`, whose stations must be finite and strictly ascending.
+    pub fn new(joints: Vec<Joint>) -> Result<Self, TrackError> {
+        for (k, pair) in joints.windows(2).enumerate() {
+            if !(pair[1].station > pair[0].station) {
+                return Err(TrackError::invalid(
+                    &format!("joints[{}].station", k + 1),
+                    "finite and above the station of the joint before it (m)",
+                    pair[1].station,
+                ));
+            }
+        }
+        if let Some(j) = joints.iter().find(|j| !j.station.is_finite()) {
+            return Err(TrackError::invalid(
+                "joints.station",
+                "finite (m)",
+                j.station,
+            ));
+        }
+        let mut level = [0.0; 2];
+        let levels = joints
+            .iter()
+            .map(|j| {
+                let before = level;
+                level = [level[0] + j.step, level[1] + j.side_step];
+                before
+            })
+            .collect();
+        Ok(Self { joints, levels })
+    }
+
+    /// The joints in station order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The level of the running surface and the leftward offset of the side faces before
+    /// joint `k` (m): the sums of the steps and side steps of the joints before it.
+    pub fn level_before(&self, k: usize) -> [f64; 2] {
+        self.levels[k]
+    }
+
+    /// Outward displacement (m) of `surface` on the `left` (or right) side at station `s` as
+    /// `tire` reads it, and its slope d/ds: the level of the beam before the nearest joint
+    /// plus that joint's envelope ([`JointGeometry::envelope`]), its step the joint's `step`
+    /// on the running surface and `+-side_step` on the side faces (outward: `+` on the left).
+    /// A binary search over the stations; no allocation.
+    #[inline]
+    pub fn at(&self, tire: &TireEnvelope, surface: Surface, left: bool, s: f64) -> (f64, f64) {
+        let n = self.joints.len();
+        if n == 0 {
+            return (0.0, 0.0);
+        }
+        let i = self.joints.partition_point(|j| j.station < s);
+        let k = if i == n || (i > 0 && s - self.joints[i - 1].station < self.joints[i].station - s)
+        {
+            i - 1
+        } else {
+            i
+        };
+        let j = &self.joints[k];
+        let (step, level) = match surface {
+            Surface::Running => (j.step, self.levels[k][0]),
+            Surface::Guide | Surface::Stabilizing => {
+                let sign = if left { 1.0 } else { -1.0 };
+                (sign * j.side_step, sign * self.levels[k][1])
+            }
+        };
+        let geometry = JointGeometry { gap: j.gap, step };
+        let u = s - j.station;
+        let reach = geometry.reach(tire);
+        if u <= -reach {
+            (level, 0.0)
+        } else if u >= reach {
+            (level + step, 0.0)
+        } else {
+            let (r, slope) = geometry.envelope(tire, u);
+            (level + r, slope)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -267,5 +379,62 @@ mod tests {
                 .to_string();
             assert!(e.starts_with(&format!("{field}: must be")), "{e}");
         }
+    }
+
+    #[test]
+    fn joints_leave_their_levels_and_each_station_reads_its_nearest() {
+        // Hand values: two joints at 10 and 30 m, steps +4 mm then -4 mm (the beam between
+        // them 4 mm up), side steps +2 mm then -2 mm; a 0.2 m patch, no gap. Far from both the
+        // surfaces are at their beams' levels; within a patch of a joint the ramp of
+        // `a_step_is_read_as_a_ramp_over_the_patch`, from the level before it.
+        let t = tire();
+        let joints = TrackJoints::new(vec![
+            Joint {
+                station: 10.0,
+                gap: 0.0,
+                step: 0.004,
+                side_step: 0.002,
+            },
+            Joint {
+                station: 30.0,
+                gap: 0.0,
+                step: -0.004,
+                side_step: -0.002,
+            },
+        ])
+        .unwrap();
+        let run = |s| joints.at(&t, Surface::Running, true, s);
+        assert_eq!(run(0.0), (0.0, 0.0));
+        assert_eq!(run(20.0), (0.004, 0.0));
+        assert_eq!(run(29.0), (0.004, 0.0));
+        assert_eq!(run(50.0), (0.0, 0.0));
+        let (r, slope) = run(10.05);
+        assert!((r - 0.003).abs() < 1e-15 && (slope - 0.02).abs() < 1e-15);
+        let (r, slope) = run(29.95);
+        assert!((r - 0.003).abs() < 1e-15 && (slope + 0.02).abs() < 1e-15);
+        // Side faces: outward on the left, inward on the right.
+        assert_eq!(joints.at(&t, Surface::Guide, true, 20.0), (0.002, 0.0));
+        assert_eq!(
+            joints.at(&t, Surface::Stabilizing, false, 20.0),
+            (-0.002, 0.0)
+        );
+        assert_eq!(joints.level_before(1), [0.004, 0.002]);
+        assert_eq!(
+            TrackJoints::default().at(&t, Surface::Running, true, 3.0),
+            (0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn joints_out_of_order_are_refused() {
+        let j = |station| Joint {
+            station,
+            gap: 0.0,
+            step: 0.0,
+            side_step: 0.0,
+        };
+        assert!(TrackJoints::new(vec![j(5.0), j(5.0)]).is_err());
+        assert!(TrackJoints::new(vec![j(f64::NAN)]).is_err());
+        assert!(TrackJoints::new(vec![j(1.0), j(2.0)]).is_ok());
     }
 }

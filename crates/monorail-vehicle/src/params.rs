@@ -110,6 +110,11 @@ pub struct TireData {
     pub longitudinal_stiffness: f64,
     pub preload: f64,
     pub friction: f64,
+    /// Tread radius (m): how the tire envelops an expansion joint (its contact patch follows
+    /// from it and the static deflection). Optional in a preset file of one's own; needed
+    /// only with `route.joints`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
 }
 
 impl From<TireData> for TireParams {
@@ -161,6 +166,9 @@ pub struct CarParams {
     pub running_tire: TireParams,
     pub guide_wheel: TireParams,
     pub stabilizing_wheel: TireParams,
+    /// Tread radii (m) of the running tire, the guide wheel and the stabilizing wheel, when
+    /// the preset gives them.
+    pub tread_radius: [Option<f64>; 3],
 }
 
 const EMBEDDED: &[(&str, &str)] = &[(
@@ -258,6 +266,11 @@ impl TrainPreset {
                     running_tire: self.running_tire.into(),
                     guide_wheel: self.guide_wheel.into(),
                     stabilizing_wheel: self.stabilizing_wheel.into(),
+                    tread_radius: [
+                        self.running_tire.radius,
+                        self.guide_wheel.radius,
+                        self.stabilizing_wheel.radius,
+                    ],
                 })
             })
             .collect::<Result<Vec<_>, VehicleError>>()?;
@@ -441,6 +454,15 @@ impl CarParams {
                 ("friction", t.friction, 0.05, 2.0, "-"),
             ] {
                 within(&format!("{name}.{field}"), v, lo, hi, unit)?;
+            }
+        }
+        // A tread from a guide roller's to a truck tire's.
+        for (name, r) in ["running_tire", "guide_wheel", "stabilizing_wheel"]
+            .into_iter()
+            .zip(self.tread_radius)
+        {
+            if let Some(r) = r {
+                within(&format!("{name}.radius"), r, 0.05, 1.5, "m")?;
             }
         }
         Ok(())

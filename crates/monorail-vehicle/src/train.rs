@@ -66,6 +66,8 @@ pub struct Tire {
     pub offset: [f64; 3],
     pub normal: [f64; 3],
     pub params: TireParams,
+    /// Tread radius (m), when the preset gives it.
+    pub tread_radius: Option<f64>,
 }
 
 /// A spring-damper between points of two bodies, diagonal in track axes (x, y, z).
@@ -209,6 +211,7 @@ impl Train {
                     offset: [x, y, -hb],
                     normal: [0.0, 0.0, 1.0],
                     params: car.running_tire,
+                    tread_radius: car.tread_radius[0],
                 });
             }
             for (pos, x, y) in [
@@ -224,6 +227,7 @@ impl Train {
                     offset: [x, y, g.guide_wheel_height - hb],
                     normal: [0.0, y.signum(), 0.0],
                     params: car.guide_wheel,
+                    tread_radius: car.tread_radius[1],
                 });
             }
             for (pos, y) in [(Left, w), (Right, -w)] {
@@ -234,6 +238,7 @@ impl Train {
                     offset: [0.0, y, g.stabilizing_wheel_height - hb],
                     normal: [0.0, y.signum(), 0.0],
                     params: car.stabilizing_wheel,
+                    tread_radius: car.tread_radius[2],
                 });
             }
         }

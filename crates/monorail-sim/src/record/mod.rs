@@ -56,6 +56,9 @@ pub struct Record {
     /// Per span (route order), the beam that holds it: 1-based in route order, the same
     /// number for every span of one continuous girder.
     pub span_beams: Vec<usize>,
+    /// Station of every expansion joint (m), ascending (none without `route.joints`): a
+    /// tire crosses joint `k` when its station passes `joint_stations[k]`.
+    pub joint_stations: Vec<f64>,
     /// The track's profile, whose grade places the tires along the car (level when absent).
     pub profile: Option<VerticalProfile>,
 }

@@ -21,6 +21,8 @@ pub(crate) enum Source {
     Section { probe: usize, quantity: Section },
     /// Quasi-static mid-span deflection under the static tire loads, of a span.
     MidspanStatic(usize),
+    /// The angle the two beam ends make at joint `k` (a joint between two beams).
+    JointAngle(usize),
     /// Coordinate `dof` of body `body` (lateral, bounce, roll, pitch, yaw), less its rest pose
     /// on the track when `relative`.
     Body {
@@ -110,6 +112,23 @@ impl SectionProbe {
     }
 }
 
+/// The slope of the vertical displacement of the shear-centre axis, `W'(x) q` (up positive),
+/// at `x` (m from its start) of `beam`, whose first coordinate is `offset`, times `sign`: as
+/// a sparse row over the system's coordinates.
+fn vertical_slope(beam: impl ModalBeam, x: f64, offset: usize, sign: f64) -> Vec<(usize, f64)> {
+    let mut shapes = beam.shapes();
+    beam.evaluate(&mut shapes, x);
+    let mut row = Vec::new();
+    beam.for_each_point_entry(&shapes, 0.0, 0.0, |k, e| {
+        if let PointEntry::Slope(2, x) = e
+            && x != 0.0
+        {
+            row.push((offset + k, sign * x));
+        }
+    });
+    row
+}
+
 #[inline]
 fn dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
     row.iter().map(|&(k, c)| c * x[k]).sum()
@@ -131,6 +150,9 @@ pub(crate) struct Sampler {
     /// Every span's mid-span section, then the user's probes.
     probes: Vec<SectionProbe>,
     span_static: Vec<f64>,
+    /// Per joint, the angle of its two beam ends as one row: the slope at the next beam's
+    /// start less the slope at the last beam's end (empty for a joint between no beams).
+    joint_angles: Vec<Vec<(usize, f64)>>,
     needs_suspension: bool,
     needs_creep: bool,
     gravity: f64,
@@ -166,6 +188,22 @@ impl Sampler {
         for p in &catalog.probes {
             probes.push(probe(route, p.span, p.x));
         }
+        let slope_at = |beam: usize, x: f64, sign: f64| {
+            vertical_slope(route.beam(beam), x, beam0 + route.dof_offset(beam), sign)
+        };
+        let joint_angles = system
+            .joints()
+            .map_or(&[][..], |j| j.beams())
+            .iter()
+            .map(|beams| match *beams {
+                Some((last, next)) => {
+                    let mut row = slope_at(next, 0.0, 1.0);
+                    row.extend(slope_at(last, route.beam(last).length(), -1.0));
+                    row
+                }
+                None => Vec::new(),
+            })
+            .collect();
         let needs_suspension = sources
             .iter()
             .any(|s| matches!(s, Source::Suspension { .. }));
@@ -176,6 +214,7 @@ impl Sampler {
             sources,
             span_static: vec![0.0; route.openings().len()],
             probes,
+            joint_angles,
             needs_suspension,
             needs_creep,
             gravity,
@@ -238,6 +277,7 @@ impl Sampler {
                 },
                 Source::Section { probe, quantity } => self.probes[probe].read(quantity, q, a),
                 Source::MidspanStatic(span) => self.span_static[span],
+                Source::JointAngle(k) => dot(&self.joint_angles[k], q),
                 Source::Body {
                     body,
                     dof,

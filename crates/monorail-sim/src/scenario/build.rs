@@ -10,6 +10,7 @@ use monorail_vehicle::Train;
 
 use super::ValidScenario;
 use crate::error::SimError;
+use crate::joints::RouteJoints;
 
 /// What a scenario builds: the model, ready to run.
 pub struct BuiltScenario {
@@ -25,6 +26,8 @@ pub struct BuiltScenario {
     pub shear_centre_depth: f64,
     /// The grid the irregularities were synthesized on (for other seeds' realizations).
     pub irregularity_grid: Grid,
+    /// The expansion joints (`None`: the surfaces continuous over the supports).
+    pub joints: Option<RouteJoints>,
 }
 
 impl ValidScenario {
@@ -58,6 +61,7 @@ impl ValidScenario {
             t_end: self.t_end,
             shear_centre_depth: self.beam.shear_centre_depth,
             irregularity_grid: self.grid,
+            joints: self.joints.clone(),
         })
     }
 

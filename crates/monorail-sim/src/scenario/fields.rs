@@ -201,6 +201,58 @@ pub(crate) const BEARINGS: Field = field(
     "the bearings of every girder, alike at every support",
 )
 .default("rigid (every stiffness inf), undamped");
+const _: () = assert!(
+    monorail_track::joints::GAP_M.0 == 0.0 && monorail_track::joints::GAP_M.1 == 0.3,
+    "route.joints.gap says [0, 0.3]"
+);
+const _: () = assert!(
+    monorail_track::joints::STEP_M.0 == -0.05 && monorail_track::joints::STEP_M.1 == 0.05,
+    "route.joints.step says [-0.05, 0.05]"
+);
+const JOINT_STEP: Allowed = Allowed::Ranges(&[closed(
+    monorail_track::joints::STEP_M.0,
+    monorail_track::joints::STEP_M.1,
+    "in [-0.05, 0.05] (m)",
+)]);
+pub(crate) const JOINTS_ENABLED: Field = field(
+    "route.joints.enabled",
+    "",
+    Allowed::Any,
+    "a finger-plate expansion joint where each beam ends and the next begins (docs/joints.md)",
+);
+pub(crate) const JOINT_GAP: Field = field(
+    "route.joints.gap",
+    "m",
+    Allowed::Ranges(&[closed(
+        monorail_track::joints::GAP_M.0,
+        monorail_track::joints::GAP_M.1,
+        "in [0, 0.3] (m)",
+    )]),
+    "the open length the tires cross at every joint",
+)
+.also("shorter than every tire's contact patch (its tread pressed by its static load)");
+pub(crate) const JOINT_STEP_FIELD: Field = field(
+    "route.joints.step",
+    "m",
+    JOINT_STEP,
+    "the next beam's running surface above the last one's, alternating in sign from joint \
+     to joint (every beam at 0 or step)",
+);
+pub(crate) const JOINT_SIDE_STEP: Field = field(
+    "route.joints.side_step",
+    "m",
+    JOINT_STEP,
+    "the next beam's guide and stabilizing faces to the left of the last one's, alternating \
+     likewise",
+);
+pub(crate) const JOINT_STEPS: Field = field(
+    "route.joints.steps[k]",
+    "m",
+    JOINT_STEP,
+    "every joint's running step in route order, replacing step (the beams at their sums)",
+)
+.also("one per joint (the route's beams less one)")
+.default("none (step, alternating)");
 
 pub(crate) const KIND: Field = field(
     "alignment.kind",
@@ -587,6 +639,11 @@ const FIELDS: &[Field] = &[
     GIRDER_THEORY,
     GIRDER_N_MODES,
     BEARINGS,
+    JOINTS_ENABLED,
+    JOINT_GAP,
+    JOINT_STEP_FIELD,
+    JOINT_SIDE_STEP,
+    JOINT_STEPS,
     KIND,
     CURVE_RADIUS,
     TRANSITION_LENGTH,

@@ -21,6 +21,7 @@ mod build;
 mod field;
 pub mod fields;
 mod girders;
+mod joints;
 mod measured;
 mod parse;
 mod presets;
@@ -205,6 +206,11 @@ impl ValidScenario {
     /// when it is empty (the default channels and the probes').
     pub fn selection(&self) -> Option<&crate::record::Selection> {
         self.selection.as_ref()
+    }
+
+    /// The expansion joints of `[route.joints]` (`None` when off).
+    pub fn joints(&self) -> Option<&crate::joints::RouteJoints> {
+        self.joints.as_ref()
     }
 
     /// The end time (s): `solver.t_end`, or when the whole train has run `route.exit` past

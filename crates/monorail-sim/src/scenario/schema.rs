@@ -56,6 +56,42 @@ pub struct RouteSection {
     pub girders: Vec<GirderSection>,
     /// The bearings of every girder (default rigid).
     pub bearings: BearingsSection,
+    /// The expansion joints between consecutive beams (default off).
+    pub joints: JointsSection,
+}
+
+/// `[route.joints]`: a finger-plate expansion joint where each beam ends and the next begins
+/// (not at the route's first start nor its last end), the same gap at every joint
+/// (docs/joints.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointsSection {
+    /// Joints on (off: the surfaces are continuous over the supports).
+    pub enabled: bool,
+    /// The open length the tires cross (m).
+    pub gap: f64,
+    /// The next beam's running surface above the last one's (m), alternating in sign from
+    /// joint to joint: every beam stands at 0 or `step`.
+    pub step: f64,
+    /// The next beam's guide and stabilizing faces to the left of the last one's (m),
+    /// alternating likewise.
+    pub side_step: f64,
+    /// Every joint's running step in route order (m), replacing `step`; the beams stand at
+    /// their sums.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub steps: Vec<f64>,
+}
+
+impl Default for JointsSection {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            gap: 0.02,
+            step: 0.0,
+            side_step: 0.0,
+            steps: Vec::new(),
+        }
+    }
 }
 
 /// `[[route.girders]]`: `count` girders alike, each continuous over `spans`.
@@ -174,6 +210,7 @@ impl Default for RouteSection {
             exit: 10.0,
             girders: Vec::new(),
             bearings: BearingsSection::default(),
+            joints: JointsSection::default(),
         }
     }
 }

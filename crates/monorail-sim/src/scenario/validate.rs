@@ -15,6 +15,7 @@ use super::measured::{MeasuredSurface, ProfileReader, measured_surface, no_netcd
 use super::parse::{no_subnormals, train_preset_file};
 use super::{BeamPreset, IrregularitySection, Scenario, SurfaceSection};
 use crate::error::SimError;
+use crate::joints::RouteJoints;
 use crate::record::{BeamProbe, Catalog, Selection};
 
 /// The form of `[alignment]`.
@@ -65,6 +66,7 @@ pub struct ValidScenario {
     pub(super) grid: Grid,
     pub(super) beam_probes: Vec<BeamProbe>,
     pub(super) selection: Option<Selection>,
+    pub(super) joints: Option<RouteJoints>,
 }
 
 thread_local! {
@@ -308,7 +310,8 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
-        let (beam_probes, selection) = self.check_output(&cars, &route)?;
+        let joints = super::joints::joints(&r.joints, &route, &cars, self.solver.gravity)?;
+        let (beam_probes, selection) = self.check_output(&cars, &route, joints.as_ref())?;
         Ok(Model {
             load_case,
             preset,
@@ -323,6 +326,7 @@ impl Scenario {
             measured,
             beam_probes,
             selection,
+            joints,
         })
     }
 
@@ -333,6 +337,7 @@ impl Scenario {
         &self,
         cars: &[CarParams],
         route: &Route,
+        joints: Option<&RouteJoints>,
     ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
         let out = &self.output;
         check(
@@ -378,7 +383,7 @@ impl Scenario {
             return Ok((probes, None));
         }
         let train = Train::new(cars.to_vec())?;
-        let catalog = Catalog::new(&train, route, &probes);
+        let catalog = Catalog::with_joints(&train, route, &probes, joints);
         let selection = Selection::new(&catalog, &out.channels)?;
         Ok((probes, Some(selection)))
     }
@@ -496,6 +501,7 @@ impl Scenario {
             grid,
             beam_probes: m.beam_probes,
             selection: m.selection,
+            joints: m.joints,
         })
     }
 }
@@ -515,6 +521,7 @@ struct Model {
     measured: [Option<MeasuredSurface>; 3],
     beam_probes: Vec<BeamProbe>,
     selection: Option<Selection>,
+    joints: Option<RouteJoints>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.

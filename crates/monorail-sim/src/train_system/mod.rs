@@ -45,10 +45,12 @@ use std::sync::Arc;
 use monorail_beam::{ModalBeam, Route, RouteShapes, SectionMotion};
 use monorail_contact::{ContactMonitor, TireKind, TireParams};
 use monorail_kinematics::{BODY_DOF, PointJacobian, Rotation as Rot, point_jacobian};
+use monorail_track::joints::TireEnvelope;
 use monorail_track::{Surface, Track};
 use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
 use crate::error::SimError;
+use crate::joints::RouteJoints;
 use contact_map::TireMap;
 pub use forces::TireCreep;
 use rest::{BodyRest, TireGeometry};
@@ -75,6 +77,8 @@ struct TireData {
     /// reference `P0` (running tires: their share of the weight; side wheels: the preload)
     /// and no longitudinal creep for the side wheels.
     law: TireParams,
+    /// How the tire envelops the route's joints (with joints only).
+    envelope: Option<TireEnvelope>,
 }
 
 /// A suspension connection (car body `a` to bogie `b`): its law and its static force.
@@ -116,6 +120,8 @@ pub struct TrainModel {
     /// offset from it along the car (0 for a car body; a bogie's `+-l_c`, measured along the
     /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
     body_stations: Vec<(f64, f64)>,
+    /// The expansion joints every tire reads on its surface (none: continuous surfaces).
+    joints: Option<RouteJoints>,
 }
 
 /// A train coupled to a route of spans along a track: a shared [`TrainModel`] and the per-run
@@ -165,6 +171,28 @@ impl TrainModel {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Arc<Self>, SimError> {
+        Self::with_joints(train, route, track, equilibrium, opts, None)
+    }
+
+    /// [`TrainModel::new`] with the expansion joints `joints` on the surfaces: every tire
+    /// reads them through its contact patch (its tread radius pressed by its static load,
+    /// [`crate::joints::tire_envelopes`]); a gap some tire cannot bridge is refused.
+    pub fn with_joints(
+        train: Train,
+        route: Route,
+        track: Arc<Track>,
+        equilibrium: &StaticEquilibrium,
+        opts: CouplingOptions,
+        joints: Option<RouteJoints>,
+    ) -> Result<Arc<Self>, SimError> {
+        let envelopes = match &joints {
+            Some(j) => {
+                let envelopes = crate::joints::tire_envelopes(&train, equilibrium)?;
+                j.check_bridged(&train, &envelopes)?;
+                envelopes.into_iter().map(Some).collect()
+            }
+            None => vec![None; train.tires().len()],
+        };
         crate::error::positive("speed", opts.speed)?;
         crate::error::positive("shear_centre_depth", opts.shear_centre_depth)?;
         if !opts.front_station.is_finite() {
@@ -199,7 +227,8 @@ impl TrainModel {
             .tires()
             .iter()
             .zip(&equilibrium.tire_forces)
-            .map(|(t, &f0)| {
+            .zip(envelopes)
+            .map(|((t, &f0), envelope)| {
                 let body = &bodies[t.body];
                 let n = t.normal;
                 let contact_height = t.offset[2] + body.cg_height;
@@ -229,6 +258,7 @@ impl TrainModel {
                         },
                         ..t.params
                     },
+                    envelope,
                 }
             })
             .collect();
@@ -253,6 +283,7 @@ impl TrainModel {
             connections,
             tires,
             body_stations,
+            joints,
         }))
     }
 
@@ -268,9 +299,12 @@ impl TrainModel {
     pub fn speed(&self) -> f64 {
         self.opts.speed
     }
+    /// The expansion joints the tires read (none: continuous surfaces).
+    pub fn joints(&self) -> Option<&RouteJoints> {
+        self.joints.as_ref()
+    }
 }
 
-/// A run reads its model's train, route, track and speed directly.
 /// A run reads its model's train, route, track and speed directly.
 impl std::ops::Deref for TrainOnRoute {
     type Target = TrainModel;
@@ -288,12 +322,25 @@ impl TrainOnRoute {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Self, SimError> {
-        Ok(Self::from_model(TrainModel::new(
+        Self::with_joints(train, route, track, equilibrium, opts, None)
+    }
+
+    /// Build the model with expansion joints ([`TrainModel::with_joints`]) and a workspace.
+    pub fn with_joints(
+        train: Train,
+        route: Route,
+        track: Arc<Track>,
+        equilibrium: &StaticEquilibrium,
+        opts: CouplingOptions,
+        joints: Option<RouteJoints>,
+    ) -> Result<Self, SimError> {
+        Ok(Self::from_model(TrainModel::with_joints(
             train,
             route,
             track,
             equilibrium,
             opts,
+            joints,
         )?))
     }
 

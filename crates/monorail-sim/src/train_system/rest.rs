@@ -362,11 +362,20 @@ impl TrainOnRoute {
             -vel * (rel.offset_rate + dtp[1]),
             -vel * (g.grade + dtp[2]),
         ];
-        let (irr, slope) = self
-            .model
-            .track
-            .irregularity
-            .at(tire.surface, tire.left, station);
+        let (mut irr, mut slope) =
+            self.model
+                .track
+                .irregularity
+                .at(tire.surface, tire.left, station);
+        // The joints add to the irregularity: a time-only input like it (its rate is the
+        // slope times the speed), so the tangent in q and q' has no term of it.
+        if let (Some(joints), Some(envelope)) = (&self.model.joints, &tire.envelope) {
+            let (r, r_slope) = joints
+                .track()
+                .at(envelope, tire.surface, tire.left, station);
+            irr += r;
+            slope += r_slope;
+        }
         let traction = if tire.surface == Surface::Running {
             // sin(atan G) = -sin(-pitch)
             -tire.law.preload * sp
