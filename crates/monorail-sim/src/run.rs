@@ -10,7 +10,6 @@ use monorail_track::Track;
 use monorail_vehicle::{StaticEquilibrium, Train};
 
 use crate::error::SimError;
-use crate::joints::RouteJoints;
 use crate::record::{Catalog, Channel, NamedEvent, Record, SampleState, Sampler, Selection};
 use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 use crate::train_system::{CouplingOptions, TrainOnRoute};
@@ -235,7 +234,7 @@ pub(crate) fn run_built(
         profile: Some(system.track().profile.clone()),
         joint_stations: system
             .joints()
-            .map(RouteJoints::stations)
+            .map(|j| j.joints().iter().map(|j| j.station).collect())
             .unwrap_or_default(),
         span_beams: system
             .route()
@@ -330,12 +329,7 @@ fn sampler(
     b: &BuiltScenario,
     system: &TrainOnRoute,
 ) -> (Sampler, Vec<Channel>) {
-    let catalog = Catalog::with_joints(
-        system.train(),
-        system.route(),
-        valid.beam_probes(),
-        system.joints(),
-    );
+    let catalog = Catalog::new(system.train(), system.route(), valid.beam_probes());
     let selected = match valid.selection() {
         Some(sel) => sel.channels.clone(),
         None => Selection::default_of(&catalog).channels,

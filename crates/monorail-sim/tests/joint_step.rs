@@ -7,10 +7,9 @@ use std::sync::Arc;
 
 use monorail_beam::{Route, Section, Span, Theory};
 use monorail_integrate::{Integrator, Method};
-use monorail_sim::joints::RouteJoints;
 use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute};
 use monorail_track::Track;
-use monorail_track::joints::Joint;
+use monorail_track::joints::{Joint, TrackJoints};
 use monorail_vehicle::{BodyKind, CarParams, LoadCase, Train, TrainPreset};
 
 const G: f64 = 9.81;
@@ -80,7 +79,7 @@ fn system(car: CarParams, speed: f64) -> TrainOnRoute {
         front_station: 0.0,
         shear_centre_depth: 0.75,
     };
-    let joints = RouteJoints::on_surface(vec![Joint {
+    let joints = TrackJoints::new(vec![Joint {
         station: JOINT,
         gap: 0.0,
         step: STEP,
@@ -313,7 +312,7 @@ fn refused(toml: &str) -> String {
 
 #[test]
 fn bad_joints_are_refused_naming_the_field() {
-    let on = "[route]\nn_spans = 3\n[route.joints]\nenabled = true\n";
+    let on = "[route]\nn_spans = 1\n[route.joints]\nenabled = true\n";
     // The side wheels' patch is the shortest: 0.37 m treads pressed 4.4 mm by their 7 kN
     // preload over 1.6 MN/m, a chord of 2 sqrt(2 * 0.37 * 0.004375 - 0.004375^2) = 0.1135 m.
     let e = refused(&format!("{on}gap = 0.2\n"));
@@ -352,4 +351,42 @@ fn bad_joints_are_refused_naming_the_field() {
     }
     // Off, nothing is read.
     assert!(Scenario::from_toml("[route.joints]\nstep = 0.06\n").is_ok());
+}
+
+#[test]
+fn the_joint_angle_is_the_change_of_slope_of_the_two_beam_ends() {
+    // Reference: the slopes of the two beam ends by finite differences of the deflection
+    // probes 1 cm from the joint (the point map's displacement, not the slope entries the
+    // channel reads): `(w2(d) - w2(0)) / d - (w1(L) - w1(L - d)) / d`, `w` up. Their error is
+    // `d w'' / 2` (w'' vanishes at a pinned end but for the load on it): measured 5e-10
+    // rad against the largest angle, 8.3e-4 rad; tolerance 1e-4 of it. The angle is a
+    // crest (negative) while the car loads the spans.
+    let d = 0.01;
+    let toml = format!(
+        "[train]\ncars = 1\n[route]\nn_spans = 2\nspan_length = 22.0\n\
+         [route.joints]\nenabled = true\ngap = 0.03\nstep = 0.002\n\
+         [alignment]\nkind = \"straight\"\n[irregularity]\nenabled = false\n\
+         [output]\nchannels = [\"joint*\"]\n\
+         beam_probes = [[1, {}], [1, 22.0], [2, 0.0], [2, {d}]]\n",
+        22.0 - d
+    );
+    let scenario = Scenario::from_toml(&toml).unwrap();
+    let record = monorail_sim::simulate(&scenario).unwrap();
+    assert_eq!(record.joint_stations, [20.0, 42.0, 64.0]);
+    let angle = record.channel("joint2.rotation_angle").unwrap();
+    let w = |name: &str| record.channel(&format!("{name}.deflection")).unwrap();
+    let (a, b) = (w(&format!("span1.x{}", 22.0 - d)), w("span1.x22"));
+    let (c, e) = (w("span2.x0"), w(&format!("span2.x{d}")));
+    let peak = angle.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(peak > 1e-5, "the beams' ends turn: {peak}");
+    assert!(angle.iter().cloned().fold(0.0, f64::min) == -peak);
+    for k in 0..angle.len() {
+        // Deflections are positive downward: w = -deflection.
+        let reference = (-e[k] + c[k]) / d - (-b[k] + a[k]) / d;
+        assert!(
+            (angle[k] - reference).abs() < 1e-4 * peak,
+            "{k}: {} vs {reference}",
+            angle[k]
+        );
+    }
 }

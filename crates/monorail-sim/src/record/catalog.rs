@@ -16,7 +16,6 @@ use monorail_kinematics::BODY_DOF;
 use monorail_vehicle::{BodyKind, Train};
 
 use super::sampler::{Section, Source, TireQuantity};
-use crate::joints::RouteJoints;
 
 /// One family of channels: its name pattern (`{...}` a placeholder or a choice), unit and
 /// definition as the code computes it.
@@ -52,20 +51,20 @@ const MID_ACCELERATION: usize = 4;
 const MID_STATIC: usize = 5;
 const MID_LATERAL: usize = 6;
 const MID_TORSION: usize = 7;
-const JOINT_ANGLE: usize = 8;
-pub(super) const DISPLACEMENT: usize = 9;
-pub(super) const DISPLACEMENT_ANGLE: usize = 10;
-pub(super) const ROLL: usize = 11;
-const VELOCITY: usize = 12;
-const VELOCITY_ANGLE: usize = 13;
-const COORD_ACCELERATION: usize = 14;
-const COORD_ACCELERATION_ANGLE: usize = 15;
-const TIRE_SIDE: usize = 16;
-const TIRE_LONGITUDINAL: usize = 17;
-const TIRE_SLIP_ANGLE: usize = 18;
-const TIRE_SLIP_RATIO: usize = 19;
-pub(super) const SUSPENSION_FORCE: usize = 20;
-const SUSPENSION_DEFLECTION: usize = 21;
+pub(super) const DISPLACEMENT: usize = 8;
+pub(super) const DISPLACEMENT_ANGLE: usize = 9;
+pub(super) const ROLL: usize = 10;
+const VELOCITY: usize = 11;
+const VELOCITY_ANGLE: usize = 12;
+const COORD_ACCELERATION: usize = 13;
+const COORD_ACCELERATION_ANGLE: usize = 14;
+const TIRE_SIDE: usize = 15;
+const TIRE_LONGITUDINAL: usize = 16;
+const TIRE_SLIP_ANGLE: usize = 17;
+const TIRE_SLIP_RATIO: usize = 18;
+pub(super) const SUSPENSION_FORCE: usize = 19;
+const SUSPENSION_DEFLECTION: usize = 20;
+const JOINT_ANGLE: usize = 21;
 const PROBE_DEFLECTION: usize = 22;
 const PROBE_LATERAL: usize = 23;
 const PROBE_TORSION: usize = 24;
@@ -131,17 +130,6 @@ pub const FAMILIES: &[Family] = &[
         true,
         "roll of the section at `L/2` about the beam axis (right-handed about x, positive \
          raising the left side): `Phi(L/2) q`",
-    ),
-    family(
-        "joint{k}.angle",
-        "rad",
-        true,
-        "angle the two beam ends meeting at expansion joint `k` (numbered from 1 in route \
-         order; with `route.joints` only) make: the vertical bending slope of the beam \
-         beginning there less that of the beam ending there, `W'_next(0) q - W'_last(L) q` \
-         (`W'` the slope of the point map's vertical displacement, up positive), positive \
-         when the surface turns upward across the joint (negative: a crest, as under two \
-         loaded spans)",
     ),
     family(
         "{body}.displacement.{lateral,bounce}",
@@ -235,6 +223,18 @@ pub const FAMILIES: &[Family] = &[
          `A' D` (the force is `K A' D + C A' D'`)",
     ),
     family(
+        "joint{k}.rotation_angle",
+        "rad",
+        false,
+        "angle the two ends meeting at joint `k` make (the joints at every beam end, numbered \
+         from 1 at the route's first start, whether or not `route.joints` puts a gap and a \
+         step there): the vertical bending slope of the beam beginning there less that of \
+         the beam ending there, `W'_next(0) q - W'_last(L) q` (`W'` the slope of the point \
+         map's vertical displacement, up positive; the rigid ground's is 0), positive when \
+         the surface turns upward across the joint (negative: a crest, as under two loaded \
+         spans)",
+    ),
+    family(
         "span{k}.x{x}.deflection",
         "m",
         false,
@@ -308,17 +308,6 @@ const DOF_NAMES: [&str; BODY_DOF] = ["lateral", "bounce", "roll", "pitch", "yaw"
 impl Catalog {
     /// The catalog of `train` on `route` with the beam probes `probes`.
     pub fn new(train: &Train, route: &Route, probes: &[BeamProbe]) -> Self {
-        Self::with_joints(train, route, probes, None)
-    }
-
-    /// [`Catalog::new`] with the expansion joints `joints`: an angle channel for each joint
-    /// between two beams.
-    pub fn with_joints(
-        train: &Train,
-        route: &Route,
-        probes: &[BeamProbe],
-        joints: Option<&RouteJoints>,
-    ) -> Self {
         let mut channels = Vec::new();
         let mut push = |name: String, family: usize, source: Source| {
             channels.push(Channel {
@@ -384,15 +373,6 @@ impl Catalog {
                     None => Source::MidspanStatic(s),
                 };
                 push(format!("span{}.midspan.{what}", s + 1), family, source);
-            }
-        }
-        for (k, beams) in joints.map_or(&[][..], |j| j.beams()).iter().enumerate() {
-            if beams.is_some() {
-                push(
-                    format!("joint{}.angle", k + 1),
-                    JOINT_ANGLE,
-                    Source::JointAngle(k),
-                );
             }
         }
         let n_bodies = train.bodies().len();
@@ -475,6 +455,13 @@ impl Catalog {
                     push(format!("{}.{what}.{dir}", c.name), family, source);
                 }
             }
+        }
+        for k in 0..=route.n_beams() {
+            push(
+                format!("joint{}.rotation_angle", k + 1),
+                JOINT_ANGLE,
+                Source::JointAngle(k),
+            );
         }
         let n_spans = route.openings().len();
         for (k, probe) in probes.iter().enumerate() {

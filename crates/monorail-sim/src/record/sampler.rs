@@ -21,7 +21,7 @@ pub(crate) enum Source {
     Section { probe: usize, quantity: Section },
     /// Quasi-static mid-span deflection under the static tire loads, of a span.
     MidspanStatic(usize),
-    /// The angle the two beam ends make at joint `k` (a joint between two beams).
+    /// The angle the two ends make at joint `k` (0-based; beam `k` begins there).
     JointAngle(usize),
     /// Coordinate `dof` of body `body` (lateral, bounce, roll, pitch, yaw), less its rest pose
     /// on the track when `relative`.
@@ -150,8 +150,8 @@ pub(crate) struct Sampler {
     /// Every span's mid-span section, then the user's probes.
     probes: Vec<SectionProbe>,
     span_static: Vec<f64>,
-    /// Per joint, the angle of its two beam ends as one row: the slope at the next beam's
-    /// start less the slope at the last beam's end (empty for a joint between no beams).
+    /// Per joint (every beam end), the angle of its two ends as one row: the slope at the
+    /// next beam's start less the slope at the last beam's end.
     joint_angles: Vec<Vec<(usize, f64)>>,
     needs_suspension: bool,
     needs_creep: bool,
@@ -191,17 +191,17 @@ impl Sampler {
         let slope_at = |beam: usize, x: f64, sign: f64| {
             vertical_slope(route.beam(beam), x, beam0 + route.dof_offset(beam), sign)
         };
-        let joint_angles = system
-            .joints()
-            .map_or(&[][..], |j| j.beams())
-            .iter()
-            .map(|beams| match *beams {
-                Some((last, next)) => {
-                    let mut row = slope_at(next, 0.0, 1.0);
-                    row.extend(slope_at(last, route.beam(last).length(), -1.0));
-                    row
+        // Joint k between beam k - 1 (ending) and beam k (beginning); the ground's slope 0.
+        let joint_angles = (0..=route.n_beams())
+            .map(|k| {
+                let mut row = Vec::new();
+                if k < route.n_beams() {
+                    row.extend(slope_at(k, 0.0, 1.0));
                 }
-                None => Vec::new(),
+                if k > 0 {
+                    row.extend(slope_at(k - 1, route.beam(k - 1).length(), -1.0));
+                }
+                row
             })
             .collect();
         let needs_suspension = sources

@@ -10,7 +10,7 @@ use monorail_vehicle::Train;
 
 use super::ValidScenario;
 use crate::error::SimError;
-use crate::joints::RouteJoints;
+use monorail_track::joints::TrackJoints;
 
 /// What a scenario builds: the model, ready to run.
 pub struct BuiltScenario {
@@ -27,7 +27,7 @@ pub struct BuiltScenario {
     /// The grid the irregularities were synthesized on (for other seeds' realizations).
     pub irregularity_grid: Grid,
     /// The expansion joints (`None`: the surfaces continuous over the supports).
-    pub joints: Option<RouteJoints>,
+    pub joints: Option<TrackJoints>,
 }
 
 impl ValidScenario {

@@ -209,50 +209,31 @@ const _: () = assert!(
     monorail_track::joints::STEP_M.0 == -0.05 && monorail_track::joints::STEP_M.1 == 0.05,
     "route.joints.step says [-0.05, 0.05]"
 );
-const JOINT_STEP: Allowed = Allowed::Ranges(&[closed(
+/// `route.joints.gap` (m), the core's range of a joint's gap.
+pub(crate) const JOINT_GAP: Range = closed(
+    monorail_track::joints::GAP_M.0,
+    monorail_track::joints::GAP_M.1,
+    "in [0, 0.3] (m)",
+);
+/// `route.joints.step`, `side_step` and each of `steps` (m).
+pub(crate) const JOINT_STEP: Range = closed(
     monorail_track::joints::STEP_M.0,
     monorail_track::joints::STEP_M.1,
     "in [-0.05, 0.05] (m)",
-)]);
-pub(crate) const JOINTS_ENABLED: Field = field(
-    "route.joints.enabled",
-    "",
-    Allowed::Any,
-    "a finger-plate expansion joint where each beam ends and the next begins (docs/joints.md)",
 );
-pub(crate) const JOINT_GAP: Field = field(
-    "route.joints.gap",
+pub(crate) const JOINTS: Field = field(
+    "route.joints",
     "m",
-    Allowed::Ranges(&[closed(
-        monorail_track::joints::GAP_M.0,
-        monorail_track::joints::GAP_M.1,
-        "in [0, 0.3] (m)",
-    )]),
-    "the open length the tires cross at every joint",
+    Allowed::Rule(
+        "a table of `enabled` (`false`: off), `gap` (in [0, 0.3], shorter than every tire's \
+         contact patch; default 0.02), `step` and `side_step` (in [-0.05, 0.05]; default 0) \
+         and `steps` (one per joint, each in [-0.05, 0.05], replacing `step`)",
+    ),
+    "finger-plate expansion joints at every beam end: the gap the tires cross, the next \
+     beam's running surface above the last one's (`step`, alternating in sign from joint to \
+     joint) and its side faces to the left (`side_step`, alike) (docs/joints.md)",
 )
-.also("shorter than every tire's contact patch (its tread pressed by its static load)");
-pub(crate) const JOINT_STEP_FIELD: Field = field(
-    "route.joints.step",
-    "m",
-    JOINT_STEP,
-    "the next beam's running surface above the last one's, alternating in sign from joint \
-     to joint (every beam at 0 or step)",
-);
-pub(crate) const JOINT_SIDE_STEP: Field = field(
-    "route.joints.side_step",
-    "m",
-    JOINT_STEP,
-    "the next beam's guide and stabilizing faces to the left of the last one's, alternating \
-     likewise",
-);
-pub(crate) const JOINT_STEPS: Field = field(
-    "route.joints.steps[k]",
-    "m",
-    JOINT_STEP,
-    "every joint's running step in route order, replacing step (the beams at their sums)",
-)
-.also("one per joint (the route's beams less one)")
-.default("none (step, alternating)");
+.default("off");
 
 pub(crate) const KIND: Field = field(
     "alignment.kind",
@@ -639,11 +620,7 @@ const FIELDS: &[Field] = &[
     GIRDER_THEORY,
     GIRDER_N_MODES,
     BEARINGS,
-    JOINTS_ENABLED,
-    JOINT_GAP,
-    JOINT_STEP_FIELD,
-    JOINT_SIDE_STEP,
-    JOINT_STEPS,
+    JOINTS,
     KIND,
     CURVE_RADIUS,
     TRANSITION_LENGTH,

@@ -209,7 +209,7 @@ impl ValidScenario {
     }
 
     /// The expansion joints of `[route.joints]` (`None` when off).
-    pub fn joints(&self) -> Option<&crate::joints::RouteJoints> {
+    pub fn joints(&self) -> Option<&monorail_track::joints::TrackJoints> {
         self.joints.as_ref()
     }
 

@@ -15,8 +15,8 @@ use super::measured::{MeasuredSurface, ProfileReader, measured_surface, no_netcd
 use super::parse::{no_subnormals, train_preset_file};
 use super::{BeamPreset, IrregularitySection, Scenario, SurfaceSection};
 use crate::error::SimError;
-use crate::joints::RouteJoints;
 use crate::record::{BeamProbe, Catalog, Selection};
+use monorail_track::joints::TrackJoints;
 
 /// The form of `[alignment]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,7 +66,7 @@ pub struct ValidScenario {
     pub(super) grid: Grid,
     pub(super) beam_probes: Vec<BeamProbe>,
     pub(super) selection: Option<Selection>,
-    pub(super) joints: Option<RouteJoints>,
+    pub(super) joints: Option<TrackJoints>,
 }
 
 thread_local! {
@@ -311,7 +311,7 @@ impl Scenario {
             )?;
         }
         let joints = super::joints::joints(&r.joints, &route, &cars, self.solver.gravity)?;
-        let (beam_probes, selection) = self.check_output(&cars, &route, joints.as_ref())?;
+        let (beam_probes, selection) = self.check_output(&cars, &route)?;
         Ok(Model {
             load_case,
             preset,
@@ -337,7 +337,6 @@ impl Scenario {
         &self,
         cars: &[CarParams],
         route: &Route,
-        joints: Option<&RouteJoints>,
     ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
         let out = &self.output;
         check(
@@ -383,7 +382,7 @@ impl Scenario {
             return Ok((probes, None));
         }
         let train = Train::new(cars.to_vec())?;
-        let catalog = Catalog::with_joints(&train, route, &probes, joints);
+        let catalog = Catalog::new(&train, route, &probes);
         let selection = Selection::new(&catalog, &out.channels)?;
         Ok((probes, Some(selection)))
     }
@@ -521,7 +520,7 @@ struct Model {
     measured: [Option<MeasuredSurface>; 3],
     beam_probes: Vec<BeamProbe>,
     selection: Option<Selection>,
-    joints: Option<RouteJoints>,
+    joints: Option<TrackJoints>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.

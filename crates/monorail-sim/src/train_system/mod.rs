@@ -50,9 +50,9 @@ use monorail_track::{Surface, Track};
 use monorail_vehicle::{Connection, ConnectionFrame, StaticEquilibrium, Train};
 
 use crate::error::SimError;
-use crate::joints::RouteJoints;
 use contact_map::TireMap;
 pub use forces::TireCreep;
+use monorail_track::joints::TrackJoints;
 use rest::{BodyRest, TireGeometry};
 
 /// One tire with everything the hot loop needs, precomputed.
@@ -121,7 +121,7 @@ pub struct TrainModel {
     /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
     body_stations: Vec<(f64, f64)>,
     /// The expansion joints every tire reads on its surface (none: continuous surfaces).
-    joints: Option<RouteJoints>,
+    joints: Option<TrackJoints>,
 }
 
 /// A train coupled to a route of spans along a track: a shared [`TrainModel`] and the per-run
@@ -183,12 +183,12 @@ impl TrainModel {
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
-        joints: Option<RouteJoints>,
+        joints: Option<TrackJoints>,
     ) -> Result<Arc<Self>, SimError> {
         let envelopes = match &joints {
             Some(j) => {
                 let envelopes = crate::joints::tire_envelopes(&train, equilibrium)?;
-                j.check_bridged(&train, &envelopes)?;
+                crate::joints::check_bridged(j, &train, &envelopes)?;
                 envelopes.into_iter().map(Some).collect()
             }
             None => vec![None; train.tires().len()],
@@ -300,7 +300,7 @@ impl TrainModel {
         self.opts.speed
     }
     /// The expansion joints the tires read (none: continuous surfaces).
-    pub fn joints(&self) -> Option<&RouteJoints> {
+    pub fn joints(&self) -> Option<&TrackJoints> {
         self.joints.as_ref()
     }
 }
@@ -332,7 +332,7 @@ impl TrainOnRoute {
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
-        joints: Option<RouteJoints>,
+        joints: Option<TrackJoints>,
     ) -> Result<Self, SimError> {
         Ok(Self::from_model(TrainModel::with_joints(
             train,

@@ -370,9 +370,7 @@ impl TrainOnRoute {
         // The joints add to the irregularity: a time-only input like it (its rate is the
         // slope times the speed), so the tangent in q and q' has no term of it.
         if let (Some(joints), Some(envelope)) = (&self.model.joints, &tire.envelope) {
-            let (r, r_slope) = joints
-                .track()
-                .at(envelope, tire.surface, tire.left, station);
+            let (r, r_slope) = joints.at(envelope, tire.surface, tire.left, station);
             irr += r;
             slope += r_slope;
         }
