@@ -180,7 +180,11 @@ def car_body_accelerations(result: Result, car: str = "MCF", ax: Axes | None = N
 def tire_forces(
     result: Result, car: str = "MCF", kind: str = "running", ax: Axes | None = None
 ) -> Axes:
-    """Plot the radial forces of one car's tires of a kind (running, guide, stabilizing)."""
+    """Plot the radial forces of one car's tires of a kind (running, guide, stabilizing).
+
+    Thin grey vertical lines mark where each of the tires crosses an expansion joint
+    (``route.joints``).
+    """
     ax = _axes(ax)
     names = [n for n in result.tires if n.startswith(f"{car}.") and f".{kind}." in n]
     if not names:
@@ -188,6 +192,9 @@ def tire_forces(
     for n in names:
         force = result.channel(f"{n}.force") / 1e3
         _plot_series(ax, result.t, force, lw=0.7, label=n.split(".", 1)[1])
+    crossings = {float(t) for n in names for t in result.joint_crossings(n)}
+    for t in sorted(crossings):
+        ax.axvline(t, color="0.75", lw=0.4, zorder=0)
     _mark_points(ax, result, car)
     ax.set(xlabel="t (s)", ylabel="radial force (kN)")
     _title(ax, f"{car} {kind} tires")

@@ -92,6 +92,13 @@ impl PyRecord {
         self.record.span_beams.clone()
     }
 
+    /// Station of every expansion joint the tires read (m), ascending; empty without
+    /// `route.joints`.
+    #[getter]
+    fn joint_stations(&self) -> Vec<f64> {
+        self.record.joint_stations.clone()
+    }
+
     /// `(t, tire, lost)` of every contact event.
     #[getter]
     fn events(&self) -> Vec<(f64, String, bool)> {

@@ -27,6 +27,8 @@ fn far_route() -> Route {
 /// Height of the step (m) and its station (m, ahead of the car's front at t = 0).
 const STEP: f64 = 0.005;
 const JOINT: f64 = 1.0;
+/// The side faces' step (m) at the crawl: the next surface's faces to the left.
+const SIDE_STEP: f64 = 0.003;
 
 /// The head car (tare) with the creep and aligning stiffnesses off and the air springs'
 /// longitudinal stiffness at its least (1e3 N/m): its bounce is then the linear model of
@@ -71,7 +73,9 @@ fn patch(car: &CarParams) -> (f64, f64) {
     (f0, 2.0 * (2.0 * 0.5 * d - d * d).sqrt())
 }
 
-fn system(car: CarParams, speed: f64) -> TrainOnRoute {
+/// `car` at `speed` towards the step, its front at station 0 at t = 0; the next surface's
+/// side faces `side_step` to the left.
+fn system(car: CarParams, speed: f64, side_step: f64) -> TrainOnRoute {
     let train = Train::new(vec![car]).unwrap();
     let eq = train.static_equilibrium(G).unwrap();
     let opts = CouplingOptions {
@@ -83,7 +87,7 @@ fn system(car: CarParams, speed: f64) -> TrainOnRoute {
         station: JOINT,
         gap: 0.0,
         step: STEP,
-        side_step: 0.0,
+        side_step,
     }])
     .unwrap();
     TrainOnRoute::with_joints(
@@ -126,6 +130,24 @@ fn run(
     }
 }
 
+/// The state of the car at `t_end`, run at `speed` over the step and a side step
+/// `side_step` (Newmark at `dt`), and every tire's force vector there.
+fn settled(
+    car: CarParams,
+    speed: f64,
+    side_step: f64,
+    (dt, t_end): (f64, f64),
+) -> (TrainOnRoute, Vec<f64>, Vec<[f64; 3]>) {
+    let mut sys = system(car, speed, side_step);
+    let mut last = (Vec::new(), Vec::new());
+    run(&mut sys, "newmark", dt, t_end, |_, _, q, v| {
+        last = (q.to_vec(), v.to_vec());
+    });
+    let (q, v) = last;
+    let forces = sys.tire_force_vectors(t_end, &q, &v);
+    (sys, q, forces)
+}
+
 #[test]
 fn at_a_crawl_the_car_ends_up_on_the_step_with_its_static_forces() {
     // Static kinematics by hand: once every tire is past the step and the motion has died
@@ -133,20 +155,13 @@ fn at_a_crawl_the_car_ends_up_on_the_step_with_its_static_forces() {
     // `h` up and its compression, so its force, is the static one: (m_c/2 + m_b) g / 4.
     let car = car();
     let (f0, _) = patch(&car);
-    let speed = 0.5;
-    let mut sys = system(car, speed);
-    let [car_body, front, rear] = bodies(sys.train());
-    // The rear bogie's rear axle (12.95 m behind the front) past the ramp after 28.2 s; then
-    // 4 s for the car body's bounce (about 1 Hz, damped by the air springs) to settle.
-    let t_end = 32.0;
-    let mut last = (Vec::new(), Vec::new());
-    run(&mut sys, "newmark", 1e-3, t_end, |_, _, q, v| {
-        last = (q.to_vec(), v.to_vec());
-    });
-    let (q, v) = last;
+    // At 0.5 m/s the rear bogie's rear axle (12.95 m behind the front) is past the ramp
+    // after 28.2 s; then 4 s for the car body's bounce (about 1 Hz, damped by the air
+    // springs) to settle.
+    let (sys, q, forces) = settled(car, 0.5, 0.0, (1e-3, 32.0));
     // What is left of the motion at the end (measured): 3.0e-6 m of the car body's bounce,
     // 4e-7 m of the bogies', 2e-7 rad of pitch; the tolerance 1e-5 m is 0.2 % of the step.
-    for b in [car_body, front, rear] {
+    for b in bodies(sys.train()) {
         let o = b * 5;
         assert!(
             (q[o + 1] - STEP).abs() < 1e-5,
@@ -155,7 +170,6 @@ fn at_a_crawl_the_car_ends_up_on_the_step_with_its_static_forces() {
         );
         assert!(q[o + 3].abs() < 1e-5, "body {b}: pitch {}", q[o + 3]);
     }
-    let forces = sys.tire_force_vectors(t_end, &q, &v);
     for (i, tire) in sys.train().tires().iter().enumerate() {
         if tire.kind == monorail_contact::TireKind::Running {
             // 1e-5 m of residual bounce at 1.2e6 N/m: 12 N, 3e-4 of the static force.
@@ -164,6 +178,43 @@ fn at_a_crawl_the_car_ends_up_on_the_step_with_its_static_forces() {
                 "{}: {} vs {f0}",
                 sys.train().tire_name(i),
                 forces[i][2]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_side_step_moves_the_car_sideways_by_it() {
+    // By hand: the next surface's guide and stabilizing faces `h_s` to the left (left faces
+    // out, right faces in, alike at every height) leave the car at rest `h_s` to the left,
+    // unrolled, every side wheel at its preload again. The sway modes settle slowly without
+    // creep: the damper and the side wheels' radial dampers at ten times the preset's, the
+    // crossing at 5 m/s (2.8 s), then 27 s to settle: measured 5e-10 m of lateral offset
+    // and 2e-10 rad of roll left; tolerance 1e-7 (3e-5 of the side step).
+    let mut car = car();
+    car.lateral_damper *= 10.0;
+    car.guide_wheel.radial_damping *= 10.0;
+    car.stabilizing_wheel.radial_damping *= 10.0;
+    let (sys, q, forces) = settled(car, 5.0, SIDE_STEP, (2e-3, 30.0));
+    for b in bodies(sys.train()) {
+        let o = b * 5;
+        assert!(
+            (q[o] - SIDE_STEP).abs() < 1e-7,
+            "body {b}: lateral {}",
+            q[o]
+        );
+        assert!(q[o + 2].abs() < 1e-7, "body {b}: roll {}", q[o + 2]);
+    }
+    for (i, tire) in sys.train().tires().iter().enumerate() {
+        if tire.kind != monorail_contact::TireKind::Running {
+            // Along the face's outward normal (+-y): the preload, 7 kN, within 0.7 N
+            // (1e-7 m of residual motion at 1.6 MN/m is 0.16 N).
+            let radial = forces[i][1] * tire.normal[1];
+            let preload = tire.params.preload;
+            assert!(
+                (radial - preload).abs() < 1e-4 * preload,
+                "{}: {radial}",
+                sys.train().tire_name(i)
             );
         }
     }
@@ -286,7 +337,7 @@ fn at_speed_the_bounce_follows_the_linear_model_of_the_ramp() {
         .fold(0.0, f64::max);
     assert!(peak > STEP, "the bogies overshoot the step: {peak}");
     for method in ["zhai", "newmark"] {
-        let mut sys = system(car.clone(), speed);
+        let mut sys = system(car.clone(), speed, 0.0);
         let [car_body, front, rear] = bodies(sys.train());
         let mut worst = [0.0_f64; 3];
         let mut k = 0;

@@ -67,6 +67,9 @@ class Result:
         bogie's centre, measured along the car (m).
     speed : float
         Running speed (m/s).
+    joint_stations : list of float
+        Station of every expansion joint (m), when ``route.joints`` is on
+        (:meth:`joint_crossings` gives a tire's crossing times).
     scenario : Scenario or None
         The scenario that produced the result.
     created : str
@@ -97,6 +100,9 @@ class Result:
         #: Per span (route order, span 1 first), the beam that holds it: 1-based in route
         #: order, the same number for every span of one continuous girder.
         self.span_beams: list[int] = [int(b) for b in record.span_beams]
+        #: Station (m) of every expansion joint the tires read, ascending (``route.joints``;
+        #: empty when off).
+        self.joint_stations: list[float] = [float(s) for s in record.joint_stations]
         self.scenario = scenario
         self.created: str = datetime.now(UTC).isoformat(timespec="seconds")
         self._index = {name: i for i, name in enumerate(self.channels)}
@@ -160,6 +166,19 @@ class Result:
         if tire not in self.tire_offsets:
             raise KeyError(tire)
         return self._record.tire_station(tire)
+
+    def joint_crossings(self, tire: str) -> FloatArray:
+        """Return the times (s) at which a tire's contact point passes each joint it reaches.
+
+        One time per joint of :attr:`joint_stations` within the record's stations of the
+        tire, in station order (linear interpolation of :meth:`tire_station`).
+        """
+        s = self.tire_station(tire)
+        joints = np.asarray(self.joint_stations, dtype=float)
+        if len(s) == 0:
+            return joints[:0]
+        inside = joints[(joints >= s[0]) & (joints <= s[-1])]
+        return np.interp(inside, s, np.asarray(self.t, dtype=float))
 
     def _tire_stations(self, tires: list[str], time: slice = slice(None)) -> FloatArray:
         """Return :meth:`tire_station` of each of ``tires`` over ``time``, one row per tire."""
