@@ -180,21 +180,21 @@ pub struct TrackJoints {
 impl TrackJoints {
     /// The joints `joints`, whose stations must be finite and strictly ascending.
     pub fn new(joints: Vec<Joint>) -> Result<Self, TrackError> {
-        for (k, pair) in joints.windows(2).enumerate() {
-            if !(pair[1].station > pair[0].station) {
-                return Err(TrackError::invalid(
-                    &format!("joints[{}].station", k + 1),
-                    "finite and above the station of the joint before it (m)",
-                    pair[1].station,
-                ));
-            }
-        }
         if let Some(j) = joints.iter().find(|j| !j.station.is_finite()) {
             return Err(TrackError::invalid(
                 "joints.station",
                 "finite (m)",
                 j.station,
             ));
+        }
+        for (k, pair) in joints.windows(2).enumerate() {
+            if pair[1].station <= pair[0].station {
+                return Err(TrackError::invalid(
+                    &format!("joints[{}].station", k + 1),
+                    "finite and above the station of the joint before it (m)",
+                    pair[1].station,
+                ));
+            }
         }
         let mut level = [0.0; 2];
         let levels = joints
