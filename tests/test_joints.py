@@ -61,6 +61,12 @@ def test_a_run_lists_its_joints_their_crossings_and_their_angles() -> None:
     bogie, along = r.tire_offsets[tire]
     by_hand = [(s - car - bogie - along) / r.speed for s in r.joint_stations]
     assert np.allclose(r.joint_crossings(tire), by_hand, atol=1e-9)
+    # The dataset carries the stations; a run without joints has none.
+    assert r.to_xarray().joint_station.values.tolist() == r.joint_stations
+    off = monorail.simulate(with_joints(enabled=False))
+    assert off.joint_stations == [] and "joint_station" not in off.to_xarray()
+    # The angles are the beams' own: recorded with the joints off too.
+    assert "joint2.rotation_angle" in off.channels
 
 
 def test_the_tire_force_plot_marks_the_joint_crossings() -> None:

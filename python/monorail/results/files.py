@@ -218,6 +218,13 @@ def _layout(result: Result) -> tuple[dict[str, _Variable], dict[str, _Variable],
             "m",
             "station of the tire's contact point",
         )
+    if result.joint_stations:
+        coords["joint_station"] = var(
+            ("joint",),
+            np.array(result.joint_stations, dtype=float),
+            "m",
+            "station of an expansion joint (route.joints), 1-based in route order",
+        )
     suffix = ".displacement.lateral"
     bodies = [c[: -len(suffix)] for c in result.channels if c.endswith(suffix)]
     rolls = [c[: -len(".roll.total")] for c in result.channels if c.endswith(".roll.total")]
