@@ -1,6 +1,6 @@
 //! `[route.joints]`: its checks, each naming its field, and the joints it places at every
-//! end of the route's beams. A constant step alternates in sign from joint to joint, so every beam
-//! stands at 0 or `step` and the surface never drifts from the surveyed alignment; a
+//! end of the route's beams. A constant step alternates in sign from joint to joint, so every
+//! beam stands at 0 or `step` and the surface never drifts from the surveyed alignment; a
 //! `steps` list gives every joint's own (docs/joints.md).
 
 use monorail_beam::Route;
