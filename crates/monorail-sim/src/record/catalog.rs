@@ -64,10 +64,11 @@ const TIRE_SLIP_ANGLE: usize = 17;
 const TIRE_SLIP_RATIO: usize = 18;
 pub(super) const SUSPENSION_FORCE: usize = 19;
 const SUSPENSION_DEFLECTION: usize = 20;
-const PROBE_DEFLECTION: usize = 21;
-const PROBE_LATERAL: usize = 22;
-const PROBE_TORSION: usize = 23;
-const PROBE_ACCELERATION: usize = 24;
+const JOINT_ANGLE: usize = 21;
+const PROBE_DEFLECTION: usize = 22;
+const PROBE_LATERAL: usize = 23;
+const PROBE_TORSION: usize = 24;
+const PROBE_ACCELERATION: usize = 25;
 
 /// Every family, in catalog order (the default ones first).
 pub const FAMILIES: &[Family] = &[
@@ -220,6 +221,18 @@ pub const FAMILIES: &[Family] = &[
         false,
         "deflection of the suspension element in its spring axes from the static state, \
          `A' D` (the force is `K A' D + C A' D'`)",
+    ),
+    family(
+        "joint{k}.rotation_angle",
+        "rad",
+        false,
+        "angle the two ends meeting at joint `k` make (the joints at every beam end, numbered \
+         from 1 at the route's first start, whether or not `route.joints` puts a gap and a \
+         step there): the vertical bending slope of the beam beginning there less that of \
+         the beam ending there, `W'_next(0) q - W'_last(L) q` (`W'` the slope of the point \
+         map's vertical displacement, up positive; the rigid ground's is 0), positive when \
+         the surface turns upward across the joint (negative: a crest, as under two loaded \
+         spans)",
     ),
     family(
         "span{k}.x{x}.deflection",
@@ -443,6 +456,13 @@ impl Catalog {
                 }
             }
         }
+        for k in 0..=route.n_beams() {
+            push(
+                format!("joint{}.rotation_angle", k + 1),
+                JOINT_ANGLE,
+                Source::JointAngle(k),
+            );
+        }
         let n_spans = route.openings().len();
         for (k, probe) in probes.iter().enumerate() {
             let name = probe.name();
@@ -488,8 +508,8 @@ pub fn channels_markdown() -> String {
          catalog.rs`). `{car}` is a car's name (`MCF`), `{body}` a body's \
          (`MCF.car_body`, `MCF.bogie1`), `{tire}` a tire's (`MCF.bogie1.guide.front_left`), \
          `{connection}` a suspension element's (`MCF.bogie1.air_spring.left`), `{k}` a \
-         span's number from 1. The default channels are recorded by every run; the others \
-         when `output.channels` selects them by a glob pattern (`*` any run of characters, \
+         span's (or a joint's) number from 1. The default channels are recorded by every \
+         run; the others when `output.channels` selects them by a glob pattern (`*` any run of characters, \
          `?` one, e.g. `\"MCF.*.slip_angle\"`) or by a group name (`\"displacement\"`, \
          `\"roll\"`, `\"suspension_force\"`), and a beam probe's when `output.beam_probes` \
          lists it. They come after the default channels, in this page's order. Coordinates \

@@ -204,6 +204,39 @@ pub(crate) const BEARINGS: Field = field(
     "the bearings of every girder, alike at every support",
 )
 .default("rigid (every stiffness inf), undamped");
+const _: () = assert!(
+    monorail_track::joints::GAP_M.0 == 0.0 && monorail_track::joints::GAP_M.1 == 0.3,
+    "route.joints.gap says [0, 0.3]"
+);
+const _: () = assert!(
+    monorail_track::joints::STEP_M.0 == -0.05 && monorail_track::joints::STEP_M.1 == 0.05,
+    "route.joints.step says [-0.05, 0.05]"
+);
+/// `route.joints.gap` (m), the core's range of a joint's gap.
+pub(crate) const JOINT_GAP: Range = closed(
+    monorail_track::joints::GAP_M.0,
+    monorail_track::joints::GAP_M.1,
+    "in [0, 0.3] (m)",
+);
+/// `route.joints.step`, `side_step` and each of `steps` (m).
+pub(crate) const JOINT_STEP: Range = closed(
+    monorail_track::joints::STEP_M.0,
+    monorail_track::joints::STEP_M.1,
+    "in [-0.05, 0.05] (m)",
+);
+pub(crate) const JOINTS: Field = field(
+    "route.joints",
+    "m",
+    Allowed::Rule(
+        "a table of `enabled` (`false`: off), `gap` (in [0, 0.3], shorter than every tire's \
+         contact patch; default 0.02), `step` and `side_step` (in [-0.05, 0.05]; default 0) \
+         and `steps` (one per joint, each in [-0.05, 0.05], replacing `step`)",
+    ),
+    "finger-plate expansion joints at every beam end: the gap the tires cross, the next \
+     beam's running surface above the last one's (`step`, alternating in sign from joint to \
+     joint) and its side faces to the left (`side_step`, alike) (docs/joints.md)",
+)
+.default("off");
 
 pub(crate) const KIND: Field = field(
     "alignment.kind",
@@ -590,6 +623,7 @@ const FIELDS: &[Field] = &[
     GIRDER_THEORY,
     GIRDER_N_MODES,
     BEARINGS,
+    JOINTS,
     KIND,
     CURVE_RADIUS,
     TRANSITION_LENGTH,

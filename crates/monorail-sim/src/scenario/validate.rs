@@ -16,6 +16,7 @@ use super::parse::{no_subnormals, train_preset_file};
 use super::{BeamPreset, IrregularitySection, Scenario, SurfaceSection};
 use crate::error::SimError;
 use crate::record::{BeamProbe, Catalog, Selection};
+use monorail_track::joints::TrackJoints;
 
 /// The form of `[alignment]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,6 +66,7 @@ pub struct ValidScenario {
     pub(super) grid: Grid,
     pub(super) beam_probes: Vec<BeamProbe>,
     pub(super) selection: Option<Selection>,
+    pub(super) joints: Option<TrackJoints>,
 }
 
 thread_local! {
@@ -308,6 +310,7 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
+        let joints = super::joints::joints(&r.joints, &route, &cars, self.solver.gravity)?;
         let (beam_probes, selection) = self.check_output(&cars, &route)?;
         Ok(Model {
             load_case,
@@ -323,6 +326,7 @@ impl Scenario {
             measured,
             beam_probes,
             selection,
+            joints,
         })
     }
 
@@ -496,6 +500,7 @@ impl Scenario {
             grid,
             beam_probes: m.beam_probes,
             selection: m.selection,
+            joints: m.joints,
         })
     }
 }
@@ -515,6 +520,7 @@ struct Model {
     measured: [Option<MeasuredSurface>; 3],
     beam_probes: Vec<BeamProbe>,
     selection: Option<Selection>,
+    joints: Option<TrackJoints>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.
