@@ -10,6 +10,8 @@ use monorail_eval::{
     tire_indices,
 };
 
+use monorail_contact::time_off_contact;
+
 use crate::record::{NamedEvent, Record};
 
 /// How the indices are computed (the arguments of `Result.indices`).
@@ -130,6 +132,9 @@ pub struct CarIndices {
     /// The car's tires that lost contact (in the train's order) and the number of losses.
     pub contact_loss_tires: Vec<String>,
     pub contact_loss_events: usize,
+    /// Time off contact summed over the car's tires (s): every loss from its start to the
+    /// regain that ended it, or to the record's end ([`monorail_contact::time_off_contact`]).
+    pub contact_loss_time: f64,
 }
 
 /// Indices of one span at mid-span.
@@ -190,6 +195,7 @@ impl CarIndices {
         let lost = self.contact_loss_events;
         out.push(("contact_loss".into(), Some(f64::from(u8::from(lost > 0)))));
         out.push(("contact_loss_events".into(), Some(lost as f64)));
+        out.push(("contact_loss_time".into(), Some(self.contact_loss_time)));
         out
     }
 }
@@ -373,13 +379,22 @@ pub fn record_indices(
             .iter()
             .filter(|e| e.lost && e.tire.starts_with(&prefix))
             .collect();
-        let contact_loss_tires = view
+        let contact_loss_tires: Vec<String> = view
             .static_tire_forces
             .iter()
             .map(|(n, _)| n)
             .filter(|n| lost.iter().any(|e| &e.tire == *n))
             .cloned()
             .collect();
+        // The record's samples are at k / rate from 0.
+        let t_end = view.n_samples.saturating_sub(1) as f64 / view.sample_rate;
+        let contact_loss_time = contact_loss_tires
+            .iter()
+            .map(|tire| {
+                let own = view.events.iter().filter(|e| &e.tire == tire);
+                time_off_contact(own.map(|e| (e.t, e.lost)), t_end)
+            })
+            .sum();
         cars.push(CarIndices {
             name: car.clone(),
             vertical: ride(view, car, Direction::Vertical, settings)?,
@@ -387,6 +402,7 @@ pub fn record_indices(
             tires,
             contact_loss_tires,
             contact_loss_events: lost.len(),
+            contact_loss_time,
         });
     }
     let n_spans = span_count(view.channels);

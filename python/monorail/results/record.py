@@ -29,7 +29,11 @@ FloatArray = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class ContactEvent:
-    """A tire losing (``lost=True``) or regaining contact at time ``t`` (s)."""
+    """A tire losing (``lost=True``) or regaining contact at time ``t`` (s).
+
+    ``t`` is interpolated within the step; a loss lasts until contact has held for 5 ms
+    (shorter re-contacts are part of it): see docs/evaluation.md, "Tires".
+    """
 
     t: float
     tire: str
@@ -244,7 +248,8 @@ class Result:
             ``running_tire_dynamic_load_factor`` (max force over static), and
             ``running_tire_unloading_max`` ((static - min) / static), the guide and stabilizing
             wheels' ``_force_max`` and ``_force_min`` (the contact margin), ``contact_loss``
-            (any tire of the car lost contact), ``contact_loss_events`` and
+            (any tire of the car lost contact), ``contact_loss_events``,
+            ``contact_loss_time`` (s off contact, summed over the tires) and
             ``contact_loss_tires`` (the tires that lost contact). Beam, per span and
             overall: mid-span ``deflection_max``, ``acceleration_max`` and
             ``dynamic_amplification`` (peak deflection over the peak quasi-static deflection

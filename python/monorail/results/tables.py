@@ -49,6 +49,7 @@ _SUMMARY_ROWS = tuple(
         ("stabilizing wheel force max", "stabilizing_wheel_force_max", "kN", "{:.1f}"),
         ("stabilizing wheel force min", "stabilizing_wheel_force_min", "kN", "{:.1f}"),
         ("contact loss events", "contact_loss_events", "count", "{:d}"),
+        ("time off contact", "contact_loss_time", "s", "{:.3f}"),
     ]
 )
 

@@ -50,22 +50,24 @@ impl TrainOnRoute {
 
     /// Evaluate every tire's radial force at an accepted state `(t, q, v)`, keep them for
     /// [`TrainOnRoute::radial_forces`] and record every loss or regain of contact. Call it
-    /// once per accepted step (not from inside an implicit iteration).
+    /// once per accepted step (not from inside an implicit iteration), in time order: the
+    /// monitor locates each change between this call and the last ([`ContactMonitor`]).
     pub fn observe_contacts(&mut self, t: f64, q: &[f64], v: &[f64]) {
         self.update_geometry(t);
         self.station_motion = None;
         for i in 0..self.model.tires.len() {
-            let radial = self.contact(i, q, v).0.0.max(0.0);
-            self.radial_forces[i] = radial;
-            self.monitor.observe(t, i, radial);
+            let law = self.contact(i, q, v).0.0;
+            self.radial_forces[i] = law.max(0.0);
+            self.radial_laws[i] = law;
+            self.monitor.observe(t, i, law);
         }
     }
 
-    /// Record contact changes from the radial forces of the last force evaluation, which an
+    /// Record contact changes from the radial laws of the last force evaluation, which an
     /// explicit integrator makes exactly at the accepted state `t`: the cheap form of
     /// [`TrainOnRoute::observe_contacts`].
     pub fn commit_contacts(&mut self, t: f64) {
-        for (i, &f) in self.radial_forces.iter().enumerate() {
+        for (i, &f) in self.radial_laws.iter().enumerate() {
             self.monitor.observe(t, i, f);
         }
     }
@@ -306,7 +308,10 @@ mod tests {
     #[test]
     fn lifting_a_bogie_past_its_static_deflection_loses_its_running_tires() {
         // By hand: a running tire carries F0 at the static deflection F0 / k; lifted by
-        // 1.5 F0 / k it loses contact, lowered back it regains it; nothing else changes.
+        // 1.5 F0 / k it loses contact, lowered back it regains it; nothing else changes. The
+        // loss is at the first observation (nothing before it to interpolate from); the regain
+        // where the law, F0 - k lift at 0.1 and F0 at 0.2, crosses zero: a fraction
+        // 1 - F0 / (k lift) of the way.
         let mut sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
         let n = sys.n_dof();
         let bogie = front_bogie(&sys);
@@ -338,7 +343,11 @@ mod tests {
                 (i, 0.1, true)
             );
             let back = &events[running.len() + k];
-            assert_eq!((back.tire, back.t, back.lost), (i, 0.2, false));
+            let (tire, f) = (&sys.train().tires()[i], f0[i]);
+            let t_back = 0.1 + 0.1 * (1.0 - f / (tire.params.radial_stiffness * lift));
+            assert_eq!((back.tire, back.lost), (i, false));
+            // Rounding of the law's geometry: 1e-12 s.
+            assert!((back.t - t_back).abs() < 1e-12, "{} {t_back}", back.t);
         }
     }
 

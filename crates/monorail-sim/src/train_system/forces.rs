@@ -131,6 +131,7 @@ impl TrainOnRoute {
         let tire = &self.model.tires[i];
         let radial = raw.max(0.0);
         self.radial_forces[i] = radial;
+        self.radial_laws[i] = raw;
         let g = &self.tire_geometry[i].1;
         let vel = self.model.opts.speed;
         // Radial along n; creep and traction only while in contact. The longitudinal slip is

@@ -141,6 +141,9 @@ pub struct TrainOnRoute {
     /// last evaluated within the current force evaluation.
     station_motion: Option<((usize, f64), SectionMotion, SectionMotion)>,
     radial_forces: Vec<f64>,
+    /// Every tire's radial law before the clip at the same evaluation (> 0 in contact): what
+    /// the contact monitor interpolates between steps.
+    radial_laws: Vec<f64>,
     /// Every tire's creep at the last force evaluation (for the record).
     tire_creep: Vec<TireCreep>,
     local_q: Vec<f64>,
@@ -316,6 +319,7 @@ impl TrainOnRoute {
             monitor: ContactMonitor::new(n_tires),
             station_motion: None,
             radial_forces: vec![0.0; n_tires],
+            radial_laws: vec![0.0; n_tires],
             tire_creep: vec![TireCreep::default(); n_tires],
             local_q: vec![0.0; len],
             local_v: vec![0.0; len],
