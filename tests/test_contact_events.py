@@ -11,7 +11,7 @@ import pytest
 import monorail
 
 # The default scenario's R = 100 m curve with its head car alone: its side wheels lose contact
-# in the transition and on the arc between 6.5 s and 16.5 s, with the 0.1-0.3 ms re-contacts a
+# in the transition and on the arc between 6.5 s and 16.5 s, with the sub-millisecond re-contacts a
 # fine step resolves right after some separations (the mechanism of the whole train's losses).
 T_END = 17.0
 # The steps of the default run's ladder: 2 ms to 62.5 us.
@@ -58,7 +58,7 @@ def test_the_reference_has_side_wheel_losses_and_the_index_is_their_time_off_con
 
 @pytest.mark.parametrize("dt", STEPS[:-1])
 def test_counts_and_time_off_contact_agree_within_2_percent_down_to_62_5_us(dt: float) -> None:
-    # 2 %: the target the definition is made for; on about 16 losses it asks for the same
+    # 2 %: the target the definition is made for; on 18 losses it asks for the same
     # count at every step.
     count, off = losses(run(dt))
     ref_count, ref_off = losses(run(STEPS[-1]))

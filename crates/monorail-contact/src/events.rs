@@ -11,9 +11,9 @@
 ///
 /// Half a period at the top of the band the car indices resolve (80 Hz: 6.25 ms) is the
 /// shortest load cycle the vehicle answers to; a re-contact shorter than that is an impulse
-/// within the separation, not a return to carrying load. 5 ms sits below it, 25-50 times above
-/// the 0.1-0.2 ms chatter a fine step resolves inside a separation, and below the shortest
-/// contact between two separate losses of the default run (11 ms).
+/// within the separation, not a return to carrying load. 5 ms sits below it, 20 times above
+/// the 0.06-0.25 ms chatter a fine step resolves just after a separation, and at half the
+/// shortest contact between two separate losses of the default run (10.2 ms at 62.5 us).
 pub const CONTACT_HOLD: f64 = 5e-3;
 
 /// A change of contact state of one tire.
