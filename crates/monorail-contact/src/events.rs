@@ -135,11 +135,6 @@ impl ContactMonitor {
     pub fn in_contact(&self, tire: usize) -> bool {
         self.tires[tire].touching
     }
-
-    /// The hold (s) a re-contact needs to end a loss.
-    pub fn hold(&self) -> f64 {
-        self.hold
-    }
 }
 
 /// Time where the line through `(t0, f0)` and `(t1, f1)`, values on either side of zero
