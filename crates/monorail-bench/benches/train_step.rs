@@ -80,11 +80,12 @@ fn bench(c: &mut Criterion) {
     let blocks = sys.linear_blocks();
     let mut exact =
         ExactBlocks::new(&blocks, Scenario::default().solver.step(), &q, &v, &f).unwrap();
-    let (mut qb, mut vb) = (q.clone(), v.clone());
+    let (mut qb, mut vb, mut ab) = (q.clone(), v.clone(), f.clone());
     c.bench_function("kernels/exact_beam_blocks_step", |b| {
         b.iter(|| {
             exact.step(&mut qb, &mut vb, true);
-            exact.take_acceleration(black_box(&f));
+            ab.copy_from_slice(&f);
+            exact.take_acceleration(&mut qb, &mut vb, black_box(&mut ab));
         })
     });
     let mut group = c.benchmark_group("full_run");

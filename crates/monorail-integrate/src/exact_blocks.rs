@@ -2,16 +2,27 @@
 //!
 //! A block `M q'' + C q' + K q = g(t)` with modal damping splits, in its mass-normalised
 //! undamped eigenvectors `Phi` (`q = Phi eta`, `Phi' M Phi = I`), into oscillators
-//! `eta_j'' + 2 xi_j w_j eta_j' + w_j^2 eta_j = p_j(t)`, `p = Phi' g`. Over a step of length
-//! `h` the modal force is taken linear, extrapolated from the last two evaluations as Zhai's
-//! method extrapolates the acceleration, `p(t_n + tau) = p_n + (p_n - p_{n-1}) tau / h`
-//! (constant on the first step, as Zhai's self-start), and each oscillator is advanced
-//! *exactly* under it. The step is then never limited by the block's own frequencies, however
-//! high; what remains explicit is the coupling force `g`, evaluated once per step from the
-//! predicted state like every other force. Derivation and accuracy: `docs/integrators.md`.
+//! `eta_j'' + 2 xi_j w_j eta_j' + w_j^2 eta_j = p_j(t)`, `p = Phi' g`. Each oscillator is
+//! advanced *exactly* under a modal force linear over the step, in two stages:
+//!
+//! 1. *Predict*: before the step's force evaluation the force is extrapolated from the last
+//!    two evaluations as Zhai's method extrapolates the acceleration,
+//!    `p(t_n + tau) = p_n + (p_n - p_{n-1}) tau / h` (constant on the first step), which gives
+//!    the state the forces are evaluated at.
+//! 2. *Correct*: once `p_{n+1}` is known the advance is redone under the force interpolated
+//!    between the step's two ends, `p_n + (p_{n+1} - p_n) tau / h`. The advance is linear in
+//!    the force's slope, so this is one more product: `eta += e_3 (p_{n+1} - 2 p_n + p_{n-1})`.
+//!
+//! The blocks then follow the exact response to the piecewise-linear, continuous interpolant
+//! of the sampled force: second order at every frequency, and a mode near `1/h` is not driven
+//! by the force's jumps between steps (which the extrapolated force alone has, of size
+//! `h^2 p''`, an image of the forcing at `1/h` plus and minus its frequency). The step is never
+//! limited by the block's own frequencies, however high; what remains explicit is the coupling
+//! force `g`, evaluated once per step from the predicted state like every other force.
+//! Derivation and accuracy: `docs/integrators.md`.
 //!
 //! The coefficients come from the exponential of the balanced 4 x 4 system
-//! `z = (w eta, eta', P / w, (p_n - p_{n-1}) / w)`, `P(tau)` the force:
+//! `z = (w eta, eta', P / w, s / w)`, `P(tau)` the force and `s` its change over the step:
 //!
 //! ```text
 //! d z / d(tau / h) = [[0, W, 0, 0], [-W, -2 xi W, W, 0], [0, 0, 0, 1], [0, 0, 0, 0]] z,  W = w h
@@ -68,9 +79,13 @@ struct Propagator<const D: usize> {
     eta_v: [f64; D],
     p: [f64; D],
     p_prev: [f64; D],
+    /// The force's change over the step the last prediction assumed (`p_n - p_{n-1}`, or 0 on
+    /// the first step), which the correction replaces by the actual one.
+    slope: [f64; D],
 }
 
 impl<const D: usize> Propagator<D> {
+    /// The prediction: advance the modal state under the extrapolated force.
     #[inline(always)]
     fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
         let at_rest = self
@@ -84,6 +99,7 @@ impl<const D: usize> Propagator<D> {
             // At rest and unloaded (a span the train has not reached yet): the advance below
             // gives exactly +0 for the state and the coordinates (every product is a zero,
             // and `flush` turns -0 into +0), so write that and skip the arithmetic.
+            self.slope = [0.0; D];
             q[self.offset..self.offset + D].fill(0.0);
             v[self.offset..self.offset + D].fill(0.0);
             return;
@@ -92,10 +108,17 @@ impl<const D: usize> Propagator<D> {
             let (m, x, y, p) = (&self.modes[j], self.eta[j], self.eta_v[j], self.p[j]);
             let dp = if extrapolate { p - self.p_prev[j] } else { 0.0 };
             self.p_prev[j] = p;
+            self.slope[j] = dp;
             let e = &m.e;
             self.eta[j] = flush(e[0] * x + e[1] * y + e[2] * p + e[3] * dp);
             self.eta_v[j] = flush(e[4] * x + e[5] * y + e[6] * p + e[7] * dp);
         }
+        self.write_state(q, v);
+    }
+
+    /// `q = Phi eta`, `v = Phi eta'` in the block's rows.
+    #[inline(always)]
+    fn write_state(&self, q: &mut [f64], v: &mut [f64]) {
         let (q, v) = (
             &mut q[self.offset..self.offset + D],
             &mut v[self.offset..self.offset + D],
@@ -111,35 +134,60 @@ impl<const D: usize> Propagator<D> {
         }
     }
 
-    /// `p = Phi' g` from the coupling force `g` in `a`'s rows, which are then overwritten
-    /// with the acceleration `Phi (p - w^2 eta - 2 xi w eta')`.
+    /// The correction, with the step's end force `p` now in `self.p` (its start in
+    /// `self.p_prev`): redo the advance under the interpolated force, write the state and the
+    /// acceleration `Phi (p - w^2 eta - 2 xi w eta')` into the block's rows.
     #[inline(always)]
-    fn take_coupling(&mut self, a: &mut [f64]) {
-        let a = &mut a[self.offset..self.offset + D];
+    fn correct(&mut self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
         let mut modal = [0.0; D];
+        let mut moved = false;
         for j in 0..D {
-            let mut p = 0.0;
-            for k in 0..D {
-                p += self.phi[k][j] * a[k];
-            }
-            self.p[j] = p;
             let m = &self.modes[j];
-            modal[j] = p - m.omega2 * self.eta[j] - m.two_xi_omega * self.eta_v[j];
+            let d = self.p[j] - self.p_prev[j] - self.slope[j];
+            if d != 0.0 {
+                moved = true;
+                self.eta[j] = flush(self.eta[j] + m.e[3] * d);
+                self.eta_v[j] = flush(self.eta_v[j] + m.e[7] * d);
+            }
+            modal[j] = self.p[j] - m.omega2 * self.eta[j] - m.two_xi_omega * self.eta_v[j];
         }
+        if moved {
+            self.write_state(q, v);
+        }
+        let a = &mut a[self.offset..self.offset + D];
         for k in 0..D {
             a[k] = (0..D).map(|j| self.phi[k][j] * modal[j]).sum();
         }
     }
 
-    /// `p = Phi' M a + w^2 eta + 2 xi w eta' (= Phi' g)` from the acceleration in `a`.
+    /// `p = Phi' g` from the coupling force `g` in `a`'s rows, then the correction, which
+    /// overwrites those rows with the acceleration.
     #[inline(always)]
-    fn take_acceleration(&mut self, a: &[f64]) {
+    fn take_coupling(&mut self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        let g = &a[self.offset..self.offset + D];
+        for j in 0..D {
+            self.p[j] = (0..D).map(|k| self.phi[k][j] * g[k]).sum();
+        }
+        self.correct(q, v, a);
+    }
+
+    /// `p = Phi' M a + w^2 eta + 2 xi w eta' (= Phi' g)` from the acceleration in `a`, at the
+    /// modal state the forces were evaluated at.
+    #[inline(always)]
+    fn force_from_acceleration(&mut self, a: &[f64]) {
         let a = &a[self.offset..self.offset + D];
         for j in 0..D {
             let z: f64 = (0..D).map(|k| self.to_modal[j][k] * a[k]).sum();
             let m = &self.modes[j];
             self.p[j] = z + m.omega2 * self.eta[j] + m.two_xi_omega * self.eta_v[j];
         }
+    }
+
+    /// [`Self::force_from_acceleration`], then the correction.
+    #[inline(always)]
+    fn take_acceleration(&mut self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.force_from_acceleration(a);
+        self.correct(q, v, a);
     }
 }
 
@@ -149,6 +197,12 @@ pub struct ExactBlocks {
     one: Vec<Propagator<1>>,
     two: Vec<Propagator<2>>,
     three: Vec<Propagator<3>>,
+}
+
+/// The exact one-step coefficients of [`Oscillator`] for `eta'' + 2 xi w eta' + w^2 eta =
+/// p_n + dp tau / h`.
+pub(crate) fn one_step_coefficients(omega: f64, xi: f64, h: f64) -> [f64; 8] {
+    oscillator(omega, xi, h).e
 }
 
 /// Exact one-step coefficients of `eta'' + 2 xi w eta' + w^2 eta = p_n + dp tau / h`.
@@ -253,9 +307,11 @@ impl ExactBlocks {
         r
     }
 
-    /// Advance every block's `q`, `v` by one step under the modal force of the last force
-    /// evaluation, linearly extrapolated from the one before (`extrapolate = false`: held
-    /// constant, the first step).
+    /// The prediction: advance every block's `q`, `v` by one step under the modal force of
+    /// the last force evaluation, linearly extrapolated from the one before
+    /// (`extrapolate = false`: held constant, the first step). The step's force evaluation at
+    /// the predicted state follows, then [`Self::take_coupling`] or
+    /// [`Self::take_acceleration`], which correct the advance.
     #[inline]
     pub fn step(&mut self, q: &mut [f64], v: &mut [f64], extrapolate: bool) {
         self.one.iter_mut().for_each(|b| b.step(q, v, extrapolate));
@@ -265,23 +321,31 @@ impl ExactBlocks {
             .for_each(|b| b.step(q, v, extrapolate));
     }
 
-    /// After a force evaluation by [`crate::SecondOrderSystem::coupling_rates`]: take the
-    /// modal force from the coupling force in the blocks' rows of `a` and overwrite those rows
-    /// with the blocks' acceleration.
+    /// After a step's force evaluation by [`crate::SecondOrderSystem::coupling_rates`]: take
+    /// the modal force from the coupling force in the blocks' rows of `a`, correct the step's
+    /// advance to the force interpolated over it (the blocks' rows of `q`, `v`), and overwrite
+    /// the blocks' rows of `a` with their acceleration.
     #[inline]
-    pub fn take_coupling(&mut self, a: &mut [f64]) {
-        self.one.iter_mut().for_each(|b| b.take_coupling(a));
-        self.two.iter_mut().for_each(|b| b.take_coupling(a));
-        self.three.iter_mut().for_each(|b| b.take_coupling(a));
+    pub fn take_coupling(&mut self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.one.iter_mut().for_each(|b| b.take_coupling(q, v, a));
+        self.two.iter_mut().for_each(|b| b.take_coupling(q, v, a));
+        self.three.iter_mut().for_each(|b| b.take_coupling(q, v, a));
     }
 
-    /// After a force evaluation by `force` and `solve_mass`: take the modal force from the
-    /// acceleration `a`.
+    /// After a step's force evaluation by `force` and `solve_mass`: take the modal force from
+    /// the acceleration `a`, correct the step's advance as [`Self::take_coupling`] does and
+    /// overwrite the blocks' rows of `a` with the corrected acceleration.
     #[inline]
-    pub fn take_acceleration(&mut self, a: &[f64]) {
-        self.one.iter_mut().for_each(|b| b.take_acceleration(a));
-        self.two.iter_mut().for_each(|b| b.take_acceleration(a));
-        self.three.iter_mut().for_each(|b| b.take_acceleration(a));
+    pub fn take_acceleration(&mut self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.one
+            .iter_mut()
+            .for_each(|b| b.take_acceleration(q, v, a));
+        self.two
+            .iter_mut()
+            .for_each(|b| b.take_acceleration(q, v, a));
+        self.three
+            .iter_mut()
+            .for_each(|b| b.take_acceleration(q, v, a));
     }
 }
 
@@ -323,6 +387,7 @@ fn propagator<const D: usize>(
         eta_v: [0.0; D],
         p: [0.0; D],
         p_prev: [0.0; D],
+        slope: [0.0; D],
     };
     for j in 0..D {
         let w2 = eig.eigenvalues[j];
@@ -350,7 +415,7 @@ fn propagator<const D: usize>(
             prop.eta_v[j] += to_modal[(j, r)] * v[b.offset + r];
         }
     }
-    prop.take_acceleration(a);
+    prop.force_from_acceleration(a);
     Ok(prop)
 }
 

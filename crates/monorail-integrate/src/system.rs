@@ -10,6 +10,14 @@ pub struct StiffMode {
     /// The bound is a mode of the system's linear blocks (stiffened by what couples to them):
     /// an integrator that advances those blocks exactly need not resolve it.
     pub in_linear_blocks: bool,
+    /// The bound is the coupled frequency of a contact between the explicitly integrated part
+    /// and the linear blocks, `omega^2 = k (1 / m_v + sum_j phi_j^2)` (`k` the contact
+    /// stiffness, `m_v` the explicit side's mass, `phi_j` the blocks' mass-normalised modes at
+    /// the contact), and this is the blocks' share of it, `k sum_j phi_j^2 / omega^2`, in
+    /// [0, 1]. With the blocks advanced exactly such a contact is explicit on both sides but
+    /// integrated by two different schemes, whose limit is lower than Zhai's
+    /// ([`crate::zhai::contact_critical_omega_h`]).
+    pub contact_share: Option<f64>,
 }
 
 impl StiffMode {
@@ -20,6 +28,20 @@ impl StiffMode {
             damping_ratio,
             source: source.into(),
             in_linear_blocks: false,
+            contact_share: None,
+        }
+    }
+
+    /// The coupled frequency of a contact with the linear blocks ([`Self::contact_share`]),
+    /// `share` the blocks' part of `omega^2` (clamped to [0, 1]).
+    pub fn contact(omega: f64, damping_ratio: f64, share: f64, source: impl Into<String>) -> Self {
+        Self {
+            contact_share: Some(if share.is_nan() {
+                1.0
+            } else {
+                share.clamp(0.0, 1.0)
+            }),
+            ..Self::new(omega, damping_ratio, source)
         }
     }
 
