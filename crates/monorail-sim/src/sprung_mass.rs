@@ -114,16 +114,37 @@ impl SecondOrderSystem for SprungMass {
     }
 
     fn stiffest_modes(&self) -> Vec<StiffMode> {
-        // Conservative bounds: the spring between the mass and the lightest modal mass it can
-        // load (phi <= 1), and the highest beam mode stiffened by the full spring.
-        let modal_mass = 0.5 * self.span.section().mass_per_length() * self.span.length();
+        // The spring couples the mass to every vertical mode at once, a contact with the
+        // beam's blocks: omega^2 = k / M + k sum_j phi_j^2 over the mass-normalised modes at
+        // the mass, bounded with shapes |sin| <= 1 by k times the sum of M^-1's vertical
+        // diagonal entries (in each block, Phi Phi' = M_b^-1). The highest beam mode is
+        // stiffened by the full spring against its modal mass.
         let (k, c) = (self.stiffness, self.damping);
-        let w_spring = (k / self.mass + k / modal_mass).sqrt();
+        let nb = self.span.n_dof();
+        let mut unit = vec![0.0; nb];
+        let inverse_modal_mass: f64 = self
+            .w_dofs
+            .iter()
+            .map(|&i| {
+                unit.fill(0.0);
+                unit[i] = 1.0;
+                self.span.solve_mass(&mut unit);
+                unit[i]
+            })
+            .sum();
+        let beam_rate = k * inverse_modal_mass;
+        let w_contact = (k / self.mass + beam_rate).sqrt();
         let xi_spring = c / (2.0 * (k * self.mass).sqrt());
+        let modal_mass = 0.5 * self.span.section().mass_per_length() * self.span.length();
         let (w_beam, xi_beam) = self.span.highest_mode();
         let w_beam = (w_beam * w_beam + k / modal_mass).sqrt();
         vec![
-            StiffMode::new(w_spring, xi_spring, "the sprung mass on its spring"),
+            StiffMode::contact(
+                w_contact,
+                xi_spring,
+                beam_rate / (w_contact * w_contact),
+                "the sprung mass on its spring against the span's modes",
+            ),
             StiffMode::of_linear_blocks(w_beam, xi_beam, "the highest beam mode kept"),
         ]
     }

@@ -127,10 +127,13 @@ impl TrainOnRoute {
     }
 
     /// The stiffest modes of the coupled system, for the explicit step's stability limit
-    /// ([`SecondOrderSystem::stiffest_modes`]): upper bounds of the tires on their bogies and
-    /// of the spans' highest modes under the tires.
+    /// ([`SecondOrderSystem::stiffest_modes`]): upper bounds of the tires on their bogies, of
+    /// the tires coupling the bogies to each beam's modes, and of the beams' highest modes
+    /// under the tires.
     pub(super) fn stiffest_mode_bounds(&self) -> Vec<StiffMode> {
         let mut out = Vec::new();
+        // The bogies' side of a tire contact: the largest trace bound and damping rate.
+        let (mut bogie_w2, mut bogie_c) = (0.0_f64, 0.0_f64);
         // Each bogie on all its tires at once (rigid ground): omega^2 <= sum k |G' n|^2 / m,
         // the trace bound over its translational and rotational inertias.
         for (b, body) in self.model.train.bodies().iter().enumerate() {
@@ -155,6 +158,8 @@ impl TrainOnRoute {
                         / (m * self.model.opts.speed);
                 }
             }
+            bogie_w2 = bogie_w2.max(w2);
+            bogie_c = bogie_c.max(c_sum);
             if w2 > 0.0 {
                 let w = w2.sqrt();
                 out.push(StiffMode::new(
@@ -182,7 +187,11 @@ impl TrainOnRoute {
             .map(|t| t.law.radial_stiffness)
             .sum();
         // With the beam's blocks advanced exactly, what stays explicit is the tires' load on
-        // them: the tire stiffness against the modal mass, the coupling frequency.
+        // them, contacts between the bogies and the beams' modes: the coupled frequency is at
+        // most the bogies' trace bound plus the beam's side, every tire's stiffness against
+        // every mode number it can load at once (|sin| <= 1, each mode number's block
+        // weighing 1 / (rho A L / 2) at a deflection: Phi Phi' = M_b^-1), since the largest
+        // eigenvalue of a sum of two positive parts is at most the sum of theirs.
         // A girder's mass-normalised modes weigh like a span's `rho A L / 2` over its
         // shortest span (where one can concentrate): the conservative bound.
         let route = &self.model.route;
@@ -206,10 +215,15 @@ impl TrainOnRoute {
                 xi,
                 format!("the highest mode kept on {name}"),
             ));
-            out.push(StiffMode::new(
-                (k_total / modal_mass).sqrt(),
-                xi,
-                format!("the tires loading {name}"),
+            let mode_numbers = beam.natural_modes().iter().map(|m| m.n).max().unwrap_or(1);
+            let beam_rate = k_total * mode_numbers as f64 / modal_mass;
+            let w2 = bogie_w2 + beam_rate;
+            let w = w2.sqrt();
+            out.push(StiffMode::contact(
+                w,
+                (bogie_c / (2.0 * w)).min(0.99),
+                beam_rate / w2,
+                format!("the tires coupling the bogies to {name}"),
             ));
         }
         out
