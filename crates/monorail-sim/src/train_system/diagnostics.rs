@@ -188,10 +188,10 @@ impl TrainOnRoute {
             .sum();
         // With the beam's blocks advanced exactly, what stays explicit is the tires' load on
         // them, contacts between the bogies and the beams' modes: the coupled frequency is at
-        // most the bogies' trace bound plus the beam's side, every tire's stiffness against
-        // every mode number it can load at once (|sin| <= 1, each mode number's block
-        // weighing 1 / (rho A L / 2) at a deflection: Phi Phi' = M_b^-1), since the largest
-        // eigenvalue of a sum of two positive parts is at most the sum of theirs.
+        // most the bogies' trace bound plus the beam's side (the largest eigenvalue of a sum
+        // of two positive parts is at most the sum of theirs), the stiffness of the tires the
+        // beam can carry at once against every mode number they load (|sin| <= 1, each mode
+        // number's block weighing 1 / (rho A L / 2) at a deflection: Phi Phi' = M_b^-1).
         // A girder's mass-normalised modes weigh like a span's `rho A L / 2` over its
         // shortest span (where one can concentrate): the conservative bound.
         let route = &self.model.route;
@@ -216,7 +216,8 @@ impl TrainOnRoute {
                 format!("the highest mode kept on {name}"),
             ));
             let mode_numbers = beam.natural_modes().iter().map(|m| m.n).max().unwrap_or(1);
-            let beam_rate = k_total * mode_numbers as f64 / modal_mass;
+            let carried = self.tire_stiffness_within(beam.length());
+            let beam_rate = carried * mode_numbers as f64 / modal_mass;
             let w2 = bogie_w2 + beam_rate;
             let w = w2.sqrt();
             out.push(StiffMode::contact(
@@ -227,6 +228,33 @@ impl TrainOnRoute {
             ));
         }
         out
+    }
+
+    /// The largest total radial stiffness of the tires within any stretch of the train of
+    /// `length` (what a beam that long carries at once), from the tires' rest stations along
+    /// the train (1 % added to the stretch for the grade's shortening).
+    fn tire_stiffness_within(&self, length: f64) -> f64 {
+        let bodies = self.model.train.bodies();
+        let mut tires: Vec<(f64, f64)> = self
+            .model
+            .tires
+            .iter()
+            .map(|t| {
+                let station = bodies[t.body].station_offset + t.rest[0];
+                (station, t.law.radial_stiffness)
+            })
+            .collect();
+        tires.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (mut best, mut sum, mut first) = (0.0_f64, 0.0, 0);
+        for last in 0..tires.len() {
+            sum += tires[last].1;
+            while tires[last].0 - tires[first].0 > 1.01 * length {
+                sum -= tires[first].1;
+                first += 1;
+            }
+            best = best.max(sum);
+        }
+        best
     }
 
     /// Name of coordinate `dof`: the train's, then the route's.
@@ -354,6 +382,46 @@ mod tests {
             let back = &events[running.len() + k];
             assert_eq!((back.tire, back.t, back.lost), (i, 0.2, false));
         }
+    }
+
+    #[test]
+    fn the_tires_coupling_a_span_bound_the_bogies_plus_every_tire_on_its_modes() {
+        // By hand: one car, shorter than the 22 m span of two mode numbers, so the span can
+        // carry all its tires at once: beam side sum k * 2 / (rho A L / 2), plus the larger
+        // bogie trace bound (the "tires of" bounds), omega^2 their sum, the share the beam's
+        // part. Rounding: 1e-12.
+        let sys = system(head_car(), Track::straight(), one_span(1e5), 0.0);
+        let stations: Vec<f64> = sys
+            .train()
+            .tires()
+            .iter()
+            .map(|t| sys.train().bodies()[t.body].station_offset + t.offset[0])
+            .collect();
+        let spread = stations.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
+            - stations.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        assert!(spread < 22.0, "the car must fit on the span: {spread}");
+        let k_all: f64 = sys
+            .train()
+            .tires()
+            .iter()
+            .map(|t| t.params.radial_stiffness)
+            .sum();
+        let span = sys.route().beam(0);
+        let beam_rate = k_all * 2.0 / (0.5 * span.section().mass_per_length() * 22.0);
+        let modes = sys.stiffest_modes();
+        let bogie_w2 = modes
+            .iter()
+            .filter(|m| m.source.starts_with("the tires of "))
+            .map(|m| m.omega * m.omega)
+            .fold(0.0, f64::max);
+        let contact = modes
+            .iter()
+            .find(|m| m.source == "the tires coupling the bogies to span 1")
+            .unwrap();
+        let w2 = bogie_w2 + beam_rate;
+        assert!((contact.omega - w2.sqrt()).abs() < 1e-12 * contact.omega);
+        let share = contact.contact_share.unwrap();
+        assert!((share - beam_rate / w2).abs() < 1e-12, "{share}");
     }
 
     #[test]
