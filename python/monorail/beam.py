@@ -637,7 +637,10 @@ def moving_sprung_mass(
     speed : float
         Speed (m/s), in [0.1 km/h = 0.0278, 1000].
     dt : float
-        Fixed time step (s), in [1e-7, 1] and at most 5e7 steps across the span.
+        Fixed time step (s), in [1e-7, 1] and at most 5e7 steps across the span; for
+        ``"zhai"`` below its stability limit, set by the mass on its spring coupled to the
+        span's modes (``sqrt(k / mass + k * n_modes / (rho A L / 2))``, held to
+        ``2 / sqrt(1 + 2 share)`` with ``share`` the span's part: docs/integrators.md).
     damping : float
         Dashpot coefficient (N s/m), in [0, 1e9].
     integrator : {"zhai", "newmark", "generalized_alpha"}
