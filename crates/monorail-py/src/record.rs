@@ -202,8 +202,7 @@ impl PyRecord {
 /// (docs/channels.md).
 #[pyfunction]
 fn channel_families() -> Vec<(&'static str, &'static str, bool, &'static str)> {
-    monorail_sim::record::FAMILIES
-        .iter()
+    monorail_sim::record::all_families()
         .map(|f| (f.pattern, f.unit, f.default, f.definition))
         .collect()
 }

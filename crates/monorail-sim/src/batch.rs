@@ -160,7 +160,14 @@ impl Batch {
             .scenario
             .track_for_seed(&self.built, sample_seed, &mut stop)?;
         let mut progress = |_| !cancel.load(Ordering::Relaxed);
-        let record = run_built(&self.scenario, &self.built, track, &self.eq, &mut progress)?;
+        let record = run_built(
+            &self.scenario,
+            &self.built,
+            track,
+            sample_seed,
+            &self.eq,
+            &mut progress,
+        )?;
         let indices = record_indices(&RecordView::of(&record, &self.cars), &self.settings)?;
         let (names, values): (Vec<String>, Vec<f64>) = indices.scalars().into_iter().unzip();
         debug_assert_eq!(names, self.columns);

@@ -12,6 +12,7 @@ pub mod scenario;
 pub mod sprung_mass;
 pub mod train_system;
 pub mod vehicle_modes;
+pub mod wind;
 
 // The lower crates as the Python bindings see them (see face.rs).
 mod face;

@@ -12,7 +12,8 @@ use monorail_vehicle::StaticEquilibrium;
 use crate::error::SimError;
 use crate::record::{Catalog, Channel, NamedEvent, Record, SampleState, Sampler, Selection};
 use crate::scenario::{BuiltScenario, ValidScenario, Validated};
-use crate::train_system::{CouplingOptions, TrainOnRoute};
+use crate::train_system::{CouplingOptions, TrainModel, TrainOnRoute};
+use crate::wind::Wind;
 
 /// The explicit step when `solver.dt` is not set: the default step, divided by the smallest
 /// integer that puts it below 90 % of Zhai's stability limit (which the vehicle sets, e.g. the
@@ -54,7 +55,8 @@ pub fn simulate_with_progress<S: Validated + ?Sized>(
     let valid = scenario.validated()?;
     let b = valid.build_cancellable(&mut || !progress(0.0))?;
     let eq = static_equilibrium(&b)?;
-    run_built(&valid, &b, Arc::clone(&b.track), &eq, progress)
+    let seed = valid.scenario().irregularity.seed;
+    run_built(&valid, &b, Arc::clone(&b.track), seed, &eq, progress)
 }
 
 /// The train's rest state on rigid ground, before the run.
@@ -65,11 +67,13 @@ pub(crate) fn static_equilibrium(b: &BuiltScenario) -> Result<StaticEquilibrium,
 }
 
 /// The coupled system of a built model over `track`, from the static equilibrium `eq`, with
-/// the step and recording interval it runs at.
+/// the step and recording interval it runs at; its gusts (with wind) drawn from `seed`, the
+/// irregularities' seed.
 fn start(
     valid: &ValidScenario,
     b: &BuiltScenario,
     track: Arc<Track>,
+    seed: u64,
     eq: &StaticEquilibrium,
 ) -> Result<(TrainOnRoute, f64, usize), SimError> {
     let opts = CouplingOptions {
@@ -77,7 +81,12 @@ fn start(
         front_station: 0.0,
         shear_centre_depth: b.shear_centre_depth,
     };
-    let system = TrainOnRoute::new(b.train.clone(), b.route.clone(), track, eq, opts)?;
+    let wind = valid
+        .wind()
+        .map(|spec| Wind::new(spec, &b.train, b.t_end, seed))
+        .transpose()?;
+    let model = TrainModel::with_wind(b.train.clone(), b.route.clone(), track, eq, opts, wind)?;
+    let system = TrainOnRoute::from_model(model);
     let (dt, record_every) = match (valid.scenario().solver.dt, b.method) {
         (None, Method::Zhai(params)) => {
             automatic_explicit_step(&system, params, b.dt, b.record_every)
@@ -95,7 +104,8 @@ pub(crate) fn check_start(
     b: &BuiltScenario,
     eq: &StaticEquilibrium,
 ) -> Result<(Vec<String>, usize), SimError> {
-    let (mut system, dt, record_every) = start(valid, b, Arc::clone(&b.track), eq)?;
+    let seed = valid.scenario().irregularity.seed;
+    let (mut system, dt, record_every) = start(valid, b, Arc::clone(&b.track), seed, eq)?;
     let (q0, v0) = system.initial_state();
     Integrator::new(&mut system, b.method, dt, 0.0, &q0, &v0).map_err(SimError::in_scenario)?;
     let n_samples = ((b.t_end / dt).ceil() as usize) / record_every.max(1) + 1;
@@ -105,16 +115,17 @@ pub(crate) fn check_start(
 }
 
 /// Run a built model over `track` (the model's own, or another realization of its
-/// irregularities) from the static equilibrium `eq`.
+/// irregularities, from `seed`, which draws the gusts too) from the static equilibrium `eq`.
 pub(crate) fn run_built(
     valid: &ValidScenario,
     b: &BuiltScenario,
     track: Arc<Track>,
+    seed: u64,
     eq: &StaticEquilibrium,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Record, SimError> {
     let scenario = valid.scenario();
-    let (mut system, dt, record_every) = start(valid, b, track, eq)?;
+    let (mut system, dt, record_every) = start(valid, b, track, seed, eq)?;
     // Sizes in checked arithmetic: a step count that does not fit, or a product that would
     // wrap, is refused naming the field. Validation bounded the count at the scenario's
     // step; only a smaller automatic step needs it bounded again.
@@ -313,7 +324,10 @@ fn sampler(
     b: &BuiltScenario,
     system: &TrainOnRoute,
 ) -> (Sampler, Vec<Channel>) {
-    let catalog = Catalog::new(system.train(), system.route(), valid.beam_probes());
+    let mut catalog = Catalog::new(system.train(), system.route(), valid.beam_probes());
+    if system.wind().is_some() {
+        catalog.add_wind(system.train());
+    }
     let selected = match valid.selection() {
         Some(sel) => sel.channels.clone(),
         None => Selection::default_of(&catalog).channels,

@@ -10,7 +10,7 @@ pub mod train;
 
 pub use error::VehicleError;
 pub use modes::{VehicleMode, rigid_track_modes};
-pub use params::{CarParams, LoadCase, TrainPreset};
+pub use params::{AeroCoefficients, CarParams, LoadCase, TrainPreset};
 pub use suspension::ConnectionFrame;
 pub use train::{
     Body, BodyKind, Connection, StaticEquilibrium, Tire, TirePosition, Train,

@@ -85,6 +85,135 @@ pub struct CarType {
     pub aw2: CarBodyCase,
     #[serde(rename = "AW3")]
     pub aw3: CarBodyCase,
+    /// The car body's aerodynamic coefficients (needed only by a run with wind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<AeroCoefficients>,
+}
+
+/// Aerodynamic coefficients of a car body against the yaw angle `psi` of the relative wind
+/// (0 from straight ahead, > 0 from the left), tabulated for `psi` in [0, 90] degrees. The
+/// loads are `0.5 rho Vr^2 A C(psi)` (forces) and `0.5 rho Vr^2 A h C(psi)` (moments) in the
+/// car's right-handed axes (x forward, y left, z up), the moments about the point of the
+/// running surface under the car body's centre. A car symmetric left to right has its side
+/// force, rolling and yawing moment odd in `psi` and its lift and pitching moment even; a wind
+/// from behind (`|psi| > 90`) is read from the table at `180 - |psi|` with the pitching and
+/// yawing moments reversed (the car taken as fore-aft symmetric there): docs/operations.md.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroCoefficients {
+    /// Reference area `A` (m^2).
+    pub reference_area: f64,
+    /// Reference length `h` of the moments (m).
+    pub reference_length: f64,
+    /// Yaw angles (degrees), strictly increasing from 0 to 90.
+    pub yaw_deg: Vec<f64>,
+    /// Side force (along y), lift (along z), rolling (about x), pitching (about y) and yawing
+    /// (about z) moment coefficients, one per yaw angle.
+    pub side: Vec<f64>,
+    pub lift: Vec<f64>,
+    pub roll: Vec<f64>,
+    pub pitch: Vec<f64>,
+    pub yaw: Vec<f64>,
+}
+
+impl AeroCoefficients {
+    /// The tables by name, in the order of [`AeroCoefficients::at`]'s result.
+    fn tables(&self) -> [(&'static str, &[f64]); 5] {
+        [
+            ("side", &self.side),
+            ("lift", &self.lift),
+            ("roll", &self.roll),
+            ("pitch", &self.pitch),
+            ("yaw", &self.yaw),
+        ]
+    }
+
+    /// Check the tables' shape and values; errors name `{path}.aero.{field}`.
+    pub fn validate(&self, path: &str) -> Result<(), VehicleError> {
+        let p = format!("{path}.aero");
+        let within = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if v.is_finite() && (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(VehicleError::invalid(
+                    &format!("{p}.{field}"),
+                    &format!("in [{}, {}] ({unit})", bound(lo), bound(hi)),
+                    v,
+                ))
+            }
+        };
+        within("reference_area", self.reference_area, 0.1, 1000.0, "m^2")?;
+        within("reference_length", self.reference_length, 0.1, 100.0, "m")?;
+        let psi = &self.yaw_deg;
+        let increasing = psi.windows(2).all(|w| w[0] < w[1]);
+        if !(psi.len() >= 2
+            && psi.len() <= 1000
+            && psi.first() == Some(&0.0)
+            && psi.last() == Some(&90.0)
+            && increasing)
+        {
+            return Err(VehicleError::invalid(
+                &format!("{p}.yaw_deg"),
+                "2 to 1000 angles strictly increasing from 0 to 90 (degrees)",
+                format!("{psi:?}"),
+            ));
+        }
+        for (name, table) in self.tables() {
+            if table.len() != psi.len() {
+                return Err(VehicleError::invalid(
+                    &format!("{p}.{name}"),
+                    &format!("one value per yaw angle ({} values)", psi.len()),
+                    format!("{} values", table.len()),
+                ));
+            }
+            for &c in table {
+                // A car body's coefficients are of order 1 on its own lateral area.
+                within(name, c, -10.0, 10.0, "-")?;
+            }
+        }
+        // Odd in psi: 0 in a wind from straight ahead.
+        for (name, table) in [
+            ("side", &self.side),
+            ("roll", &self.roll),
+            ("yaw", &self.yaw),
+        ] {
+            if table[0] != 0.0 {
+                return Err(VehicleError::invalid(
+                    &format!("{p}.{name}"),
+                    "0 at yaw_deg = 0 (a car symmetric left to right: odd in the yaw angle)",
+                    table[0],
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Side, lift, roll, pitch and yaw coefficients at the yaw angle `psi` (rad, any value:
+    /// wrapped to (-pi, pi]), linear in the table between its angles, extended by the
+    /// symmetries of the type's documentation.
+    pub fn at(&self, psi: f64) -> [f64; 5] {
+        use std::f64::consts::PI;
+        let psi = (psi + PI).rem_euclid(2.0 * PI) - PI;
+        let a = psi.abs();
+        let (a, behind) = if a > 0.5 * PI {
+            (PI - a, -1.0)
+        } else {
+            (a, 1.0)
+        };
+        let deg = a.to_degrees().clamp(0.0, 90.0);
+        let x = &self.yaw_deg;
+        let k = x.partition_point(|&v| v <= deg).clamp(1, x.len() - 1);
+        let w = (deg - x[k - 1]) / (x[k] - x[k - 1]);
+        let lerp = |c: &[f64]| c[k - 1] + w * (c[k] - c[k - 1]);
+        let side_sign = if psi < 0.0 { -1.0 } else { 1.0 };
+        [
+            side_sign * lerp(&self.side),
+            lerp(&self.lift),
+            side_sign * lerp(&self.roll),
+            behind * lerp(&self.pitch),
+            behind * side_sign * lerp(&self.yaw),
+        ]
+    }
 }
 
 /// Secondary-suspension constants shared by all load cases (per element).
@@ -161,6 +290,8 @@ pub struct CarParams {
     pub running_tire: TireParams,
     pub guide_wheel: TireParams,
     pub stabilizing_wheel: TireParams,
+    /// The car body's aerodynamic coefficients, when its type has them.
+    pub aero: Option<AeroCoefficients>,
 }
 
 const EMBEDDED: &[(&str, &str)] = &[(
@@ -258,6 +389,7 @@ impl TrainPreset {
                     running_tire: self.running_tire.into(),
                     guide_wheel: self.guide_wheel.into(),
                     stabilizing_wheel: self.stabilizing_wheel.into(),
+                    aero: t.aero.clone(),
                 })
             })
             .collect::<Result<Vec<_>, VehicleError>>()?;
@@ -400,6 +532,9 @@ impl CarParams {
             damping(&format!("suspension.air_spring_{}_damping", axis[i]), *c)?;
         }
         damping("lateral_damper", self.lateral_damper)?;
+        if let Some(aero) = &self.aero {
+            aero.validate(&p)?;
+        }
         for (name, t) in [
             ("running_tire", &self.running_tire),
             ("guide_wheel", &self.guide_wheel),
@@ -544,6 +679,66 @@ mod tests {
         assert!(
             err.starts_with("train.MCF.guide_wheel.radial_stiffness"),
             "{err}"
+        );
+    }
+
+    #[test]
+    fn aero_coefficients_keep_the_symmetries_of_a_symmetric_car() {
+        // By hand from the head car's table: at 15 degrees, halfway between the 10 and 20
+        // degree rows; from the right (-15) the odd ones change sign; from behind the left
+        // (165 = 180 - 15) pitch and yaw change sign. Exact up to rounding (1e-12).
+        let p = TrainPreset::embedded("chongqing-line2").unwrap();
+        let a = p.car["head"].aero.clone().unwrap();
+        let mid = |c: &[f64]| 0.5 * (c[1] + c[2]);
+        let hand = [
+            mid(&a.side),
+            mid(&a.lift),
+            mid(&a.roll),
+            mid(&a.pitch),
+            mid(&a.yaw),
+        ];
+        let close = |x: [f64; 5], y: [f64; 5]| x.iter().zip(&y).all(|(a, b)| (a - b).abs() < 1e-12);
+        let d = 15f64.to_radians();
+        assert!(close(a.at(d), hand), "{:?} vs {hand:?}", a.at(d));
+        let [s, l, r, pi, y] = hand;
+        assert!(close(a.at(-d), [-s, l, -r, pi, -y]));
+        let behind = std::f64::consts::PI - d;
+        assert!(close(a.at(behind), [s, l, r, -pi, -y]));
+        assert!(close(a.at(-behind), [-s, l, -r, -pi, y]));
+    }
+
+    #[test]
+    fn aero_tables_of_the_wrong_shape_are_refused_by_name() {
+        let p = TrainPreset::embedded("chongqing-line2").unwrap();
+        let bad = |edit: &dyn Fn(&mut AeroCoefficients)| {
+            let mut a = p.car["head"].aero.clone().unwrap();
+            edit(&mut a);
+            a.validate("train.MCF").unwrap_err().to_string()
+        };
+        let e = bad(&|a| a.yaw_deg[3] = a.yaw_deg[2]);
+        assert!(
+            e.starts_with("train.MCF.aero.yaw_deg: must be 2 to 1000 angles strictly increasing"),
+            "{e}"
+        );
+        let e = bad(&|a| a.lift.pop().map(drop).unwrap_or(()));
+        assert!(
+            e.starts_with("train.MCF.aero.lift: must be one value per yaw angle (10 values)"),
+            "{e}"
+        );
+        let e = bad(&|a| a.side[0] = 0.1);
+        assert!(
+            e.starts_with("train.MCF.aero.side: must be 0 at yaw_deg = 0"),
+            "{e}"
+        );
+        let e = bad(&|a| a.roll[4] = f64::NAN);
+        assert!(
+            e.starts_with("train.MCF.aero.roll: must be in [-10, 10]"),
+            "{e}"
+        );
+        let e = bad(&|a| a.reference_area = 0.0);
+        assert!(
+            e.starts_with("train.MCF.aero.reference_area: must be in [0.1, 1000]"),
+            "{e}"
         );
     }
 }

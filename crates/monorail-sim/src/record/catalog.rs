@@ -68,6 +68,11 @@ const PROBE_DEFLECTION: usize = 21;
 const PROBE_LATERAL: usize = 22;
 const PROBE_TORSION: usize = 23;
 const PROBE_ACCELERATION: usize = 24;
+// Indices of the wind's families (after FAMILIES, in WIND_FAMILIES' order).
+const WIND_FORCE: usize = FAMILIES.len();
+const WIND_MOMENT: usize = WIND_FORCE + 1;
+const WIND_SPEED: usize = WIND_FORCE + 2;
+const WIND_YAW: usize = WIND_FORCE + 3;
 
 /// Every family, in catalog order (the default ones first).
 pub const FAMILIES: &[Family] = &[
@@ -249,6 +254,64 @@ pub const FAMILIES: &[Family] = &[
     ),
 ];
 
+/// The families of a run with wind (`wind.speed > 0`), after [`FAMILIES`] in the catalog;
+/// a catalog without wind has none of their channels.
+pub const WIND_FAMILIES: &[Family] = &[
+    family(
+        "{car}.wind.{side_force,lift}",
+        "N",
+        false,
+        "aerodynamic side force (positive left) and lift (positive up) on the car body, \
+         `0.5 rho Vr^2 A C(psi)` in the car's track-following axes (only with `wind.speed > \
+         0`; docs/operations.md, Crosswind)",
+    ),
+    family(
+        "{car}.wind.{roll_moment,pitch_moment,yaw_moment}",
+        "N m",
+        false,
+        "aerodynamic moments on the car body about the running surface under its centre, \
+         right-handed about x (forward), y (left), z (up): `0.5 rho Vr^2 A h C(psi)` (only \
+         with wind)",
+    ),
+    family(
+        "{car}.wind.relative_speed",
+        "m/s",
+        false,
+        "speed `Vr` of the wind relative to the car body: the train's speed and the wind's, \
+         gusts included (only with wind)",
+    ),
+    family(
+        "{car}.wind.yaw_angle",
+        "rad",
+        false,
+        "yaw angle `psi` of the relative wind from straight ahead, positive from the left \
+         (only with wind)",
+    ),
+];
+
+/// Family `index` of a channel: a row of [`FAMILIES`], or after them of [`WIND_FAMILIES`].
+pub fn family_of(index: usize) -> &'static Family {
+    FAMILIES
+        .get(index)
+        .unwrap_or_else(|| &WIND_FAMILIES[index - FAMILIES.len()])
+}
+
+/// Every family, [`FAMILIES`] then [`WIND_FAMILIES`] (the rows of docs/channels.md).
+pub fn all_families() -> impl Iterator<Item = &'static Family> {
+    FAMILIES.iter().chain(WIND_FAMILIES)
+}
+
+/// What a wind channel reads, in [`crate::wind::WindLoad`]'s terms.
+pub(crate) const WIND_QUANTITIES: [(&str, usize); 7] = [
+    ("side_force", WIND_FORCE),
+    ("lift", WIND_FORCE),
+    ("roll_moment", WIND_MOMENT),
+    ("pitch_moment", WIND_MOMENT),
+    ("yaw_moment", WIND_MOMENT),
+    ("relative_speed", WIND_SPEED),
+    ("yaw_angle", WIND_YAW),
+];
+
 /// The channel groups of earlier versions, each the families it stands for.
 pub(super) const GROUPS: [(&str, &[usize]); 3] = [
     ("displacement", &[DISPLACEMENT, DISPLACEMENT_ANGLE]),
@@ -277,7 +340,7 @@ impl BeamProbe {
 pub struct Channel {
     pub name: String,
     pub unit: &'static str,
-    /// Its row of [`FAMILIES`].
+    /// Its row of [`FAMILIES`] (or after them of [`WIND_FAMILIES`]: [`family_of`]).
     pub family: usize,
     pub(crate) source: Source,
 }
@@ -469,11 +532,32 @@ impl Catalog {
         }
     }
 
+    /// Add the wind channels of every car body of `train`, after the others (a run with
+    /// wind records them when `output.channels` selects them).
+    pub fn add_wind(&mut self, train: &Train) {
+        let cars: Vec<&str> = train
+            .bodies()
+            .iter()
+            .filter(|b| b.kind == BodyKind::CarBody)
+            .map(|b| train.cars()[b.car].name.as_str())
+            .collect();
+        for (quantity, (what, family)) in WIND_QUANTITIES.iter().enumerate() {
+            for (car, name) in cars.iter().enumerate() {
+                self.channels.push(Channel {
+                    name: format!("{name}.wind.{what}"),
+                    unit: family_of(*family).unit,
+                    family: *family,
+                    source: Source::Wind { car, quantity },
+                });
+            }
+        }
+    }
+
     /// The default channels: a prefix of the catalog.
     pub fn n_default(&self) -> usize {
         self.channels
             .iter()
-            .take_while(|c| FAMILIES[c.family].default)
+            .take_while(|c| family_of(c.family).default)
             .count()
     }
 }
@@ -500,7 +584,7 @@ pub fn channels_markdown() -> String {
          pattern such as `\"*.acceleration.*\"` keeps meaning those.\n\n\
          | channels | unit | default | definition |\n|---|---|---|---|\n",
     );
-    for f in FAMILIES {
+    for f in all_families() {
         let names = f
             .pattern
             .split(", ")

@@ -10,7 +10,10 @@ mod catalog;
 mod sampler;
 mod select;
 
-pub use catalog::{BeamProbe, Catalog, Channel, FAMILIES, Family, channels_markdown};
+pub use catalog::{
+    BeamProbe, Catalog, Channel, FAMILIES, Family, WIND_FAMILIES, all_families, channels_markdown,
+    family_of,
+};
 pub(crate) use sampler::{SampleState, Sampler};
 pub use select::{Selection, glob_match};
 

@@ -41,6 +41,8 @@ pub(crate) enum Source {
         axis: usize,
         deflection: bool,
     },
+    /// Quantity `quantity` of `catalog::WIND_QUANTITIES` of the wind on car `car`.
+    Wind { car: usize, quantity: usize },
 }
 
 /// What a tire channel reads.
@@ -266,6 +268,18 @@ impl Sampler {
                     let (force, d) = suspension[connection];
                     if deflection { d[axis] } else { force[axis] }
                 }
+                Source::Wind { car, quantity } => system.wind().map_or(0.0, |w| {
+                    let l = w.load(car, t, system.speed());
+                    [
+                        l.side_force,
+                        l.lift,
+                        l.roll_moment,
+                        l.pitch_moment,
+                        l.yaw_moment,
+                        l.relative_speed,
+                        l.yaw_angle,
+                    ][quantity]
+                }),
             };
             write(c, value);
         }

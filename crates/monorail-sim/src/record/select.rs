@@ -31,7 +31,7 @@ impl Selection {
         let mut chosen: Vec<bool> = catalog
             .channels
             .iter()
-            .map(|c| super::FAMILIES[c.family].default || is_probe(c.family))
+            .map(|c| super::family_of(c.family).default || is_probe(c.family))
             .collect();
         for (i, p) in patterns.iter().enumerate() {
             let field = format!("{FIELD}[{i}]");
@@ -71,7 +71,7 @@ impl Selection {
 }
 
 fn is_probe(family: usize) -> bool {
-    super::FAMILIES[family].pattern.starts_with("span{k}.x{x}")
+    super::family_of(family).pattern.starts_with("span{k}.x{x}")
 }
 
 /// Whether `name` matches the glob `pattern` (`*` any run of characters, `?` one character;

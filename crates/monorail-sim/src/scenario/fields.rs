@@ -569,6 +569,50 @@ pub(crate) const BEAM_PROBES: Field = field(
 )
 .default("none");
 
+pub(crate) const WIND_SPEED: Field = field(
+    "wind.speed",
+    "m/s",
+    Allowed::Ranges(&[closed(0.0, 60.0, "in [0, 60] (m/s)")]),
+    "mean wind speed (0: no wind; 60 m/s is beyond any line's operating limit)",
+);
+pub(crate) const WIND_DIRECTION: Field = field(
+    "wind.direction",
+    "degrees",
+    Allowed::Ranges(&[closed(-180.0, 180.0, "in [-180, 180] (degrees)")]),
+    "direction the wind blows from, from the direction of travel (90: from the left)",
+);
+pub(crate) const WIND_RAMP: Field = field(
+    "wind.ramp",
+    "s",
+    Allowed::Ranges(&[closed(0.0, 600.0, "in [0, 600] (s)")]),
+    "the wind rises as a raised cosine over this time from t = 0 (0: a step)",
+);
+pub(crate) const AIR_DENSITY: Field = field(
+    "wind.air_density",
+    "kg/m^3",
+    Allowed::Ranges(&[closed(0.5, 1.5, "in [0.5, 1.5] (kg/m^3)")]),
+    "air density (1.225: ISO 2533 standard atmosphere at sea level)",
+);
+pub(crate) const TURBULENCE_INTENSITY: Field = field(
+    "wind.turbulence_intensity",
+    "",
+    Allowed::Ranges(&[closed(0.0, 0.5, "in [0, 0.5]")]),
+    "gust standard deviation over the mean speed (0: steady); seeded by irregularity.seed",
+)
+.also("with gusts, a run of at most 600 s");
+pub(crate) const LENGTH_SCALE: Field = field(
+    "wind.length_scale",
+    "m",
+    Allowed::Ranges(&[closed(1.0, 1000.0, "in [1, 1000] (m)")]),
+    "integral length scale of the along-wind gusts",
+);
+pub(crate) const GUST_SPECTRUM: Field = field(
+    "wind.spectrum",
+    "",
+    Allowed::Choice(&["von_karman", "kaimal"]),
+    "gust spectrum (docs/operations.md, Crosswind)",
+);
+
 /// The table, section by section in the schema's order.
 const FIELDS: &[Field] = &[
     TRAIN_PRESET,
@@ -638,6 +682,13 @@ const FIELDS: &[Field] = &[
     T_END,
     CHANNELS,
     BEAM_PROBES,
+    WIND_SPEED,
+    WIND_DIRECTION,
+    WIND_RAMP,
+    AIR_DENSITY,
+    TURBULENCE_INTENSITY,
+    LENGTH_SCALE,
+    GUST_SPECTRUM,
 ];
 
 /// Every row of the table, section by section in the schema's order.
@@ -646,7 +697,7 @@ pub fn field_docs() -> &'static [Field] {
 }
 
 /// The sections of the table in order; `irregularity.<surface>` holds each surface's fields.
-pub const SECTIONS: [&str; 7] = [
+pub const SECTIONS: [&str; 8] = [
     "train",
     "route",
     "alignment",
@@ -654,6 +705,7 @@ pub const SECTIONS: [&str; 7] = [
     "irregularity.<surface>",
     "solver",
     "output",
+    "wind",
 ];
 
 /// The Markdown table of one of [`SECTIONS`] (docs/scenario.md shows these).

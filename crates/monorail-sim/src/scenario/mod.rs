@@ -57,6 +57,7 @@ pub struct Scenario {
     pub irregularity: IrregularitySection,
     pub solver: SolverSection,
     pub output: OutputSection,
+    pub wind: WindSection,
 }
 
 /// What a run takes: a [`ValidScenario`] as it is, or a [`Scenario`], validated first.
@@ -179,6 +180,11 @@ impl ValidScenario {
     /// The measured surfaces of `[irregularity]` (`file`), in the order of the specs.
     pub fn measured_surfaces(&self) -> &[Option<MeasuredSurface>; 3] {
         &self.measured
+    }
+
+    /// The wind's settings (SI), `None` without wind (`wind.speed = 0`).
+    pub fn wind(&self) -> Option<crate::wind::WindSpec> {
+        self.wind
     }
 
     /// Speed (m/s).

@@ -508,3 +508,39 @@ impl Default for IrregularitySection {
         }
     }
 }
+
+/// `[wind]`: a crosswind on the car bodies (off at speed 0, the default): docs/operations.md,
+/// Crosswind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WindSection {
+    /// Mean speed (m/s), in [0, 60]; 0: no wind.
+    pub speed: f64,
+    /// Direction it blows from (degrees from the direction of travel, 90 from the left), in
+    /// [-180, 180].
+    pub direction: f64,
+    /// The wind rises as a raised cosine over this time from t = 0 (s), in [0, 600].
+    pub ramp: f64,
+    /// Air density (kg/m^3), in [0.5, 1.5].
+    pub air_density: f64,
+    /// Gust standard deviation over the mean speed, in [0, 0.5]; 0: steady.
+    pub turbulence_intensity: f64,
+    /// Gust length scale (m), in [1, 1000].
+    pub length_scale: f64,
+    /// `"von_karman"` or `"kaimal"`.
+    pub spectrum: String,
+}
+
+impl Default for WindSection {
+    fn default() -> Self {
+        Self {
+            speed: 0.0,
+            direction: 90.0,
+            ramp: 2.0,
+            air_density: 1.225,
+            turbulence_intensity: 0.0,
+            length_scale: 100.0,
+            spectrum: "von_karman".into(),
+        }
+    }
+}

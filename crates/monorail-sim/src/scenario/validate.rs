@@ -65,6 +65,7 @@ pub struct ValidScenario {
     pub(super) grid: Grid,
     pub(super) beam_probes: Vec<BeamProbe>,
     pub(super) selection: Option<Selection>,
+    pub(super) wind: Option<crate::wind::WindSpec>,
 }
 
 thread_local! {
@@ -114,7 +115,8 @@ impl Scenario {
         // Read once; an unknown kind is reported where the alignment is built.
         let kind = self.alignment.kind.parse::<AlignmentKind>();
         let method = self.check_ranges(kind)?;
-        let model = self.check_model(kind, read_netcdf)?;
+        let wind = self.check_wind()?;
+        let model = self.check_model(kind, read_netcdf, wind)?;
         self.check_work(method, model)
     }
 
@@ -222,12 +224,34 @@ impl Scenario {
         Ok(method)
     }
 
+    /// `[wind]`'s ranges; its settings in SI when the wind blows (`speed > 0`).
+    fn check_wind(&self) -> Result<Option<crate::wind::WindSpec>, SimError> {
+        let w = &self.wind;
+        WIND_SPEED.check(w.speed)?;
+        WIND_DIRECTION.check(w.direction)?;
+        WIND_RAMP.check(w.ramp)?;
+        AIR_DENSITY.check(w.air_density)?;
+        TURBULENCE_INTENSITY.check(w.turbulence_intensity)?;
+        LENGTH_SCALE.check(w.length_scale)?;
+        let spectrum = GUST_SPECTRUM.choose(&w.spectrum, crate::wind::GustSpectrum::from_name)?;
+        Ok((w.speed > 0.0).then_some(crate::wind::WindSpec {
+            speed: w.speed,
+            direction: w.direction.to_radians(),
+            ramp: w.ramp,
+            air_density: w.air_density,
+            turbulence_intensity: w.turbulence_intensity,
+            length_scale: w.length_scale,
+            spectrum,
+        }))
+    }
+
     /// What the fields build: presets, vehicle, route, alignment, irregularity specs and
     /// measured profiles.
     fn check_model(
         &self,
         kind: Result<AlignmentKind, ()>,
         read_netcdf: ProfileReader,
+        wind: Option<crate::wind::WindSpec>,
     ) -> Result<Model, SimError> {
         let t = &self.train;
         let load_case = LOAD_CASE.choose(&t.load_case, str::parse::<LoadCase>)?;
@@ -256,6 +280,16 @@ impl Scenario {
         let mut cars = preset.cars(load_case)?;
         if let Some(n) = t.cars {
             cars.truncate(n);
+        }
+        if wind.is_some()
+            && let Some(car) = cars.iter().find(|c| c.aero.is_none())
+        {
+            return Err(SimError::invalid(
+                &format!("train.{}.aero", car.name),
+                "the car type's aerodynamic coefficients ([car.<type>.aero] in the preset) \
+                 when wind.speed > 0",
+                "none",
+            ));
         }
         let r = &self.route;
         let beam = BeamPreset::embedded(&r.beam, BEAM.path)?;
@@ -308,7 +342,7 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
-        let (beam_probes, selection) = self.check_output(&cars, &route)?;
+        let (beam_probes, selection) = self.check_output(&cars, &route, wind.is_some())?;
         Ok(Model {
             load_case,
             preset,
@@ -323,6 +357,7 @@ impl Scenario {
             measured,
             beam_probes,
             selection,
+            wind,
         })
     }
 
@@ -333,6 +368,7 @@ impl Scenario {
         &self,
         cars: &[CarParams],
         route: &Route,
+        wind: bool,
     ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
         let out = &self.output;
         check(
@@ -378,7 +414,10 @@ impl Scenario {
             return Ok((probes, None));
         }
         let train = Train::new(cars.to_vec())?;
-        let catalog = Catalog::new(&train, route, &probes);
+        let mut catalog = Catalog::new(&train, route, &probes);
+        if wind {
+            catalog.add_wind(&train);
+        }
         let selection = Selection::new(&catalog, &out.channels)?;
         Ok((probes, Some(selection)))
     }
@@ -407,6 +446,13 @@ impl Scenario {
             }
         };
         T_END.ranges()[1].check(T_END.path, t_end)?;
+        // The gusts are synthesized over the whole run before it starts.
+        check(
+            !m.wind.is_some_and(|w| w.turbulence_intensity > 0.0) || t_end <= 600.0,
+            TURBULENCE_INTENSITY.path,
+            &format!("0 for a run longer than 600 s (this one {t_end} s)"),
+            self.wind.turbulence_intensity,
+        )?;
         let s = &self.solver;
         // With the automatic explicit step (dt not given, Zhai) the run's step may be
         // smaller than this one; the run bounds its own count then.
@@ -496,6 +542,7 @@ impl Scenario {
             grid,
             beam_probes: m.beam_probes,
             selection: m.selection,
+            wind: m.wind,
         })
     }
 }
@@ -515,6 +562,7 @@ struct Model {
     measured: [Option<MeasuredSurface>; 3],
     beam_probes: Vec<BeamProbe>,
     selection: Option<Selection>,
+    wind: Option<crate::wind::WindSpec>,
 }
 
 /// The spec of an enabled surface; `dx` is the grid step its band must be sampled by.

@@ -238,6 +238,19 @@ impl TrainOnRoute {
             f[b * BODY_DOF] -= body.inertia.mass * v2 * kappa;
             f[b * BODY_DOF + 4] -= body.inertia.yaw_inertia * v2 * kappa_rate;
         }
+        // Crosswind on the car bodies: a load of time alone (docs/operations.md, Crosswind).
+        if let Some(wind) = &self.model.wind {
+            for car in 0..wind.n_cars() {
+                let load = wind.load(car, t, self.model.opts.speed);
+                let o = wind.body(car) * BODY_DOF;
+                for (x, g) in f[o..o + BODY_DOF]
+                    .iter_mut()
+                    .zip(wind.generalized(car, &load))
+                {
+                    *x += g;
+                }
+            }
+        }
         for c in 0..self.model.connections.len() {
             // Bogie: Gb' F - Gb0' F0; car body: -(Rz Ga)' F + Ga0' F0 (`G` about the rest
             // pose, `G0` level: the static parts on level track are in equilibrium with

@@ -116,6 +116,8 @@ pub struct TrainModel {
     /// offset from it along the car (0 for a car body; a bogie's `+-l_c`, measured along the
     /// car, so its station is `l_c cos(atan G)` ahead of the car body's on a grade).
     body_stations: Vec<(f64, f64)>,
+    /// The crosswind on the car bodies, if any.
+    wind: Option<crate::wind::Wind>,
 }
 
 /// A train coupled to a route of spans along a track: a shared [`TrainModel`] and the per-run
@@ -164,6 +166,18 @@ impl TrainModel {
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
+    ) -> Result<Arc<Self>, SimError> {
+        Self::with_wind(train, route, track, equilibrium, opts, None)
+    }
+
+    /// [`TrainModel::new`] with a crosswind on the car bodies (`None`: none).
+    pub fn with_wind(
+        train: Train,
+        route: Route,
+        track: Arc<Track>,
+        equilibrium: &StaticEquilibrium,
+        opts: CouplingOptions,
+        wind: Option<crate::wind::Wind>,
     ) -> Result<Arc<Self>, SimError> {
         crate::error::positive("speed", opts.speed)?;
         crate::error::positive("shear_centre_depth", opts.shear_centre_depth)?;
@@ -253,6 +267,7 @@ impl TrainModel {
             connections,
             tires,
             body_stations,
+            wind,
         }))
     }
 
@@ -268,9 +283,12 @@ impl TrainModel {
     pub fn speed(&self) -> f64 {
         self.opts.speed
     }
+    /// The crosswind on the car bodies, if any.
+    pub fn wind(&self) -> Option<&crate::wind::Wind> {
+        self.wind.as_ref()
+    }
 }
 
-/// A run reads its model's train, route, track and speed directly.
 /// A run reads its model's train, route, track and speed directly.
 impl std::ops::Deref for TrainOnRoute {
     type Target = TrainModel;
