@@ -20,6 +20,7 @@ SECTIONS = (
     "irregularity.<surface>",
     "solver",
     "output",
+    "wind",
 )
 
 

@@ -25,6 +25,7 @@ SECTION_DOCS = {
     "irregularity": "Beam-surface irregularities, seeded (the same seed gives the same run).",
     "solver": "Integrator, step and recording.",
     "output": "Optional channel groups, off by default (docs/scenario.md, [output]).",
+    "wind": "Crosswind on the car bodies, off at speed 0 (docs/operations.md, Crosswind).",
 }
 
 
@@ -89,7 +90,7 @@ def commented_toml(scenario: Scenario | None = None) -> str:
         "# field takes its default. Units are SI unless the name says _kmh or _percent.",
         "# Reference: docs/scenario.md.",
     ]
-    for section in ("train", "route", "alignment", "irregularity", "solver", "output"):
+    for section in ("train", "route", "alignment", "irregularity", "solver", "output", "wind"):
         out += ["", f"# {SECTION_DOCS[section]}", f"[{section}]"]
         out += _fields(data[section], FIELD_DOCS[section])
         if section == "irregularity":

@@ -23,11 +23,11 @@ pub enum GustSpectrum {
 
 impl GustSpectrum {
     /// The spectrum's name in `wind.spectrum`.
-    pub fn from_name(name: &str) -> Result<Self, ()> {
+    pub fn from_name(name: &str) -> Option<Self> {
         match name {
-            "von_karman" => Ok(Self::VonKarman),
-            "kaimal" => Ok(Self::Kaimal),
-            _ => Err(()),
+            "von_karman" => Some(Self::VonKarman),
+            "kaimal" => Some(Self::Kaimal),
+            _ => None,
         }
     }
 
@@ -415,6 +415,15 @@ mod tests {
                 "band {band}: {est} vs {gamma} +- {tol}"
             );
         }
+    }
+
+    #[test]
+    fn every_spectrum_of_the_field_table_is_one_the_parser_takes() {
+        let field = crate::scenario::fields::GUST_SPECTRUM;
+        for name in field.choices() {
+            assert!(GustSpectrum::from_name(name).is_some(), "{name}");
+        }
+        assert!(GustSpectrum::from_name("davenport").is_none());
     }
 
     #[test]

@@ -119,3 +119,37 @@ fn without_wind_the_record_has_no_wind_channels_and_bad_wind_input_is_named() {
         .to_string();
     assert!(e.starts_with("output.channels"), "{e}");
 }
+
+#[test]
+fn gusts_follow_the_irregularity_seed_bitwise_and_a_calm_wind_section_changes_nothing() {
+    // The gusts are drawn from irregularity.seed: the same seed gives the same record bit
+    // for bit, another seed other gusts. A [wind] section at speed 0 is the run without it.
+    let gusty = |seed: u64| {
+        let text = format!(
+            "[train]\ncars = 2\n[route]\nn_spans = 1\napproach = 500.0\n\
+             [alignment]\nkind = \"straight\"\n[irregularity]\nenabled = false\nseed = {seed}\n\
+             [solver]\nt_end = 3.0\noutput_rate = 100.0\n\
+             [output]\nchannels = [\"*.wind.side_force\"]\n\
+             [wind]\nspeed = 20.0\nramp = 0.5\nturbulence_intensity = 0.2\nlength_scale = 50.0\n"
+        );
+        simulate(&Scenario::from_toml(&text).unwrap()).unwrap()
+    };
+    let (a, b, c) = (gusty(3), gusty(3), gusty(4));
+    assert_eq!(a.data, b.data);
+    let side = |r: &monorail_sim::Record| r.channel("M1.wind.side_force").unwrap().to_vec();
+    assert_ne!(side(&a), side(&c));
+    // The two cars' gusts differ (coherence below 1 between cars 14 m apart).
+    assert_ne!(
+        a.channel("MCF.wind.side_force").unwrap()[200],
+        a.channel("M1.wind.side_force").unwrap()[200] * 59.2 / 55.6
+    );
+    let base = "[train]\ncars = 1\n[route]\nn_spans = 1\n[alignment]\nkind = \"straight\"\n\
+                [solver]\nt_end = 0.3\n";
+    let plain = simulate(&Scenario::from_toml(base).unwrap()).unwrap();
+    let calm = simulate(
+        &Scenario::from_toml(&format!("{base}[wind]\nspeed = 0.0\ndirection = 45.0\n")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(plain.channels, calm.channels);
+    assert_eq!(plain.data, calm.data);
+}

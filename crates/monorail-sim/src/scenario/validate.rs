@@ -233,7 +233,9 @@ impl Scenario {
         AIR_DENSITY.check(w.air_density)?;
         TURBULENCE_INTENSITY.check(w.turbulence_intensity)?;
         LENGTH_SCALE.check(w.length_scale)?;
-        let spectrum = GUST_SPECTRUM.choose(&w.spectrum, crate::wind::GustSpectrum::from_name)?;
+        let spectrum = GUST_SPECTRUM.choose(&w.spectrum, |name| {
+            crate::wind::GustSpectrum::from_name(name).ok_or(())
+        })?;
         Ok((w.speed > 0.0).then_some(crate::wind::WindSpec {
             speed: w.speed,
             direction: w.direction.to_radians(),
