@@ -45,7 +45,7 @@ def test_the_wind_section_is_off_by_default_and_documented() -> None:
 @pytest.mark.parametrize(
     ("fields", "message"),
     [
-        ({"speed": math.nan}, r"^wind\.speed: must be in \[0, 60\] \(m/s\), got NaN"),
+        ({"speed": math.nan}, r"^wind\.speed: must be a finite number"),
         ({"speed": 70.0}, r"^wind\.speed: must be in \[0, 60\] \(m/s\), got 70"),
         ({"direction": -200.0}, r"^wind\.direction: must be in \[-180, 180\] \(degrees\)"),
         ({"turbulence_intensity": 1.0}, r"^wind\.turbulence_intensity: must be in \[0, 0\.5\]"),
