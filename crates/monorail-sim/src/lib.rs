@@ -13,6 +13,7 @@ pub mod scenario;
 pub mod sprung_mass;
 pub mod train_system;
 pub mod vehicle_modes;
+pub mod wind;
 
 // The lower crates as the Python bindings see them (see face.rs).
 mod face;
@@ -27,7 +28,7 @@ pub use record::{NamedEvent, Record};
 pub use run::{simulate, simulate_with_progress};
 pub use scenario::{BeamPreset, Scenario, ValidScenario, Validated};
 pub use sprung_mass::SprungMass;
-pub use train_system::{CouplingOptions, TrainModel, TrainOnRoute};
+pub use train_system::{CouplingOptions, Surroundings, TrainModel, TrainOnRoute};
 pub use vehicle_modes::vehicle_modes;
 
 /// The route's modal blocks as the integrators' linear blocks, shifted by `offset` (the

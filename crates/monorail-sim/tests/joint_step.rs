@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use monorail_beam::{Route, Section, Span, Theory};
 use monorail_integrate::{Integrator, Method};
-use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute};
+use monorail_sim::{CouplingOptions, Scenario, Surroundings, TrainOnRoute};
 use monorail_track::Track;
 use monorail_track::joints::{Joint, TrackJoints};
 use monorail_vehicle::{BodyKind, CarParams, LoadCase, Train, TrainPreset};
@@ -90,13 +90,16 @@ fn system(car: CarParams, speed: f64, side_step: f64) -> TrainOnRoute {
         side_step,
     }])
     .unwrap();
-    TrainOnRoute::with_joints(
+    TrainOnRoute::with_surroundings(
         train,
         far_route(),
         Arc::new(Track::straight()),
         &eq,
         opts,
-        Some(joints),
+        Surroundings {
+            joints: Some(joints),
+            wind: None,
+        },
     )
     .unwrap()
 }

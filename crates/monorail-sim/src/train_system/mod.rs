@@ -100,6 +100,14 @@ pub struct CouplingOptions {
     pub shear_centre_depth: f64,
 }
 
+/// What a train runs in beside its route and track, each optional: the expansion joints on
+/// the beams' surfaces and the crosswind on the car bodies.
+#[derive(Debug, Default)]
+pub struct Surroundings {
+    pub joints: Option<TrackJoints>,
+    pub wind: Option<crate::wind::Wind>,
+}
+
 /// What never changes during a run of a train coupled to a route of spans along a track: the
 /// built train, route, track and every tire's and connection's precomputed data. Immutable,
 /// `Send + Sync`: many runs (threads) share one model by reference through an `Arc`, each
@@ -122,6 +130,8 @@ pub struct TrainModel {
     body_stations: Vec<(f64, f64)>,
     /// The expansion joints every tire reads on its surface (none: continuous surfaces).
     joints: Option<TrackJoints>,
+    /// The crosswind on the car bodies, if any.
+    wind: Option<crate::wind::Wind>,
 }
 
 /// A train coupled to a route of spans along a track: a shared [`TrainModel`] and the per-run
@@ -174,20 +184,22 @@ impl TrainModel {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Arc<Self>, SimError> {
-        Self::with_joints(train, route, track, equilibrium, opts, None)
+        Self::with_surroundings(train, route, track, equilibrium, opts, Surroundings::default())
     }
 
-    /// [`TrainModel::new`] with the expansion joints `joints` on the surfaces: every tire
-    /// reads them through its contact patch (its tread radius pressed by its static load,
-    /// [`crate::joints::tire_envelopes`]); a gap some tire cannot bridge is refused.
-    pub fn with_joints(
+    /// [`TrainModel::new`] in `surroundings`: the expansion joints on the surfaces, which
+    /// every tire reads through its contact patch (its tread radius pressed by its static
+    /// load, [`crate::joints::tire_envelopes`]; a gap some tire cannot bridge is refused),
+    /// and the crosswind on the car bodies.
+    pub fn with_surroundings(
         train: Train,
         route: Route,
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
-        joints: Option<TrackJoints>,
+        surroundings: Surroundings,
     ) -> Result<Arc<Self>, SimError> {
+        let Surroundings { joints, wind } = surroundings;
         let envelopes = match &joints {
             Some(j) => {
                 let envelopes = crate::joints::tire_envelopes(&train, equilibrium)?;
@@ -287,6 +299,7 @@ impl TrainModel {
             tires,
             body_stations,
             joints,
+            wind,
         }))
     }
 
@@ -305,6 +318,10 @@ impl TrainModel {
     /// The expansion joints the tires read (none: continuous surfaces).
     pub fn joints(&self) -> Option<&TrackJoints> {
         self.joints.as_ref()
+    }
+    /// The crosswind on the car bodies, if any.
+    pub fn wind(&self) -> Option<&crate::wind::Wind> {
+        self.wind.as_ref()
     }
 }
 
@@ -325,25 +342,26 @@ impl TrainOnRoute {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Self, SimError> {
-        Self::with_joints(train, route, track, equilibrium, opts, None)
+        Self::with_surroundings(train, route, track, equilibrium, opts, Surroundings::default())
     }
 
-    /// Build the model with expansion joints ([`TrainModel::with_joints`]) and a workspace.
-    pub fn with_joints(
+    /// Build the model in its surroundings ([`TrainModel::with_surroundings`]) and a
+    /// workspace.
+    pub fn with_surroundings(
         train: Train,
         route: Route,
         track: Arc<Track>,
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
-        joints: Option<TrackJoints>,
+        surroundings: Surroundings,
     ) -> Result<Self, SimError> {
-        Ok(Self::from_model(TrainModel::with_joints(
+        Ok(Self::from_model(TrainModel::with_surroundings(
             train,
             route,
             track,
             equilibrium,
             opts,
-            joints,
+            surroundings,
         )?))
     }
 
