@@ -7,7 +7,8 @@ In one invocation, on the installed build: each command as a subprocess, ``--rep
 ``ru_maxrss`` is the largest child's so far, so each child runs from a fresh helper process),
 then in this process ``Result.to_xarray()`` (the first call, which imports xarray's lazy
 parts, and the median of the rest) and ``Result.to_netcdf()``. Prints the figures and the
-ratios of ``--out`` to a plain run.
+ratios of ``--out`` to a plain run. The peak PSS of each command's process tree (sampled
+every 10 ms) counts a forked child's shared pages once.
 """
 
 from __future__ import annotations
@@ -22,15 +23,39 @@ import tempfile
 import time
 from pathlib import Path
 
-# Runs one command and reports its wall time and its own peak RSS: a fresh process per
+# Runs one command and reports its wall time, its own peak RSS, and (on Linux) the peak of
+# the proportional set size summed over the command and its children, sampled every 10 ms:
+# `run --out` forks a child for figures, whose pages are mostly the parent's, shared (RSS
+# counts them in both processes; PSS splits them between the two). A fresh process per
 # command, so RUSAGE_CHILDREN holds that command alone.
 _CHILD = """
-import json, resource, subprocess, sys, time
+import json, os, resource, subprocess, sys, time
+
+def tree_pss(pid):
+    total, stack = 0, [pid]
+    while stack:
+        p = stack.pop()
+        try:
+            with open(f"/proc/{p}/smaps_rollup") as f:
+                total += next(int(l.split()[1]) for l in f if l.startswith("Pss:"))
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children") as f:
+                    stack += [int(c) for c in f.read().split()]
+        except (OSError, StopIteration, ValueError):
+            pass
+    return total
+
 t = time.perf_counter()
-subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
+child = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL)
+pss = 0
+while child.poll() is None:
+    pss = max(pss, tree_pss(child.pid))
+    time.sleep(0.01)
 wall = time.perf_counter() - t
+if child.returncode:
+    sys.exit(child.returncode)
 rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss  # KiB on Linux
-print(json.dumps({"wall": wall, "rss_mb": rss / 1024}))
+print(json.dumps({"wall": wall, "rss_mb": rss / 1024, "pss_mb": pss / 1024}))
 """
 
 
@@ -54,6 +79,7 @@ def run_commands(scenario: list[str], repeat: int) -> dict[str, dict[str, float]
         name: {
             "wall": statistics.median(r["wall"] for r in runs),
             "rss_mb": statistics.median(r["rss_mb"] for r in runs),
+            "pss_mb": statistics.median(r["pss_mb"] for r in runs),
         }
         for name, runs in rows.items()
     }
@@ -100,8 +126,11 @@ def main() -> None:
     plain, out = cmd["run"], cmd["run --out"]
     print(f"monorail outputs, {api['channels']} channels x {api['samples']} samples, ", end="")
     print(f"median of {args.repeat}, {os.cpu_count()} cores")
-    print(f"  monorail run          {plain['wall']:6.2f} s  {plain['rss_mb']:6.0f} MB peak RSS")
-    print(f"  monorail run --out    {out['wall']:6.2f} s  {out['rss_mb']:6.0f} MB peak RSS")
+    for name, row in (("monorail run", plain), ("monorail run --out", out)):
+        print(
+            f"  {name:20s}  {row['wall']:6.2f} s  {row['rss_mb']:6.0f} MB peak RSS  "
+            f"{row['pss_mb']:6.0f} MB peak PSS of the process tree"
+        )
     print(
         f"  ratio --out / plain   {out['wall'] / plain['wall']:6.2f} x  "
         f"{out['rss_mb'] / plain['rss_mb']:6.2f} x"
