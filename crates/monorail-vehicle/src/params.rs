@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use monorail_contact::TireParams;
 use serde::{Deserialize, Serialize};
 
+use crate::coupler::CouplerParams;
 use crate::error::VehicleError;
 
 /// Passenger load case.
@@ -79,6 +80,10 @@ pub struct CarBodyCase {
 #[serde(deny_unknown_fields)]
 pub struct CarType {
     pub length: f64,
+    /// Distance of the coupler points from the car's centre, at both ends (m): for
+    /// [`TrainPreset::coupler`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupler_x: Option<f64>,
     #[serde(rename = "AW0")]
     pub aw0: CarBodyCase,
     #[serde(rename = "AW2")]
@@ -141,6 +146,10 @@ pub struct TrainPreset {
     pub running_tire: TireData,
     pub guide_wheel: TireData,
     pub stabilizing_wheel: TireData,
+    /// The coupler between adjacent car bodies (`docs/operations.md`); none: the preset
+    /// cannot couple its cars.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupler: Option<CouplerParams>,
     /// Field path -> source tag (`S`, `P`, `E: method`).
     #[serde(default)]
     pub tags: BTreeMap<String, String>,
@@ -154,6 +163,8 @@ pub struct CarParams {
     pub geometry: Geometry,
     pub car_body: BodyInertia,
     pub car_body_cg_height: f64,
+    /// Distance of the coupler points from the car's centre (m), when the preset has them.
+    pub coupler_x: Option<f64>,
     pub bogie: BodyInertia,
     pub air_spring_stiffness: [f64; 3],
     pub air_spring_damping: [f64; 3],
@@ -243,6 +254,7 @@ impl TrainPreset {
                         yaw_inertia: case.yaw_inertia,
                     },
                     car_body_cg_height: case.cg_height,
+                    coupler_x: t.coupler_x,
                     bogie: self.bogie,
                     air_spring_stiffness: [
                         s.air_spring_longitudinal_stiffness,
@@ -263,6 +275,9 @@ impl TrainPreset {
             .collect::<Result<Vec<_>, VehicleError>>()?;
         for car in &cars {
             car.validate()?;
+        }
+        if let Some(c) = &self.coupler {
+            c.validate("train.coupler")?;
         }
         Ok(cars)
     }
@@ -342,6 +357,19 @@ impl CarParams {
                 &format!("{p}.geometry.bogie_half_spacing"),
                 &format!("< half the car length ({} m)", 0.5 * self.length),
                 g.bogie_half_spacing,
+            ));
+        }
+        if let Some(x) = self.coupler_x
+            && !(x.is_finite() && x > g.bogie_half_spacing && x <= 0.5 * self.length)
+        {
+            return Err(VehicleError::invalid(
+                &format!("{p}.coupler_x"),
+                &format!(
+                    "> the bogie half spacing ({} m) and <= half the car length ({} m)",
+                    g.bogie_half_spacing,
+                    0.5 * self.length
+                ),
+                x,
             ));
         }
         pos(

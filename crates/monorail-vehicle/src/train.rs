@@ -8,6 +8,7 @@ use monorail_contact::{TireKind, TireParams, radial_force_derivatives, radial_fo
 use monorail_kinematics::{BODY_DOF, point_jacobian, point_motion};
 use nalgebra::{DMatrix, DVector};
 
+use crate::coupler::CouplerParams;
 use crate::error::VehicleError;
 use crate::params::{BodyInertia, CarParams};
 use crate::suspension::ConnectionFrame;
@@ -108,6 +109,19 @@ pub fn force_geometric_stiffness(force: [f64; 3], r: [f64; 3]) -> [[f64; 3]; 3] 
     k
 }
 
+/// The elements of one car junction, as indices into [`Train::connections`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CouplerLink {
+    /// `coupler{k}`, `k` from 1 at the junction behind the front car.
+    pub name: String,
+    /// The front car (its car body is each element's `body_a`).
+    pub front_car: usize,
+    /// The coupler's lateral and vertical spring-damper.
+    pub coupler: usize,
+    /// The inter-car dampers (yaw dampers left and right, lateral damper), when present.
+    pub dampers: Vec<usize>,
+}
+
 /// A train of cars.
 #[derive(Debug, Clone)]
 pub struct Train {
@@ -115,6 +129,10 @@ pub struct Train {
     bodies: Vec<Body>,
     tires: Vec<Tire>,
     connections: Vec<Connection>,
+    /// The coupler values and the junctions' elements, which follow the suspension's in
+    /// `connections`.
+    coupler: Option<CouplerParams>,
+    couplers: Vec<CouplerLink>,
 }
 
 impl Train {
@@ -135,6 +153,8 @@ impl Train {
             bodies: Vec::new(),
             tires: Vec::new(),
             connections: Vec::new(),
+            coupler: None,
+            couplers: Vec::new(),
         };
         let mut front = 0.0;
         for c in 0..train.cars.len() {
@@ -237,6 +257,107 @@ impl Train {
                 });
             }
         }
+    }
+
+    /// Couple every pair of adjacent car bodies with `coupler` (`docs/operations.md`): a
+    /// spring-damper between car `i`'s rear coupler point `(-x_i, 0, h - H_i)` and car
+    /// `i + 1`'s front one `(x_{i+1}, 0, h - H_{i+1})` (`x` each car's `coupler_x`, `h` the
+    /// coupler height, `H` the car body's centre of gravity), lateral and vertical; then the
+    /// yaw dampers at `+-yaw_damper_lateral_offset` (longitudinal) and the lateral damper at
+    /// the coupler points, each when its damping is not 0. The longitudinal element is kept
+    /// ([`Train::coupler`]) but does not act without along-track motion (see
+    /// [`crate::coupler`]). The elements follow every suspension connection, so the
+    /// suspension's indices are those of the uncoupled train.
+    pub fn with_couplers(mut self, coupler: &CouplerParams) -> Result<Self, VehicleError> {
+        coupler.validate("train.couplers")?;
+        let car_bodies: Vec<usize> = (0..self.bodies.len())
+            .filter(|&b| self.bodies[b].kind == BodyKind::CarBody)
+            .collect();
+        let x: Vec<f64> = self
+            .cars
+            .iter()
+            .map(|car| {
+                car.coupler_x.ok_or_else(|| {
+                    VehicleError::invalid(
+                        &format!("train.{}.coupler_x", car.name),
+                        "given by the preset's car type for coupled cars",
+                        "none",
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let (h, b) = (coupler.height, coupler.yaw_damper_lateral_offset);
+        for (i, pair) in car_bodies.windows(2).enumerate() {
+            let (a, rear) = (pair[0], pair[1]);
+            let name = format!("coupler{}", i + 1);
+            let point = |y: f64| {
+                (
+                    [-x[i], y, h - self.bodies[a].cg_height],
+                    [x[i + 1], y, h - self.bodies[rear].cg_height],
+                )
+            };
+            let mut element = |name: String, y: f64, damping: [f64; 3], stiffness: [f64; 3]| {
+                let (offset_a, offset_b) = point(y);
+                self.connections.push(Connection {
+                    name,
+                    body_a: a,
+                    body_b: rear,
+                    offset_a,
+                    offset_b,
+                    stiffness,
+                    damping,
+                });
+                self.connections.len() - 1
+            };
+            let spring = element(
+                name.clone(),
+                0.0,
+                [0.0, coupler.lateral_damping, coupler.vertical_damping],
+                [0.0, coupler.lateral_stiffness, coupler.vertical_stiffness],
+            );
+            let mut dampers = Vec::new();
+            if coupler.yaw_damper > 0.0 {
+                for (side, y) in [("left", b), ("right", -b)] {
+                    dampers.push(element(
+                        format!("{name}.yaw_damper.{side}"),
+                        y,
+                        [coupler.yaw_damper, 0.0, 0.0],
+                        [0.0; 3],
+                    ));
+                }
+            }
+            if coupler.lateral_damper > 0.0 {
+                dampers.push(element(
+                    format!("{name}.lateral_damper"),
+                    0.0,
+                    [0.0, coupler.lateral_damper, 0.0],
+                    [0.0; 3],
+                ));
+            }
+            self.couplers.push(CouplerLink {
+                name,
+                front_car: self.bodies[a].car,
+                coupler: spring,
+                dampers,
+            });
+        }
+        self.coupler = Some(*coupler);
+        Ok(self)
+    }
+
+    /// The coupler values the train was coupled with ([`Train::with_couplers`]).
+    pub fn coupler(&self) -> Option<&CouplerParams> {
+        self.coupler.as_ref()
+    }
+    /// The car junctions' elements (empty for an uncoupled train).
+    pub fn couplers(&self) -> &[CouplerLink] {
+        &self.couplers
+    }
+    /// The suspension's connections come first: the number of them.
+    pub fn n_suspension_connections(&self) -> usize {
+        self.couplers
+            .first()
+            .map_or(self.connections.len(), |c| c.coupler)
     }
 
     pub fn cars(&self) -> &[CarParams] {
