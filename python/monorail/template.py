@@ -72,10 +72,19 @@ def _value(v: Any) -> str:
     raise TypeError(f"cannot write {v!r} as TOML")
 
 
+def _lookup(values: Any, key: str) -> Any:
+    """Return the value of a dotted key (``couplers.enabled``) in nested dicts, or None."""
+    for part in key.split("."):
+        if not isinstance(values, dict):
+            return None
+        values = values.get(part)
+    return values
+
+
 def _fields(values: dict[str, Any], docs: dict[str, str]) -> list[str]:
     lines = []
     for key, doc in docs.items():
-        v = values.get(key)
+        v = _lookup(values, key)
         lines.append(f"# {doc}")
         lines.append(f"# {key} = ..." if v is None else f"{key} = {_value(v)}")
     return lines

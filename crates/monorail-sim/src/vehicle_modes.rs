@@ -1,6 +1,6 @@
 //! The scenario's train on rigid track: its natural modes.
 
-use monorail_vehicle::{Train, VehicleMode, rigid_track_modes};
+use monorail_vehicle::{VehicleMode, rigid_track_modes};
 
 use crate::error::SimError;
 use crate::scenario::Validated;
@@ -9,7 +9,7 @@ use crate::scenario::Validated;
 /// frequency. Only the train is built (no beam, no irregularity synthesis).
 pub fn vehicle_modes<S: Validated + ?Sized>(scenario: &S) -> Result<Vec<VehicleMode>, SimError> {
     let valid = scenario.validated()?;
-    let train = Train::new(valid.cars().to_vec())?;
+    let train = valid.train()?;
     Ok(rigid_track_modes(&train, valid.scenario().solver.gravity)?)
 }
 

@@ -39,7 +39,7 @@ impl ValidScenario {
         &self,
         cancel: &mut dyn FnMut() -> bool,
     ) -> Result<BuiltScenario, SimError> {
-        let train = Train::new(self.cars.clone())?;
+        let train = self.train()?;
         let irregularity = self.irregularity(self.scenario.irregularity.seed, cancel)?;
         let track = Arc::new(Track {
             plan: self.plan.clone(),

@@ -18,6 +18,48 @@ pub struct TrainSection {
     pub cars: Option<usize>,
     /// Constant speed (km/h), in (0, 200].
     pub speed_kmh: f64,
+    /// `[train.couplers]`: the coupler between adjacent car bodies.
+    pub couplers: CouplersSection,
+}
+
+/// `[train.couplers]`: whether adjacent car bodies are coupled, and values overriding the
+/// preset's `[coupler]` (absent: the preset's; docs/operations.md).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CouplersSection {
+    pub enabled: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub longitudinal_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub longitudinal_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertical_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertical_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub yaw_damper: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_damper: Option<f64>,
+}
+
+impl CouplersSection {
+    /// The overrides by name (as `monorail_vehicle::CouplerParams::elements` names them).
+    pub(crate) fn overrides(&self) -> [(&'static str, Option<f64>); 8] {
+        [
+            ("longitudinal_stiffness", self.longitudinal_stiffness),
+            ("longitudinal_damping", self.longitudinal_damping),
+            ("lateral_stiffness", self.lateral_stiffness),
+            ("lateral_damping", self.lateral_damping),
+            ("vertical_stiffness", self.vertical_stiffness),
+            ("vertical_damping", self.vertical_damping),
+            ("yaw_damper", self.yaw_damper),
+            ("lateral_damper", self.lateral_damper),
+        ]
+    }
 }
 
 impl Default for TrainSection {
@@ -28,6 +70,7 @@ impl Default for TrainSection {
             load_case: "AW0".into(),
             cars: None,
             speed_kmh: 40.0,
+            couplers: CouplersSection::default(),
         }
     }
 }

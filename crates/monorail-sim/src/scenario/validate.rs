@@ -8,7 +8,7 @@ use std::cell::Cell;
 use monorail_beam::{Route, Span, Theory};
 use monorail_integrate::Method;
 use monorail_track::{Grid, HorizontalAlignment, Psd, SurfaceSpec, VerticalProfile};
-use monorail_vehicle::{CarParams, LoadCase, Train, TrainPreset};
+use monorail_vehicle::{CarParams, CouplerParams, LoadCase, Train, TrainPreset};
 
 use super::fields::*;
 use super::measured::{MeasuredSurface, ProfileReader, measured_surface, no_netcdf, profile_error};
@@ -50,6 +50,8 @@ pub struct ValidScenario {
     pub(super) load_case: LoadCase,
     pub(super) preset: TrainPreset,
     pub(super) cars: Vec<CarParams>,
+    /// The coupler of `[train.couplers]` when enabled: the preset's with the overrides.
+    pub(super) couplers: Option<CouplerParams>,
     pub(super) beam: BeamPreset,
     pub(super) theory: Theory,
     pub(super) route: Route,
@@ -140,6 +142,17 @@ impl Scenario {
             T_END.ranges()[0].check(T_END.path, t_end)?;
         }
         SPEED_KMH.check(self.train.speed_kmh)?;
+        for ((_, value), row) in self
+            .train
+            .couplers
+            .overrides()
+            .iter()
+            .zip(&COUPLER_ELEMENTS)
+        {
+            if let Some(v) = value {
+                row.check(*v)?;
+            }
+        }
         if let Some(v) = self.alignment.design_speed_kmh {
             DESIGN_SPEED_KMH.check(v)?;
         }
@@ -257,6 +270,14 @@ impl Scenario {
         if let Some(n) = t.cars {
             cars.truncate(n);
         }
+        let couplers = if t.couplers.enabled {
+            let params = coupler_params(&preset, &t.couplers)?;
+            // The cars must give their coupler points: checked on the train they make.
+            train_of(&cars, Some(&params))?;
+            Some(params)
+        } else {
+            None
+        };
         let r = &self.route;
         let beam = BeamPreset::embedded(&r.beam, BEAM.path)?;
         let theory = THEORY.choose(&r.theory, str::parse::<Theory>)?;
@@ -308,11 +329,12 @@ impl Scenario {
                 ir.taper_length,
             )?;
         }
-        let (beam_probes, selection) = self.check_output(&cars, &route)?;
+        let (beam_probes, selection) = self.check_output(&cars, couplers.as_ref(), &route)?;
         Ok(Model {
             load_case,
             preset,
             cars,
+            couplers,
             beam,
             theory,
             route,
@@ -332,6 +354,7 @@ impl Scenario {
     fn check_output(
         &self,
         cars: &[CarParams],
+        couplers: Option<&CouplerParams>,
         route: &Route,
     ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
         let out = &self.output;
@@ -377,7 +400,7 @@ impl Scenario {
         if out.channels.is_empty() {
             return Ok((probes, None));
         }
-        let train = Train::new(cars.to_vec())?;
+        let train = train_of(cars, couplers)?;
         let catalog = Catalog::new(&train, route, &probes);
         let selection = Selection::new(&catalog, &out.channels)?;
         Ok((probes, Some(selection)))
@@ -481,6 +504,7 @@ impl Scenario {
             load_case: m.load_case,
             preset: m.preset,
             cars: m.cars,
+            couplers: m.couplers,
             beam: m.beam,
             theory: m.theory,
             route: m.route,
@@ -500,11 +524,57 @@ impl Scenario {
     }
 }
 
+/// The preset's coupler with the overrides of `[train.couplers]`.
+fn coupler_params(
+    preset: &TrainPreset,
+    section: &super::CouplersSection,
+) -> Result<CouplerParams, SimError> {
+    let mut params = preset.coupler.ok_or_else(|| {
+        SimError::invalid(
+            COUPLERS_ENABLED.path,
+            "false for a train preset without a [coupler] table",
+            true,
+        )
+    })?;
+    for (name, value) in section.overrides() {
+        if let Some(v) = value {
+            params.set(name, v);
+        }
+    }
+    // Checked with the train it couples (`Train::with_couplers`), naming train.couplers.*.
+    Ok(params)
+}
+
+/// The train the cars make, coupled when `couplers` is given.
+pub(super) fn train_of(
+    cars: &[CarParams],
+    couplers: Option<&CouplerParams>,
+) -> Result<Train, SimError> {
+    let train = Train::new(cars.to_vec())?;
+    Ok(match couplers {
+        Some(c) => train.with_couplers(c)?,
+        None => train,
+    })
+}
+
+impl ValidScenario {
+    /// The train of the scenario: its cars, coupled when `train.couplers.enabled`.
+    pub fn train(&self) -> Result<Train, SimError> {
+        train_of(&self.cars, self.couplers.as_ref())
+    }
+
+    /// The coupler of `[train.couplers]` when enabled (the preset's with the overrides).
+    pub fn couplers(&self) -> Option<&CouplerParams> {
+        self.couplers.as_ref()
+    }
+}
+
 /// What [`Scenario::check_model`] built.
 struct Model {
     load_case: LoadCase,
     preset: TrainPreset,
     cars: Vec<CarParams>,
+    couplers: Option<CouplerParams>,
     beam: BeamPreset,
     theory: Theory,
     route: Route,
