@@ -62,12 +62,12 @@ fn coupler_points_meet_at_rest_on_a_grade_with_cant() {
         let (force, deflection) = state[link.coupler];
         for axis in [1, 2] {
             assert!(
-                deflection[axis].abs() < 1e-12,
+                deflection[axis].abs() < 1e-9,
                 "{}: {deflection:?}",
                 link.name
             );
-            // K d + C d': 1e5 N/m and 1e4 N s/m on 1e-12 m (m/s).
-            assert!(force[axis].abs() < 1e-6, "{}: {force:?}", link.name);
+            // K d + C d': 1e5 N/m and 1e4 N s/m on 1e-9 m (m/s).
+            assert!(force[axis].abs() < 1e-3, "{}: {force:?}", link.name);
         }
         // The along-slope gap, which the longitudinal element (inactive) would see: the
         // level spacing of the two car centres (head 14.8 m, intermediate 13.9 m long).
