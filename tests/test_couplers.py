@@ -26,12 +26,14 @@ def two_cars(couplers: dict | None = None) -> monorail.Scenario:
     )
 
 
-def test_coupled_cars_record_the_coupler_forces_and_round_trip() -> None:
+def test_coupled_cars_record_the_coupler_forces_and_round_trip(tmp_path) -> None:
     s = two_cars({"enabled": True, "lateral_stiffness": 2e5}).replace(
         output={"channels": ["coupler*"]}
     )
     assert s["train"]["couplers"] == {"enabled": True, "lateral_stiffness": 2e5}
-    assert monorail.Scenario.from_toml(s.to_toml()) == s
+    f = tmp_path / "coupled.toml"
+    f.write_text(s.to_toml())
+    assert monorail.Scenario.from_toml(f) == s
     r = monorail.simulate(s)
     for name in (
         "coupler1.force.lateral",

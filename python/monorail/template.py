@@ -36,8 +36,20 @@ def _field_docs() -> dict[str, dict[str, str]]:
     (``elements[].radius``) are left to the reference.
     """
     docs: dict[str, dict[str, str]] = {}
+    tables: dict[tuple[str, str], list[str]] = {}
     for row in _native.field_docs():
         if "[" in row["name"]:
+            continue
+        if "." in row["name"]:
+            # A table inside the section (``couplers.enabled``): one comment for the table,
+            # its fields with their units and ranges.
+            head, field = row["name"].split(".", 1)
+            shown = ", ".join(part for part in (row["unit"], row["allowed"]) if part)
+            entries = tables.setdefault((row["section"], head), [])
+            entries.append(f"{field} ({shown})" if shown else field)
+            docs.setdefault(row["section"], {})[head] = (
+                f"the table [{row['section']}.{head}] (docs/scenario.md): " + "; ".join(entries)
+            )
             continue
         text = ", ".join(part for part in (row["doc"], row["unit"], row["allowed"]) if part)
         default = row["default"].replace("`", "")
@@ -72,19 +84,10 @@ def _value(v: Any) -> str:
     raise TypeError(f"cannot write {v!r} as TOML")
 
 
-def _lookup(values: Any, key: str) -> Any:
-    """Return the value of a dotted key (``couplers.enabled``) in nested dicts, or None."""
-    for part in key.split("."):
-        if not isinstance(values, dict):
-            return None
-        values = values.get(part)
-    return values
-
-
 def _fields(values: dict[str, Any], docs: dict[str, str]) -> list[str]:
     lines = []
     for key, doc in docs.items():
-        v = _lookup(values, key)
+        v = values.get(key)
         lines.append(f"# {doc}")
         lines.append(f"# {key} = ..." if v is None else f"{key} = {_value(v)}")
     return lines

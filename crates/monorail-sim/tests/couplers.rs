@@ -136,14 +136,17 @@ fn the_scenario_couples_the_modes_and_lists_the_coupler_channels() {
         .map(|&c| catalog.channels[c].name.as_str())
         .filter(|n| n.starts_with("coupler"))
         .collect();
-    assert_eq!(
-        names,
-        [
-            "coupler1.yaw_damper.left.force",
-            "coupler1.yaw_damper.right.force",
-            "coupler1.lateral_damper.force"
-        ]
-    );
+    let mut expected = Vec::new();
+    for what in ["force", "deflection"] {
+        for (element, dir) in [
+            ("yaw_damper.left", "along"),
+            ("yaw_damper.right", "along"),
+            ("lateral_damper", "lateral"),
+        ] {
+            expected.push(format!("coupler1.{element}.{what}.{dir}"));
+        }
+    }
+    assert_eq!(names, expected);
     // The modes: coupled and free trains share the count (30 coordinates of two cars... of
     // three: 45) but not the frequencies of the car bodies' out-of-phase motion.
     let coupled = vehicle_modes(&valid).unwrap();

@@ -64,13 +64,10 @@ const TIRE_SLIP_ANGLE: usize = 17;
 const TIRE_SLIP_RATIO: usize = 18;
 pub(super) const SUSPENSION_FORCE: usize = 19;
 const SUSPENSION_DEFLECTION: usize = 20;
-const COUPLER_FORCE: usize = 21;
-const COUPLER_DEFLECTION: usize = 22;
-const COUPLER_DAMPER: usize = 23;
-const PROBE_DEFLECTION: usize = 24;
-const PROBE_LATERAL: usize = 25;
-const PROBE_TORSION: usize = 26;
-const PROBE_ACCELERATION: usize = 27;
+const PROBE_DEFLECTION: usize = 21;
+const PROBE_LATERAL: usize = 22;
+const PROBE_TORSION: usize = 23;
+const PROBE_ACCELERATION: usize = 24;
 
 /// Every family, in catalog order (the default ones first).
 pub const FAMILIES: &[Family] = &[
@@ -215,38 +212,18 @@ pub const FAMILIES: &[Family] = &[
         false,
         "force of the suspension element in its spring axes without the static part, \
          `K A' D + C A' D'` (`D` the deflection in the bogie's frame, `A` the spring axes) \
-         (group `\"suspension_force\"`)",
+         (group `\"suspension_force\"`); with `train.couplers` also the couplers \
+         `coupler{k}` behind car `k`, on the car behind it, lateral and vertical only, and \
+         the inter-car dampers `coupler{k}.{yaw_damper.left,yaw_damper.right,lateral_damper}` \
+         along their axes (docs/operations.md)",
     ),
     family(
         "{connection}.deflection.{along,lateral,vertical}",
         "m",
         false,
         "deflection of the suspension element in its spring axes from the static state, \
-         `A' D` (the force is `K A' D + C A' D'`)",
-    ),
-    family(
-        "coupler{k}.force.{lateral,vertical}",
-        "N",
-        false,
-        "force of the coupler behind car `k` on the car behind it, in its spring axes (those of \
-         the rear car's rest pose) without the static part, `K A' D + C A' D'` (`D` the \
-         deflection between the two cars' coupler points): lateral and vertical only, since \
-         the cars have no along-track coordinate (docs/operations.md)",
-    ),
-    family(
-        "coupler{k}.deflection.{lateral,vertical}",
-        "m",
-        false,
-        "deflection of the coupler behind car `k` in its spring axes from the static state, \
-         `A' D`",
-    ),
-    family(
-        "coupler{k}.{yaw_damper.left,yaw_damper.right,lateral_damper}.force",
-        "N",
-        false,
-        "force of an inter-car damper at junction `k` along its axis (the yaw dampers' \
-         longitudinal, the lateral damper's lateral), `C A' D'`; present when the coupler \
-         gives the damper",
+         `A' D` (the force is `K A' D + C A' D'`); the couplers' and inter-car dampers' in \
+         the axes of their forces",
     ),
     family(
         "span{k}.x{x}.deflection",
@@ -459,9 +436,11 @@ impl Catalog {
             ("force", false, SUSPENSION_FORCE),
             ("deflection", true, SUSPENSION_DEFLECTION),
         ] {
-            let suspension = &train.connections()[..train.n_suspension_connections()];
-            for (connection, c) in suspension.iter().enumerate() {
+            for (connection, c) in train.connections().iter().enumerate() {
                 for (axis, dir) in ["along", "lateral", "vertical"].into_iter().enumerate() {
+                    if !records_axis(train, connection, axis) {
+                        continue;
+                    }
                     let source = Source::Suspension {
                         connection,
                         axis,
@@ -469,35 +448,6 @@ impl Catalog {
                     };
                     push(format!("{}.{what}.{dir}", c.name), family, source);
                 }
-            }
-        }
-        // The couplers: lateral and vertical (no along-track coordinate), then the dampers
-        // along their own axes.
-        for (what, deflection, family) in [
-            ("force", false, COUPLER_FORCE),
-            ("deflection", true, COUPLER_DEFLECTION),
-        ] {
-            for link in train.couplers() {
-                for (axis, dir) in [(1, "lateral"), (2, "vertical")] {
-                    let source = Source::Suspension {
-                        connection: link.coupler,
-                        axis,
-                        deflection,
-                    };
-                    push(format!("{}.{what}.{dir}", link.name), family, source);
-                }
-            }
-        }
-        for link in train.couplers() {
-            for &connection in &link.dampers {
-                let c = &train.connections()[connection];
-                let axis = usize::from(c.damping[0] == 0.0);
-                let source = Source::Suspension {
-                    connection,
-                    axis,
-                    deflection: false,
-                };
-                push(format!("{}.force", c.name), COUPLER_DAMPER, source);
             }
         }
         let n_spans = route.openings().len();
@@ -532,6 +482,19 @@ impl Catalog {
             .iter()
             .take_while(|c| FAMILIES[c.family].default)
             .count()
+    }
+}
+
+/// Whether connection `c` has a channel along `axis`: every axis of a suspension element; a
+/// coupler's lateral and vertical only (the cars have no along-track coordinate, so its
+/// longitudinal element does not act: docs/operations.md), an inter-car damper's own axis.
+fn records_axis(train: &Train, c: usize, axis: usize) -> bool {
+    if c < train.n_suspension_connections() {
+        true
+    } else if train.couplers().iter().any(|link| link.coupler == c) {
+        axis != 0
+    } else {
+        train.connections()[c].damping[axis] != 0.0
     }
 }
 
