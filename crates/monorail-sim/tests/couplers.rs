@@ -5,13 +5,24 @@
 
 use std::sync::Arc;
 
+use monorail_beam::{Route, Section, Span, Theory};
+
 use monorail_sim::record::Catalog;
 use monorail_sim::{CouplingOptions, Scenario, TrainOnRoute, vehicle_modes};
 use monorail_track::{CantRamp, Element, HorizontalAlignment, Track, VerticalProfile};
 use monorail_vehicle::{LoadCase, Train, TrainPreset};
 
-mod common;
-use common::{G, far_route};
+const G: f64 = 9.81;
+
+/// One span far beyond the cars: they stay on rigid ground.
+fn far_route() -> Route {
+    let s = Section::rectangle(0.85, 1.5, 35.5e9, 0.2, 2600.0, 0.02).unwrap();
+    Route::new(
+        vec![Span::new(22.0, s, Theory::Timoshenko, 2).unwrap()],
+        1e5,
+    )
+    .unwrap()
+}
 
 /// Straight track rising at `grade`, canted by `cant` (rad): an arc of radius 1e12 m.
 fn graded_and_canted(grade: f64, cant: f64) -> Track {
