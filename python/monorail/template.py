@@ -36,20 +36,8 @@ def _field_docs() -> dict[str, dict[str, str]]:
     (``elements[].radius``) are left to the reference.
     """
     docs: dict[str, dict[str, str]] = {}
-    tables: dict[tuple[str, str], list[str]] = {}
     for row in _native.field_docs():
         if "[" in row["name"]:
-            continue
-        if "." in row["name"]:
-            # A table inside the section (``couplers.enabled``): one comment for the table,
-            # its fields with their units and ranges.
-            head, field = row["name"].split(".", 1)
-            shown = ", ".join(part for part in (row["unit"], row["allowed"]) if part)
-            entries = tables.setdefault((row["section"], head), [])
-            entries.append(f"{field} ({shown})" if shown else field)
-            docs.setdefault(row["section"], {})[head] = (
-                f"the table [{row['section']}.{head}] (docs/scenario.md): " + "; ".join(entries)
-            )
             continue
         text = ", ".join(part for part in (row["doc"], row["unit"], row["allowed"]) if part)
         default = row["default"].replace("`", "")

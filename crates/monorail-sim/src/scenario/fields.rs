@@ -86,70 +86,26 @@ pub(crate) const SPEED_KMH: Field = field(
     "constant speed",
 );
 
-pub(crate) const COUPLERS_ENABLED: Field = field(
-    "train.couplers.enabled",
-    "",
-    Allowed::Any,
-    "couple adjacent car bodies with the preset's coupler (docs/operations.md); off, each car \
-     body is free of its neighbours, as in the model the default scenario reproduces",
-);
+pub(crate) const COUPLERS: Field = field(
+    "train.couplers",
+    "N/m, N s/m",
+    Allowed::Rule(
+        "a table of `enabled` and any of `longitudinal_`, `lateral_`, `vertical_` + `stiffness` \
+         (in [0, 1e9]) and `damping` (in [0, 1e7]), `yaw_damper` and `lateral_damper` (in [0, \
+         1e7]; 0: none)",
+    ),
+    "the coupler between adjacent car bodies, its values overriding the preset's \
+     (docs/operations.md); off, each car body is free of its neighbours, as in the model the \
+     default scenario reproduces; the longitudinal pair acts only with along-track motion",
+)
+.default("off (`enabled = false`); values the preset's");
 const _: () = assert!(
     monorail_vehicle::COUPLER_STIFFNESS_MAX == 1e9 && monorail_vehicle::COUPLER_DAMPING_MAX == 1e7,
-    "train.couplers.* say [0, 1e9] and [0, 1e7]"
+    "train.couplers says [0, 1e9] and [0, 1e7]"
 );
-const COUPLER_STIFFNESS: Allowed = Allowed::Ranges(&[closed(0.0, 1e9, "in [0, 1e9] (N/m)")]);
-const COUPLER_DAMPING: Allowed = Allowed::Ranges(&[closed(0.0, 1e7, "in [0, 1e7] (N s/m)")]);
-const fn coupler(path: &'static str, stiffness: bool, doc: &'static str) -> Field {
-    let (unit, allowed) = if stiffness {
-        ("N/m", COUPLER_STIFFNESS)
-    } else {
-        ("N s/m", COUPLER_DAMPING)
-    };
-    field(path, unit, allowed, doc).default("the preset's")
-}
-/// The coupler's elements, in the order of `CouplersSection::overrides`.
-pub(crate) const COUPLER_ELEMENTS: [Field; 8] = [
-    coupler(
-        "train.couplers.longitudinal_stiffness",
-        true,
-        "coupler along the track; acts only with along-track motion (speed profiles)",
-    ),
-    coupler(
-        "train.couplers.longitudinal_damping",
-        false,
-        "coupler along the track; acts only with along-track motion (speed profiles)",
-    ),
-    coupler(
-        "train.couplers.lateral_stiffness",
-        true,
-        "coupler across the track",
-    ),
-    coupler(
-        "train.couplers.lateral_damping",
-        false,
-        "coupler across the track",
-    ),
-    coupler(
-        "train.couplers.vertical_stiffness",
-        true,
-        "coupler normal to the track",
-    ),
-    coupler(
-        "train.couplers.vertical_damping",
-        false,
-        "coupler normal to the track",
-    ),
-    coupler(
-        "train.couplers.yaw_damper",
-        false,
-        "each of two longitudinal inter-car dampers beside the coupler (0: none)",
-    ),
-    coupler(
-        "train.couplers.lateral_damper",
-        false,
-        "an inter-car lateral damper at the coupler (0: none)",
-    ),
-];
+/// The ranges of a coupler's stiffness (N/m) and damping (N s/m) in `[train.couplers]`.
+pub(crate) const COUPLER_STIFFNESS: Range = closed(0.0, 1e9, "in [0, 1e9] (N/m)");
+pub(crate) const COUPLER_DAMPING: Range = closed(0.0, 1e7, "in [0, 1e7] (N s/m)");
 
 pub(crate) const BEAM: Field = field(
     "route.beam",
@@ -641,15 +597,7 @@ const FIELDS: &[Field] = &[
     LOAD_CASE,
     CARS,
     SPEED_KMH,
-    COUPLERS_ENABLED,
-    COUPLER_ELEMENTS[0],
-    COUPLER_ELEMENTS[1],
-    COUPLER_ELEMENTS[2],
-    COUPLER_ELEMENTS[3],
-    COUPLER_ELEMENTS[4],
-    COUPLER_ELEMENTS[5],
-    COUPLER_ELEMENTS[6],
-    COUPLER_ELEMENTS[7],
+    COUPLERS,
     BEAM,
     N_SPANS,
     SPAN_LENGTH,

@@ -142,15 +142,14 @@ impl Scenario {
             T_END.ranges()[0].check(T_END.path, t_end)?;
         }
         SPEED_KMH.check(self.train.speed_kmh)?;
-        for ((_, value), row) in self
-            .train
-            .couplers
-            .overrides()
-            .iter()
-            .zip(&COUPLER_ELEMENTS)
-        {
+        for (name, value) in self.train.couplers.overrides() {
             if let Some(v) = value {
-                row.check(*v)?;
+                let range = if name.ends_with("_stiffness") {
+                    COUPLER_STIFFNESS
+                } else {
+                    COUPLER_DAMPING
+                };
+                range.check(&format!("{}.{name}", COUPLERS.path), v)?;
             }
         }
         if let Some(v) = self.alignment.design_speed_kmh {
@@ -531,7 +530,7 @@ fn coupler_params(
 ) -> Result<CouplerParams, SimError> {
     let mut params = preset.coupler.ok_or_else(|| {
         SimError::invalid(
-            COUPLERS_ENABLED.path,
+            &format!("{}.enabled", COUPLERS.path),
             "false for a train preset without a [coupler] table",
             true,
         )
