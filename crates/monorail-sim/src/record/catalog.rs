@@ -218,14 +218,18 @@ pub const FAMILIES: &[Family] = &[
         false,
         "force of the suspension element in its spring axes without the static part, \
          `K A' D + C A' D'` (`D` the deflection in the bogie's frame, `A` the spring axes) \
-         (group `\"suspension_force\"`)",
+         (group `\"suspension_force\"`); with `train.couplers` also the couplers \
+         `coupler{k}` behind car `k`, on the car behind it, lateral and vertical only, and \
+         the inter-car dampers `coupler{k}.{yaw_damper.left,yaw_damper.right,lateral_damper}` \
+         along their axes (docs/operations.md)",
     ),
     family(
         "{connection}.deflection.{along,lateral,vertical}",
         "m",
         false,
         "deflection of the suspension element in its spring axes from the static state, \
-         `A' D` (the force is `K A' D + C A' D'`)",
+         `A' D` (the force is `K A' D + C A' D'`); the couplers' and inter-car dampers' in \
+         the axes of their forces",
     ),
     family(
         "joint{k}.rotation_angle",
@@ -510,6 +514,9 @@ impl Catalog {
         ] {
             for (connection, c) in train.connections().iter().enumerate() {
                 for (axis, dir) in ["along", "lateral", "vertical"].into_iter().enumerate() {
+                    if !records_axis(train, connection, axis) {
+                        continue;
+                    }
                     let source = Source::Suspension {
                         connection,
                         axis,
@@ -579,6 +586,19 @@ impl Catalog {
             .iter()
             .take_while(|c| family_of(c.family).default)
             .count()
+    }
+}
+
+/// Whether connection `c` has a channel along `axis`: every axis of a suspension element; a
+/// coupler's lateral and vertical only (the cars have no along-track coordinate, so its
+/// longitudinal element does not act: docs/operations.md), an inter-car damper's own axis.
+fn records_axis(train: &Train, c: usize, axis: usize) -> bool {
+    if c < train.n_suspension_connections() {
+        true
+    } else if train.couplers().iter().any(|link| link.coupler == c) {
+        axis != 0
+    } else {
+        train.connections()[c].damping[axis] != 0.0
     }
 }
 

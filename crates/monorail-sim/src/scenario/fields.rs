@@ -86,6 +86,27 @@ pub(crate) const SPEED_KMH: Field = field(
     "constant speed",
 );
 
+pub(crate) const COUPLERS: Field = field(
+    "train.couplers",
+    "N/m, N s/m",
+    Allowed::Rule(
+        "a table of `enabled` and any of `longitudinal_`, `lateral_`, `vertical_` + `stiffness` \
+         (in [0, 1e9]) and `damping` (in [0, 1e7]), `yaw_damper` and `lateral_damper` (in [0, \
+         1e7]; 0: none)",
+    ),
+    "the coupler between adjacent car bodies, its values overriding the preset's \
+     (docs/operations.md); off, each car body is free of its neighbours, as in the model the \
+     default scenario reproduces; the longitudinal pair acts only with along-track motion",
+)
+.default("off (`enabled = false`); values the preset's");
+const _: () = assert!(
+    monorail_vehicle::COUPLER_STIFFNESS_MAX == 1e9 && monorail_vehicle::COUPLER_DAMPING_MAX == 1e7,
+    "train.couplers says [0, 1e9] and [0, 1e7]"
+);
+/// The ranges of a coupler's stiffness (N/m) and damping (N s/m) in `[train.couplers]`.
+pub(crate) const COUPLER_STIFFNESS: Range = closed(0.0, 1e9, "in [0, 1e9] (N/m)");
+pub(crate) const COUPLER_DAMPING: Range = closed(0.0, 1e7, "in [0, 1e7] (N s/m)");
+
 pub(crate) const BEAM: Field = field(
     "route.beam",
     "",
@@ -653,6 +674,7 @@ const FIELDS: &[Field] = &[
     LOAD_CASE,
     CARS,
     SPEED_KMH,
+    COUPLERS,
     BEAM,
     N_SPANS,
     SPAN_LENGTH,

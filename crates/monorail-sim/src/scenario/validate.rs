@@ -8,7 +8,7 @@ use std::cell::Cell;
 use monorail_beam::{Route, Span, Theory};
 use monorail_integrate::Method;
 use monorail_track::{Grid, HorizontalAlignment, Psd, SurfaceSpec, VerticalProfile};
-use monorail_vehicle::{CarParams, LoadCase, Train, TrainPreset};
+use monorail_vehicle::{CarParams, CouplerParams, LoadCase, Train, TrainPreset};
 
 use super::fields::*;
 use super::measured::{MeasuredSurface, ProfileReader, measured_surface, no_netcdf, profile_error};
@@ -51,6 +51,8 @@ pub struct ValidScenario {
     pub(super) load_case: LoadCase,
     pub(super) preset: TrainPreset,
     pub(super) cars: Vec<CarParams>,
+    /// The coupler of `[train.couplers]` when enabled: the preset's with the overrides.
+    pub(super) couplers: Option<CouplerParams>,
     pub(super) beam: BeamPreset,
     pub(super) theory: Theory,
     pub(super) route: Route,
@@ -144,6 +146,16 @@ impl Scenario {
             T_END.ranges()[0].check(T_END.path, t_end)?;
         }
         SPEED_KMH.check(self.train.speed_kmh)?;
+        for (name, value) in self.train.couplers.overrides() {
+            if let Some(v) = value {
+                let range = if name.ends_with("_stiffness") {
+                    COUPLER_STIFFNESS
+                } else {
+                    COUPLER_DAMPING
+                };
+                range.check(&format!("{}.{name}", COUPLERS.path), v)?;
+            }
+        }
         if let Some(v) = self.alignment.design_speed_kmh {
             DESIGN_SPEED_KMH.check(v)?;
         }
@@ -295,6 +307,14 @@ impl Scenario {
                 "none",
             ));
         }
+        let couplers = if t.couplers.enabled {
+            let params = coupler_params(&preset, &t.couplers)?;
+            // The cars must give their coupler points: checked on the train they make.
+            train_of(&cars, Some(&params))?;
+            Some(params)
+        } else {
+            None
+        };
         let r = &self.route;
         let beam = BeamPreset::embedded(&r.beam, BEAM.path)?;
         let theory = THEORY.choose(&r.theory, str::parse::<Theory>)?;
@@ -347,11 +367,13 @@ impl Scenario {
             )?;
         }
         let joints = super::joints::joints(&r.joints, &route, &cars, self.solver.gravity)?;
-        let (beam_probes, selection) = self.check_output(&cars, &route, wind.is_some())?;
+        let (beam_probes, selection) =
+            self.check_output(&cars, couplers.as_ref(), &route, wind.is_some())?;
         Ok(Model {
             load_case,
             preset,
             cars,
+            couplers,
             beam,
             theory,
             route,
@@ -373,6 +395,7 @@ impl Scenario {
     fn check_output(
         &self,
         cars: &[CarParams],
+        couplers: Option<&CouplerParams>,
         route: &Route,
         wind: bool,
     ) -> Result<(Vec<BeamProbe>, Option<Selection>), SimError> {
@@ -419,7 +442,7 @@ impl Scenario {
         if out.channels.is_empty() {
             return Ok((probes, None));
         }
-        let train = Train::new(cars.to_vec())?;
+        let train = train_of(cars, couplers)?;
         let mut catalog = Catalog::new(&train, route, &probes);
         if wind {
             catalog.add_wind(&train);
@@ -533,6 +556,7 @@ impl Scenario {
             load_case: m.load_case,
             preset: m.preset,
             cars: m.cars,
+            couplers: m.couplers,
             beam: m.beam,
             theory: m.theory,
             route: m.route,
@@ -554,11 +578,57 @@ impl Scenario {
     }
 }
 
+/// The preset's coupler with the overrides of `[train.couplers]`.
+fn coupler_params(
+    preset: &TrainPreset,
+    section: &super::CouplersSection,
+) -> Result<CouplerParams, SimError> {
+    let mut params = preset.coupler.ok_or_else(|| {
+        SimError::invalid(
+            &format!("{}.enabled", COUPLERS.path),
+            "false for a train preset without a [coupler] table",
+            true,
+        )
+    })?;
+    for (name, value) in section.overrides() {
+        if let Some(v) = value {
+            params.set(name, v);
+        }
+    }
+    // Checked with the train it couples (`Train::with_couplers`), naming train.couplers.*.
+    Ok(params)
+}
+
+/// The train the cars make, coupled when `couplers` is given.
+pub(super) fn train_of(
+    cars: &[CarParams],
+    couplers: Option<&CouplerParams>,
+) -> Result<Train, SimError> {
+    let train = Train::new(cars.to_vec())?;
+    Ok(match couplers {
+        Some(c) => train.with_couplers(c)?,
+        None => train,
+    })
+}
+
+impl ValidScenario {
+    /// The train of the scenario: its cars, coupled when `train.couplers.enabled`.
+    pub fn train(&self) -> Result<Train, SimError> {
+        train_of(&self.cars, self.couplers.as_ref())
+    }
+
+    /// The coupler of `[train.couplers]` when enabled (the preset's with the overrides).
+    pub fn couplers(&self) -> Option<&CouplerParams> {
+        self.couplers.as_ref()
+    }
+}
+
 /// What [`Scenario::check_model`] built.
 struct Model {
     load_case: LoadCase,
     preset: TrainPreset,
     cars: Vec<CarParams>,
+    couplers: Option<CouplerParams>,
     beam: BeamPreset,
     theory: Theory,
     route: Route,
