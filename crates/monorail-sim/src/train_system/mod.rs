@@ -184,7 +184,14 @@ impl TrainModel {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Arc<Self>, SimError> {
-        Self::with_surroundings(train, route, track, equilibrium, opts, Surroundings::default())
+        Self::with_surroundings(
+            train,
+            route,
+            track,
+            equilibrium,
+            opts,
+            Surroundings::default(),
+        )
     }
 
     /// [`TrainModel::new`] in `surroundings`: the expansion joints on the surfaces, which
@@ -342,7 +349,14 @@ impl TrainOnRoute {
         equilibrium: &StaticEquilibrium,
         opts: CouplingOptions,
     ) -> Result<Self, SimError> {
-        Self::with_surroundings(train, route, track, equilibrium, opts, Surroundings::default())
+        Self::with_surroundings(
+            train,
+            route,
+            track,
+            equilibrium,
+            opts,
+            Surroundings::default(),
+        )
     }
 
     /// Build the model in its surroundings ([`TrainModel::with_surroundings`]) and a
