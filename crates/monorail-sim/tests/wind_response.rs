@@ -138,7 +138,7 @@ fn in_a_steady_crosswind_the_tire_forces_balance_the_rolling_moment_about_the_tr
     car.guide_wheel.radial_damping *= 10.0;
     car.stabilizing_wheel.radial_damping *= 10.0;
     let aero = car.aero.clone().unwrap();
-    let geometry = car.geometry.clone();
+    let geometry = car.geometry;
     let (m_c, h_c) = (car.car_body.mass, car.car_body_cg_height);
     let mut sys = system(car, |train| Wind::new(spec(2.0), train, 30.0, 1).unwrap());
     let (q0, _) = sys.initial_state();
