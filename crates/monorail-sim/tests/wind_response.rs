@@ -276,6 +276,7 @@ fn a_harmonic_gust_moves_the_car_body_as_the_linear_model_of_its_sway_predicts()
     // and a 16 s window of 44 periods. Measured: the complex amplitudes within 1.7e-4
     // (lateral) and 7.6e-5 (roll) of the model's. Tolerance 2e-3: Newmark's period error at
     // 1 ms, (w dt)^2 / 12 = 2.5e-5, and the transient's leakage, ~1e-4, are below it.
+    // (Leaving the car body's `-m g h` roll stiffness out of the model puts it 3.6e-2 off.)
     let mut car = intermediate();
     for t in [
         &mut car.running_tire,
