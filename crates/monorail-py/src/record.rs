@@ -2,7 +2,7 @@
 //! indices and tire stations computed from it in place.
 
 use monorail_sim::record::glob_match;
-use monorail_sim::{Record, RecordView, record_indices};
+use monorail_sim::{JointCrossings, Record, RecordView, record_indices};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -189,6 +189,8 @@ impl PyRecord {
                 .as_slice()
                 .map_err(|_| malformed("data", "must be a C-contiguous float array"))?;
             let r = &self.record;
+            // The record's tire stations need no samples: computed here without the GIL.
+            let crossings = py.detach(|| JointCrossings::of(r));
             let view = RecordView {
                 channels: &r.channels,
                 data,
@@ -198,6 +200,7 @@ impl PyRecord {
                 static_tire_forces: &r.static_tire_forces,
                 deck_band: &r.deck_band,
                 events: &r.events,
+                joint_crossings: &crossings,
             };
             let out = py.detach(|| record_indices(&view, &settings)).or_raise()?;
             indices_dict(py, &out)

@@ -83,6 +83,13 @@ pub(crate) fn indices_dict<'py>(
     let out = PyDict::new(py);
     out.set_item("cars", cars)?;
     out.set_item("beam", beam)?;
+    if !r.joints.is_empty() {
+        let joints = PyDict::new(py);
+        for (key, value) in r.joint_numbers() {
+            joints.set_item(key, value)?;
+        }
+        out.set_item("joints", joints)?;
+    }
     Ok(out)
 }
 

@@ -14,7 +14,7 @@ use monorail_vehicle::{BodyKind, StaticEquilibrium};
 use rayon::prelude::*;
 
 use crate::error::SimError;
-use crate::indices::{IndexSettings, RecordIndices, RecordView, record_indices};
+use crate::indices::{IndexSettings, JointCrossings, RecordIndices, RecordView, record_indices};
 use crate::run::{check_start, run_built, static_equilibrium};
 use crate::scenario::{BuiltScenario, ValidScenario, Validated};
 
@@ -98,7 +98,8 @@ impl Batch {
             .filter(|b| b.kind == BodyKind::CarBody)
             .map(|b| train.cars()[b.car].name.clone())
             .collect();
-        let columns = RecordIndices::scalar_names(&cars, &known);
+        let joints = built.joints.as_ref().map_or(0, |j| j.joints().len());
+        let columns = RecordIndices::scalar_names(&cars, &known, joints);
         Ok(Self {
             scenario,
             built,
@@ -168,7 +169,9 @@ impl Batch {
             &self.eq,
             &mut progress,
         )?;
-        let indices = record_indices(&RecordView::of(&record, &self.cars), &self.settings)?;
+        let crossings = JointCrossings::of(&record);
+        let view = RecordView::of(&record, &self.cars).with_joints(&crossings);
+        let indices = record_indices(&view, &self.settings)?;
         let (names, values): (Vec<String>, Vec<f64>) = indices.scalars().into_iter().unzip();
         debug_assert_eq!(names, self.columns);
         let mut channels = Vec::with_capacity(self.kept.names.len());

@@ -1,5 +1,6 @@
 //! The evaluation indices of one run's record: per car (ride comfort, tire forces, contact
-//! loss) and per span (deflection, deck acceleration, dynamic amplification).
+//! loss), per span (deflection, deck acceleration, dynamic amplification) and, with
+//! `route.joints`, per expansion joint (the running tires' peak force as they cross it).
 //!
 //! The one place where a record's channels are reduced to indices: `Result.indices` in Python
 //! and the Monte Carlo batch both call [`record_indices`]. Definitions: docs/evaluation.md.
@@ -61,10 +62,74 @@ pub struct RecordView<'a> {
     pub static_tire_forces: &'a [(String, f64)],
     pub deck_band: &'a [f64],
     pub events: &'a [NamedEvent],
+    /// When the running tires pass the joints (none: no joint indices).
+    pub joint_crossings: &'a JointCrossings,
+}
+
+/// No joints: what [`RecordView::of`] starts from.
+static NO_JOINTS: JointCrossings = JointCrossings { joints: Vec::new() };
+
+/// How long after a running tire's own crossing of a joint its radial force is scanned for
+/// the joint's peak (s): the ramp of one patch (0.34 m at 40 km/h, 0.03 s) and the first
+/// bogie bounce cycles (8-12 Hz), docs/evaluation.md.
+pub const JOINT_WINDOW: f64 = 0.25;
+
+/// When each running tire's contact point passes each joint of a record: plain data computed
+/// once from the record's tire stations ([`JointCrossings::of`]), the owned companion a
+/// [`RecordView`] borrows, so that the view stays a borrow of samples held elsewhere.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JointCrossings {
+    /// Per joint of [`Record::joint_stations`] (route order): `(tire, t)` of every running
+    /// tire whose contact point passes it within the record (linear between the samples
+    /// around it), in the train's tire order; empty for a joint no running tire reaches.
+    pub joints: Vec<Vec<(String, f64)>>,
+}
+
+impl JointCrossings {
+    /// The crossings of a record's running tires ([`Record::tire_station`]); none without
+    /// joints.
+    pub fn of(record: &Record) -> Self {
+        let mut joints = vec![Vec::new(); record.joint_stations.len()];
+        if joints.is_empty() {
+            return Self::default();
+        }
+        let running = format!(".{}.", TIRE_KINDS[0].0);
+        for (i, (name, ..)) in record.tire_offsets.iter().enumerate() {
+            if !name.contains(&running) {
+                continue;
+            }
+            let Some(s) = record.tire_station(i) else {
+                continue;
+            };
+            for (crossings, &x) in joints.iter_mut().zip(&record.joint_stations) {
+                if let Some(t) = passing_time(&s, &record.t, x) {
+                    crossings.push((name.clone(), t));
+                }
+            }
+        }
+        Self { joints }
+    }
+}
+
+/// When the ascending stations `s`, sampled at times `t`, pass `x`: linear between the two
+/// samples around it; `None` outside the stations.
+fn passing_time(s: &[f64], t: &[f64], x: f64) -> Option<f64> {
+    let (&first, &last) = (s.first()?, s.last()?);
+    if !(first <= x && x <= last) {
+        return None;
+    }
+    // The first sample at or past `x`; the one before it is short of `x`.
+    let i = s.partition_point(|&si| si < x);
+    if i == 0 {
+        return Some(t[0]);
+    }
+    let (s0, s1) = (s[i - 1], s[i]);
+    Some(t[i - 1] + (x - s0) / (s1 - s0) * (t[i] - t[i - 1]))
 }
 
 impl<'a> RecordView<'a> {
-    /// The view of a whole record, with its car names.
+    /// The view of a whole record, with its car names, without joint indices: add the
+    /// record's [`JointCrossings::of`] with [`RecordView::with_joints`].
     pub fn of(record: &'a Record, cars: &'a [String]) -> Self {
         Self {
             channels: &record.channels,
@@ -75,6 +140,15 @@ impl<'a> RecordView<'a> {
             static_tire_forces: &record.static_tire_forces,
             deck_band: &record.deck_band,
             events: &record.events,
+            joint_crossings: &NO_JOINTS,
+        }
+    }
+
+    /// This view with the joint crossings `crossings` (the joint indices are theirs).
+    pub fn with_joints(self, crossings: &'a JointCrossings) -> Self {
+        Self {
+            joint_crossings: crossings,
+            ..self
         }
     }
 
@@ -154,12 +228,38 @@ pub struct SpanIndices {
     pub fully_crossed: bool,
 }
 
+/// Indices of one expansion joint, from every running tire's own crossing of it to
+/// [`JOINT_WINDOW`] after; `None` for a joint no running tire reaches in the record.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointIndices {
+    /// When the front running tire's contact point passes the joint (s): the first crossing.
+    pub crossing_time: Option<f64>,
+    /// The largest radial force of any running tire in its window (N).
+    pub running_force_max: Option<f64>,
+    /// The largest `peak / static - 1` over the running tires, each its own peak in its
+    /// window over its own static force.
+    pub dynamic_increment: Option<f64>,
+}
+
+impl JointIndices {
+    /// The joint's numeric indices by key.
+    pub fn numbers(&self) -> [(&'static str, Option<f64>); 3] {
+        [
+            ("crossing_time", self.crossing_time),
+            ("running_force_max", self.running_force_max),
+            ("dynamic_increment", self.dynamic_increment),
+        ]
+    }
+}
+
 /// Every index of a record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordIndices {
     pub cars: Vec<CarIndices>,
     /// Spans in route order (span 1 first).
     pub spans: Vec<SpanIndices>,
+    /// Joints in route order (joint 1 first); empty without `route.joints`.
+    pub joints: Vec<JointIndices>,
 }
 
 impl CarIndices {
@@ -246,9 +346,36 @@ impl RecordIndices {
         ]
     }
 
-    /// The names of [`RecordIndices::scalars`] for a record of these cars and channels,
-    /// known before any run (every record of one model has the same).
-    pub fn scalar_names(cars: &[String], channels: &[String]) -> Vec<String> {
+    /// The joint indices by key (empty without joints): per joint `"joint{k}.{key}"`
+    /// (k from 1, route order), then over all joints `"joints.running_force_max"` and
+    /// `"joints.dynamic_increment_max"` (`None` when no joint was crossed). The one list of
+    /// joint keys: the Monte Carlo columns and the Python dict are both made from it.
+    pub fn joint_numbers(&self) -> Vec<(String, Option<f64>)> {
+        if self.joints.is_empty() {
+            return Vec::new();
+        }
+        let mut out = Vec::with_capacity(3 * self.joints.len() + 2);
+        for (k, j) in self.joints.iter().enumerate() {
+            for (key, v) in j.numbers() {
+                out.push((format!("joint{}.{key}", k + 1), v));
+            }
+        }
+        let max =
+            |f: fn(&JointIndices) -> Option<f64>| self.joints.iter().filter_map(f).reduce(f64::max);
+        out.push((
+            "joints.running_force_max".into(),
+            max(|j| j.running_force_max),
+        ));
+        out.push((
+            "joints.dynamic_increment_max".into(),
+            max(|j| j.dynamic_increment),
+        ));
+        out
+    }
+
+    /// The names of [`RecordIndices::scalars`] for a record of these cars, channels and
+    /// number of joints, known before any run (every record of one model has the same).
+    pub fn scalar_names(cars: &[String], channels: &[String], joints: usize) -> Vec<String> {
         let skeleton = Self {
             cars: cars
                 .iter()
@@ -258,6 +385,7 @@ impl RecordIndices {
                 })
                 .collect(),
             spans: vec![SpanIndices::default(); span_count(channels)],
+            joints: vec![JointIndices::default(); joints],
         };
         skeleton
             .scalars()
@@ -269,7 +397,8 @@ impl RecordIndices {
     /// Every scalar index as `(name, value)`, the columns of a Monte Carlo table: per car
     /// `"{car}.{key}"` (e.g. `"MCF.sperling_vertical"`), then `"beam.{key}"` and
     /// `"span{k}.{key}"` with `"span{k}.fully_crossed"` (0 or 1); NaN where an index does not
-    /// exist (the amplification of a span the train did not fully cross).
+    /// exist (the amplification of a span the train did not fully cross); then
+    /// [`RecordIndices::joint_numbers`] (NaN for a joint not crossed).
     pub fn scalars(&self) -> Vec<(String, f64)> {
         let value = |v: Option<f64>| v.unwrap_or(f64::NAN);
         let mut out = Vec::new();
@@ -296,6 +425,9 @@ impl RecordIndices {
                 format!("span{}.fully_crossed", k + 1),
                 f64::from(u8::from(s.fully_crossed)),
             ));
+        }
+        for (key, v) in self.joint_numbers() {
+            out.push((key, value(v)));
         }
         out
     }
@@ -428,5 +560,51 @@ pub fn record_indices(
             fully_crossed: peak_static > 0.0 && ws.last() == Some(&0.0),
         });
     }
-    Ok(RecordIndices { cars, spans })
+    let joints = view
+        .joint_crossings
+        .joints
+        .iter()
+        .map(|crossings| joint(view, crossings))
+        .collect::<Result<_, _>>()?;
+    Ok(RecordIndices {
+        cars,
+        spans,
+        joints,
+    })
+}
+
+/// One joint's indices from its running tires' crossings `(tire, t)`.
+fn joint(view: &RecordView<'_>, crossings: &[(String, f64)]) -> Result<JointIndices, EvalError> {
+    let mut out = JointIndices {
+        crossing_time: crossings.iter().map(|c| c.1).reduce(f64::min),
+        ..JointIndices::default()
+    };
+    let fs = view.sample_rate;
+    let last = view.n_samples.saturating_sub(1);
+    for (tire, t) in crossings {
+        let f_static = view
+            .static_tire_forces
+            .iter()
+            .find(|(n, _)| n == tire)
+            .map(|(_, f)| *f)
+            .ok_or_else(|| EvalError::invalid("static_tire_forces", "to hold every tire", tire))?;
+        // The samples at k / fs in [t, t + window], cut at the record's end.
+        let first = (t * fs).ceil() as usize;
+        let end = (((t + JOINT_WINDOW) * fs).floor() as usize).min(last);
+        if first > end {
+            continue;
+        }
+        let force = view.channel(&format!("{tire}.force"))?;
+        let peak = force[first..=end]
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let increment = peak / f_static - 1.0;
+        out.running_force_max = Some(out.running_force_max.map_or(peak, |m| m.max(peak)));
+        out.dynamic_increment = Some(
+            out.dynamic_increment
+                .map_or(increment, |m| m.max(increment)),
+        );
+    }
+    Ok(out)
 }

@@ -22,7 +22,10 @@ pub use face::{beam, eval, integrate, track, vehicle};
 pub use batch::{Batch, KeptChannels, SampleOutcome, SampleOutput, sample_seed};
 pub use beam_benchmarks::{MovingForceRecord, SprungMassRecord, moving_force, moving_sprung_mass};
 pub use error::SimError;
-pub use indices::{IndexSettings, RecordIndices, RecordView, record_indices};
+pub use indices::{
+    IndexSettings, JOINT_WINDOW, JointCrossings, JointIndices, RecordIndices, RecordView,
+    record_indices,
+};
 pub use moving_loads::{MovingLoad, MovingLoads};
 pub use record::{NamedEvent, Record};
 pub use run::{simulate, simulate_with_progress};
