@@ -93,3 +93,24 @@ def test_the_tire_force_plot_marks_the_joint_crossings() -> None:
 def test_bad_joints_are_refused_naming_the_field(joints: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         with_joints(**joints)
+
+
+def test_the_indices_have_the_joints_only_with_joints() -> None:
+    r = monorail.simulate(with_joints())
+    joints = r.indices()["joints"]
+    keys = [
+        f"joint{k}.{key}"
+        for k in (1, 2, 3)
+        for key in ("crossing_time", "running_force_max", "dynamic_increment")
+    ]
+    assert list(joints) == [*keys, "joints.running_force_max", "joints.dynamic_increment_max"]
+    # Joint k's time is the front running tire's crossing, the earliest of the running tires.
+    running = [t for t in r.tire_offsets if ".running." in t]
+    for k in (1, 2, 3):
+        first = min(r.joint_crossings(t)[k - 1] for t in running)
+        assert joints[f"joint{k}.crossing_time"] == pytest.approx(first, abs=1e-9)
+    assert joints["joints.running_force_max"] == max(
+        joints[f"joint{k}.running_force_max"] for k in (1, 2, 3)
+    )
+    off = monorail.simulate(with_joints(enabled=False))
+    assert "joints" not in off.indices()

@@ -275,8 +275,13 @@ class Result:
             under the static tire loads); per span ``fully_crossed`` (every running tire has
             crossed it by the end), and overall the amplification only over those spans
             (listed in ``dynamic_amplification_spans``; None when there are none): a span the
-            train only began to cross has not yet seen its peak response. ``provenance``:
-            see :meth:`provenance`.
+            train only began to cross has not yet seen its peak response. With
+            ``route.joints`` on, ``joints``: per joint k (from 1, route order)
+            ``joint{k}.crossing_time`` (s, the front running tire), ``.running_force_max``
+            (N) and ``.dynamic_increment`` (peak over static, minus 1) over 0.25 s after each
+            running tire's own crossing (None for a joint not reached), and
+            ``joints.running_force_max``, ``joints.dynamic_increment_max`` over the joints
+            (docs/evaluation.md). ``provenance``: see :meth:`provenance`.
         """
         fs = self.sample_rate
         # Types and shapes here; the ranges (segment, band, cut-off against the Nyquist
@@ -288,7 +293,7 @@ class Result:
             lowpass_hz = evaluation._cutoff(lowpass_hz, "lowpass_hz", fs)
         computed = self._record.indices(segment, tuple(band), method, lowpass_hz)
         cars, beam = computed["cars"], computed["beam"]
-        return {
+        out = {
             "provenance": self.provenance(),
             "cars": cars,
             "beam": beam,
@@ -301,6 +306,9 @@ class Result:
                 "sample_rate_hz": fs,
             },
         }
+        if "joints" in computed:
+            out["joints"] = computed["joints"]
+        return out
 
     def header(self) -> str:
         """Return what was run, in three lines: train and speed, route and line, solver.
