@@ -70,8 +70,8 @@ pub struct RecordView<'a> {
 static NO_JOINTS: JointCrossings = JointCrossings { joints: Vec::new() };
 
 /// How long after a running tire's own crossing of a joint its radial force is scanned for
-/// the joint's peak (s): the ramp of one patch (0.34 m at 40 km/h, 0.03 s) and the first
-/// bogie bounce cycles (8-12 Hz), docs/evaluation.md.
+/// the joint's peak (s): the ramp of one patch (0.34 m at 40 km/h, 0.03 s) and a full period
+/// of the lowest bogie mode (4.3 Hz, 0.23 s), docs/evaluation.md.
 pub const JOINT_WINDOW: f64 = 0.25;
 
 /// When each running tire's contact point passes each joint of a record: plain data computed
