@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import pytest
 
 import monorail
 
@@ -234,29 +232,8 @@ def test_the_figures_of_run_out_are_those_of_the_whole_record(tmp_path) -> None:
         assert np.array_equal(part.channel(name), whole.channel(name)), name
     (tmp_path / "whole").mkdir()
     (tmp_path / "part").mkdir()
-    (tmp_path / "serial").mkdir()
     drawn = command._write_figures(whole, tmp_path / "whole")
     command._write_figures(part, tmp_path / "part")
-    # Drawn in one process, without the forked child (where the platform forks, the two
-    # calls above split the figures with one).
-    command._write_figures(part, tmp_path / "serial", parallel=False)
     assert len(drawn) == 9
     for path in drawn:
         assert path.read_bytes() == (tmp_path / "part" / path.name).read_bytes(), path.name
-        assert path.read_bytes() == (tmp_path / "serial" / path.name).read_bytes(), path.name
-
-
-@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
-def test_figures_a_failing_child_left_are_drawn_by_the_parent(tmp_path) -> None:
-    from monorail import cli as command
-
-    parent = os.getpid()
-
-    def draw(names: list[str]) -> None:
-        for name in names:
-            if os.getpid() != parent:
-                raise RuntimeError("the child fails")
-            (tmp_path / name).write_text(name, encoding="utf-8")
-
-    command._split_with_child(draw, ["a", "b"], ["c"])
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b", "c"]

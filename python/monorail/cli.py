@@ -291,14 +291,12 @@ def _plotted_channels(result: Any) -> list[str]:
     return [f"{car}.car_body.acceleration.*", f"{car}.*.force", "span*.midspan.*deflection"]
 
 
-def _write_figures(result: Any, out: Path, parallel: bool = True) -> list[Path]:
+def _write_figures(result: Any, out: Path) -> list[Path]:
     """Write the PNG figures of ``run --out``.
 
-    ``result`` holds at least the channels of :func:`_plotted_channels`. With ``parallel``
-    and where :func:`_forks` allows, a forked child draws every other figure after the first
-    (matplotlib is single-threaded: a figure is a few thousand Python objects, laid out and
-    rasterised while holding the GIL).
+    ``result`` holds at least the channels of :func:`_plotted_channels`.
     """
+    written = []
     # Imported after the NetCDF file is written: its buffers are freed before matplotlib's
     # memory adds to the peak. Figures without pyplot: no GUI backend, no global state.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -327,73 +325,23 @@ def _write_figures(result: Any, out: Path, parallel: bool = True) -> list[Path]:
     # garbage collector finds the figures' reference cycles.
     fig = Figure(figsize=(9, 4.5), dpi=100)
     FigureCanvasAgg(fig)
-
-    def draw(names: list[str]) -> None:
-        for name in names:
-            fig.clear()
-            # Fixed margins, room for tick labels and a label on either side (the spectrum
-            # and the profile have a second axis on the right): a layout engine would measure
-            # every text once more and double the time of a figure.
-            fig.subplots_adjust(**_MARGINS)
-            figures[name](fig.add_subplot())
-            # PNG deflate level 1 (PIL's default is 6): larger files, encoded in a third of
-            # the time, for figures a user looks at once.
+    for name, draw in figures.items():
+        fig.clear()
+        # Fixed margins, room for tick labels and a label on either side (the spectrum and
+        # the profile have a second axis on the right): a layout engine would measure every
+        # text once more and double the time of a figure.
+        fig.subplots_adjust(**_MARGINS)
+        draw(fig.add_subplot())
+        # PNG deflate level 1 (PIL's default is 6): larger files, encoded in a third of the
+        # time, for figures a user looks at once.
+        written.append(
             atomic_write(
                 out / name,
                 lambda t: fig.savefig(t, dpi=100, format="png", pil_kwargs={"compress_level": 1}),
             )
-            _return_freed_memory()
-
-    names = list(figures)
-    # The first figure loads the fonts and fills matplotlib's text caches, which a forked
-    # child then shares instead of loading them again.
-    draw(names[:1])
-    rest = names[1:]
-    if parallel and _forks():
-        _split_with_child(draw, rest[1::2], rest[0::2])
-    else:
-        draw(rest)
-    return [out / name for name in names]
-
-
-def _forks() -> bool:
-    """Return whether figures may be drawn in a forked child.
-
-    On Linux only (macOS's system libraries are not safe to use after fork) and with a
-    second core for this process.
-    """
-    return sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1
-
-
-def _split_with_child(draw: Any, child_share: list[str], own_share: list[str]) -> None:
-    """Draw ``child_share`` in a forked child while this process draws ``own_share``.
-
-    A child that fails (its exit status not 0: an exception, a signal) leaves its share to
-    this process, which draws it again and so raises the error itself, with its traceback.
-    """
-    import warnings
-
-    with warnings.catch_warnings():
-        # Python 3.12+ warns on fork while other threads exist, for a child that could
-        # deadlock on a lock one of them held. Here the other threads are idle pools
-        # (OpenBLAS's, the core's thread pool), holding no lock the child takes: the child
-        # only lays out and rasterises figures (matplotlib, NumPy without BLAS, PIL), writes
-        # files and leaves by os._exit, never touching those pools or Python's finalizers.
-        warnings.simplefilter("ignore", DeprecationWarning)
-        pid = os.fork()
-    if pid == 0:  # the child
-        status = 1
-        try:
-            draw(child_share)
-            status = 0
-        finally:
-            os._exit(status)
-    try:
-        draw(own_share)
-    finally:
-        _, status = os.waitpid(pid, 0)
-    if status != 0:
-        draw(child_share)
+        )
+        _return_freed_memory()
+    return written
 
 
 def _run(args: argparse.Namespace) -> int:
